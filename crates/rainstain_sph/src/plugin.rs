@@ -1,0 +1,134 @@
+//! `SphPlugin`: the fluid core's resources, schedule and systems.
+
+use bevy_app::{App, Plugin};
+use bevy_ecs::prelude::*;
+use bevy_ecs::schedule::{ApplyDeferred, SingleThreadedExecutor};
+
+use crate::arrays::{FluidArrays, gather_and_sort, write_back};
+use crate::clock::{ParticleCounters, ParticleLimit, SimClock};
+use crate::density::{apply_equation_of_state, compute_fluid_density};
+use crate::domain::{PendingRemovals, constrain_to_domain, remove_pending_particles};
+use crate::gravity::apply_gravity;
+use crate::grid::NeighbourGrid;
+use crate::health::{SimError, SimHealth, check_particles_finite};
+use crate::integrate::{advance_clock, advance_particles, choose_time_step};
+use crate::params::SphParams;
+use crate::pressure::apply_pressure_force;
+use crate::schedule::{DensitySet, ForceSet, GridSet, IntegrateSet, SimSet, SimStep};
+use crate::viscosity::apply_viscosity_force;
+
+/// The SPH core: Müller 2003 density, pressure, viscosity, gravity, symplectic Euler, the
+/// neighbour grid and the [`SimStep`] schedule. Names no emitter, wall or dirt model.
+///
+/// Inserts default [`SphParams`] unless they are already present.
+#[derive(Default)]
+pub struct SphPlugin;
+
+impl Plugin for SphPlugin {
+    fn build(&self, app: &mut App) {
+        app.init_resource::<SphParams>()
+            .init_resource::<NeighbourGrid>()
+            .init_resource::<FluidArrays>()
+            .init_resource::<SimClock>()
+            .init_resource::<ParticleCounters>()
+            .init_resource::<ParticleLimit>()
+            .init_resource::<PendingRemovals>()
+            .init_resource::<SimHealth>();
+        app.init_schedule(SimStep);
+        app.edit_schedule(SimStep, |schedule| {
+            configure_step_schedule(schedule);
+            add_core_systems(schedule);
+        });
+    }
+}
+
+/// Orders the stages and picks the single-threaded executor: systems run one after another in a
+/// fixed order (each is parallel inside, with rayon), so results never depend on thread timing.
+pub fn configure_step_schedule(schedule: &mut Schedule) {
+    schedule.set_executor(SingleThreadedExecutor::new());
+    schedule.configure_sets(
+        (
+            SimSet::Emit,
+            SimSet::Grid,
+            SimSet::Density,
+            SimSet::Forces,
+            SimSet::Integrate,
+            SimSet::Dirt,
+        )
+            .chain(),
+    );
+    schedule.configure_sets(
+        (GridSet::Sort, GridSet::Boundary)
+            .chain()
+            .in_set(SimSet::Grid),
+    );
+    schedule.configure_sets(
+        (
+            DensitySet::Fluid,
+            DensitySet::Boundary,
+            DensitySet::EquationOfState,
+        )
+            .chain()
+            .in_set(SimSet::Density),
+    );
+    schedule.configure_sets(
+        (
+            ForceSet::Pressure,
+            ForceSet::Viscosity,
+            ForceSet::Boundary,
+            ForceSet::External,
+        )
+            .chain()
+            .in_set(SimSet::Forces),
+    );
+    schedule.configure_sets(
+        (
+            IntegrateSet::TimeStep,
+            IntegrateSet::Advance,
+            IntegrateSet::Constrain,
+            IntegrateSet::Check,
+            IntegrateSet::WriteBack,
+            IntegrateSet::Clock,
+        )
+            .chain()
+            .in_set(SimSet::Integrate),
+    );
+}
+
+/// Adds the core's systems to a step schedule (already configured by [`configure_step_schedule`]).
+pub fn add_core_systems(schedule: &mut Schedule) {
+    schedule.add_systems((
+        ApplyDeferred.after(SimSet::Emit).before(SimSet::Grid),
+        gather_and_sort.in_set(GridSet::Sort),
+        compute_fluid_density.in_set(DensitySet::Fluid),
+        apply_equation_of_state.in_set(DensitySet::EquationOfState),
+        apply_pressure_force.in_set(ForceSet::Pressure),
+        apply_viscosity_force.in_set(ForceSet::Viscosity),
+        apply_gravity.in_set(ForceSet::External),
+        choose_time_step.in_set(IntegrateSet::TimeStep),
+        advance_particles.in_set(IntegrateSet::Advance),
+        constrain_to_domain.in_set(IntegrateSet::Constrain),
+        check_particles_finite.in_set(IntegrateSet::Check),
+        (write_back, remove_pending_particles)
+            .chain()
+            .in_set(IntegrateSet::WriteBack),
+        (advance_clock, ApplyDeferred)
+            .chain()
+            .in_set(IntegrateSet::Clock),
+    ));
+}
+
+/// Runs one [`SimStep`] on `world` and reports the first error of the run, if any.
+pub fn step(world: &mut World) -> Result<(), SimError> {
+    world.run_schedule(SimStep);
+    match &world.resource::<SimHealth>().error {
+        Some(e) => Err(e.clone()),
+        None => Ok(()),
+    }
+}
+
+/// An exclusive system that runs one [`SimStep`]: add it to a host app's `Update` to advance
+/// the simulation once per frame.
+pub fn run_sim_step(world: &mut World) {
+    world.run_schedule(SimStep);
+}

@@ -1,0 +1,1 @@
+//! Cross-crate physics checks live in `tests/*.rs`.
