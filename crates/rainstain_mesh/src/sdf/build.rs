@@ -1,0 +1,351 @@
+//! Building an [`SdfGrid`] from a triangle mesh.
+//!
+//! 1. Exact unsigned distance in a narrow band: every triangle visits the nodes of its
+//!    bounding box grown by `band_cells` and lowers them to the exact point-triangle
+//!    distance (parallel over triangles, atomic min). Every node whose true distance is
+//!    ≤ `band_cells` cells is therefore exact (to f32 rounding).
+//! 2. Farther out, the distance is propagated by fast sweeping of the eikonal equation
+//!    (8 Gauss-Seidel sweeps, first-order Godunov). This is an approximation: it may
+//!    overestimate by a few percent of the distance (typically ≤ 1 cell at 50 cells), which
+//!    is fine away from walls.
+//! 3. The sign comes from the generalized winding number (`w > 0.5` = inside), which is
+//!    robust for open meshes (scans with holes) and for overlapping closed parts. Because
+//!    the sign cannot change inside a ball free of surface, nodes are signed in octree
+//!    blocks: a block whose centre node is farther from the surface than the block's
+//!    half-diagonal (with a safety factor for step 2) takes the centre's sign; otherwise
+//!    the block is split, down to single nodes near the surface.
+//!
+//! Geometry is converted to grid units (cell = 1, origin = node 0) before any of this, so
+//! huge or tiny coordinates (1e9 scales) neither overflow nor underflow in f32.
+//!
+//! Why not the `mesh_to_sdf` crate (0.4.0)? Its sign methods are ray-parity (`Raycast`,
+//! documented as requiring a watertight mesh) and normal-based (`Normal`, documented as
+//! leaking negative distances), so neither is robust for the open bunny; its speed was not
+//! measured here (compiling and benchmarking it was not worth the shared build time).
+
+use std::sync::atomic::{AtomicU32, Ordering};
+
+use glam::{UVec3, Vec3};
+use rayon::prelude::*;
+
+use super::geom::point_triangle_dist2;
+use super::winding::WindingTree;
+use crate::{SdfGrid, TriMesh};
+
+/// How to sample an [`SdfGrid`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct SdfSettings {
+    /// Nodes along the longest axis of the grid box (clamped to 4..=1024; 64..256 is
+    /// typical). Memory is 4 bytes per node.
+    pub max_nodes: u32,
+    /// Margin added around the mesh bounds on every side, metres. Use at least the SPH
+    /// support radius h so particles near the mesh are inside the grid.
+    pub margin_m: f32,
+    /// Width of the narrow band with exact distances, in cells (≥ 1).
+    pub band_cells: f32,
+    /// Barnes-Hut acceptance for the winding number (≥ 1; larger = more accurate, slower).
+    pub winding_beta: f32,
+}
+
+impl Default for SdfSettings {
+    fn default() -> Self {
+        Self {
+            max_nodes: 128,
+            margin_m: 0.05,
+            band_cells: 3.0,
+            winding_beta: 2.0,
+        }
+    }
+}
+
+/// Why an SDF could not be built.
+#[derive(Debug, thiserror::Error)]
+pub enum SdfError {
+    /// No (valid) triangle to measure against.
+    #[error("mesh `{0}`: no valid triangles to build an SDF from")]
+    Empty(String),
+    /// Bounds, margin or box are not finite or have no extent.
+    #[error("mesh `{name}`: cannot lay out an SDF grid: {detail}")]
+    BadGrid {
+        /// The mesh name.
+        name: String,
+        /// What was wrong.
+        detail: String,
+    },
+}
+
+impl SdfGrid {
+    /// Builds the SDF of `mesh` over its bounds plus `settings.margin_m`.
+    pub fn build(mesh: &TriMesh, settings: &SdfSettings) -> Result<SdfGrid, SdfError> {
+        let tris = valid_triangles(mesh);
+        if tris.is_empty() {
+            return Err(SdfError::Empty(mesh.name.clone()));
+        }
+        let (lo, hi) = tris.iter().flatten().fold(
+            (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+            |(a, b), p| (a.min(*p), b.max(*p)),
+        );
+        let m = Vec3::splat(settings.margin_m.abs());
+        Self::build_tris(&mesh.name, tris, lo - m, hi + m, settings)
+    }
+
+    /// Builds the SDF of `mesh` over the given box `(min, max)` (metres), e.g. the whole
+    /// scene; `settings.margin_m` is ignored.
+    pub fn build_in_box(
+        mesh: &TriMesh,
+        min: Vec3,
+        max: Vec3,
+        settings: &SdfSettings,
+    ) -> Result<SdfGrid, SdfError> {
+        let tris = valid_triangles(mesh);
+        if tris.is_empty() {
+            return Err(SdfError::Empty(mesh.name.clone()));
+        }
+        Self::build_tris(&mesh.name, tris, min.min(max), max.max(min), settings)
+    }
+
+    fn build_tris(
+        name: &str,
+        tris: Vec<[Vec3; 3]>,
+        lo: Vec3,
+        hi: Vec3,
+        s: &SdfSettings,
+    ) -> Result<SdfGrid, SdfError> {
+        let bad = |detail: String| SdfError::BadGrid {
+            name: name.to_string(),
+            detail,
+        };
+        let ext = hi - lo;
+        if !lo.is_finite() || !hi.is_finite() || !ext.is_finite() || ext.max_element() <= 0.0 {
+            return Err(bad(format!("box {lo}..{hi}")));
+        }
+        let n = s.max_nodes.clamp(4, 1024);
+        let cell = ext.max_element() / (n - 1) as f32;
+        if !(cell > 0.0 && cell.is_finite()) {
+            return Err(bad(format!("cell size {cell}")));
+        }
+        let counts = (ext / cell).ceil().min(Vec3::splat((n - 1) as f32));
+        let dims = counts.as_uvec3() + UVec3::ONE;
+        let dims = dims.max(UVec3::splat(2));
+        // Centre the (slightly larger) node box on the requested box.
+        let origin = lo - ((dims - UVec3::ONE).as_vec3() * cell - ext) * 0.5;
+        let inv = 1.0 / cell;
+        let gtris: Vec<[Vec3; 3]> = tris
+            .iter()
+            .map(|t| t.map(|p| (p - origin) * inv))
+            .filter(|t| t.iter().all(|p| p.is_finite()))
+            .collect();
+        if gtris.is_empty() {
+            return Err(bad("triangles not finite in grid units".into()));
+        }
+        let band = s.band_cells.clamp(1.0, 64.0);
+        let mut u = narrow_band(&gtris, dims, band);
+        sweep(&mut u, dims, band);
+        let tree = WindingTree::new(gtris, s.winding_beta);
+        apply_sign(&mut u, dims, band, &tree);
+        for v in &mut u {
+            *v *= cell;
+        }
+        Ok(SdfGrid {
+            origin,
+            cell_m: cell,
+            dims,
+            values: u,
+        })
+    }
+}
+
+/// Triangles with in-range indices and finite corners (others are skipped, never panic).
+fn valid_triangles(mesh: &TriMesh) -> Vec<[Vec3; 3]> {
+    let n = mesh.positions.len();
+    mesh.triangles
+        .iter()
+        .filter(|t| t.iter().all(|&i| (i as usize) < n))
+        .map(|t| t.map(|i| mesh.positions[i as usize]))
+        .filter(|t| t.iter().all(|p| p.is_finite()))
+        .collect()
+}
+
+#[inline]
+fn index(dims: UVec3, i: u32, j: u32, k: u32) -> usize {
+    i as usize + dims.x as usize * (j as usize + dims.y as usize * k as usize)
+}
+
+/// Step 1: exact unsigned distance (grid units) near the triangles, `INFINITY` elsewhere.
+fn narrow_band(tris: &[[Vec3; 3]], dims: UVec3, band: f32) -> Vec<f32> {
+    let total = dims.x as usize * dims.y as usize * dims.z as usize;
+    let grid: Vec<AtomicU32> = (0..total)
+        .map(|_| AtomicU32::new(f32::INFINITY.to_bits()))
+        .collect();
+    let top = (dims - UVec3::ONE).as_vec3();
+    tris.par_iter().with_min_len(256).for_each(|t| {
+        let lo = (t[0].min(t[1]).min(t[2]) - band)
+            .ceil()
+            .clamp(Vec3::ZERO, top);
+        let hi = (t[0].max(t[1]).max(t[2]) + band)
+            .floor()
+            .clamp(Vec3::ZERO, top);
+        let (lo, hi) = (lo.as_uvec3(), hi.as_uvec3());
+        for k in lo.z..=hi.z {
+            for j in lo.y..=hi.y {
+                for i in lo.x..=hi.x {
+                    let p = Vec3::new(i as f32, j as f32, k as f32);
+                    let d = point_triangle_dist2(p, t[0], t[1], t[2]).sqrt();
+                    // Non-negative f32 order equals their bit patterns' u32 order.
+                    let cell = &grid[index(dims, i, j, k)];
+                    if d.to_bits() < cell.load(Ordering::Relaxed) {
+                        cell.fetch_min(d.to_bits(), Ordering::Relaxed);
+                    }
+                }
+            }
+        }
+    });
+    grid.into_iter()
+        .map(|a| f32::from_bits(a.into_inner()))
+        .collect()
+}
+
+/// Step 2: fast sweeping (Zhao 2005) of |∇u| = 1 from the band outwards, grid units.
+fn sweep(u: &mut [f32], dims: UVec3, band: f32) {
+    let frozen: Vec<bool> = u.iter().map(|&v| v <= band).collect();
+    let (nx, ny, nz) = (dims.x as usize, dims.y as usize, dims.z as usize);
+    let (sy, sz) = (nx, nx * ny);
+    for dir in 0..8u32 {
+        let xs: Vec<usize> = order(nx, dir & 1 != 0);
+        let ys: Vec<usize> = order(ny, dir & 2 != 0);
+        let zs: Vec<usize> = order(nz, dir & 4 != 0);
+        for &k in &zs {
+            for &j in &ys {
+                for &i in &xs {
+                    let c = i + sy * j + sz * k;
+                    if frozen[c] {
+                        continue;
+                    }
+                    let nb = |stride: usize, at: usize, n: usize| {
+                        let a = if at > 0 { u[c - stride] } else { f32::INFINITY };
+                        let b = if at + 1 < n {
+                            u[c + stride]
+                        } else {
+                            f32::INFINITY
+                        };
+                        a.min(b)
+                    };
+                    let mut a = [nb(1, i, nx), nb(sy, j, ny), nb(sz, k, nz)];
+                    a.sort_unstable_by(f32::total_cmp);
+                    let v = eikonal(a);
+                    if v < u[c] {
+                        u[c] = v;
+                    }
+                }
+            }
+        }
+    }
+}
+
+fn order(n: usize, reverse: bool) -> Vec<usize> {
+    if reverse {
+        (0..n).rev().collect()
+    } else {
+        (0..n).collect()
+    }
+}
+
+/// Godunov update for sorted neighbour minima `a0 ≤ a1 ≤ a2`, unit spacing.
+#[inline]
+fn eikonal([a0, a1, a2]: [f32; 3]) -> f32 {
+    if !a0.is_finite() {
+        return f32::INFINITY;
+    }
+    let u = a0 + 1.0;
+    if u <= a1 {
+        return u;
+    }
+    let d = a0 - a1;
+    let u = 0.5 * (a0 + a1 + (2.0 - d * d).max(0.0).sqrt());
+    if u <= a2 {
+        return u;
+    }
+    let s = a0 + a1 + a2;
+    let q = s * s - 3.0 * (a0 * a0 + a1 * a1 + a2 * a2 - 1.0);
+    (s + q.max(0.0).sqrt()) / 3.0
+}
+
+/// Step 3: negate the nodes whose winding number says "inside".
+fn apply_sign(u: &mut [f32], dims: UVec3, band: f32, tree: &WindingTree) {
+    const TOP: u32 = 16;
+    let mut blocks = Vec::new();
+    for k in (0..dims.z).step_by(TOP as usize) {
+        for j in (0..dims.y).step_by(TOP as usize) {
+            for i in (0..dims.x).step_by(TOP as usize) {
+                let lo = UVec3::new(i, j, k);
+                blocks.push((lo, (lo + UVec3::splat(TOP)).min(dims)));
+            }
+        }
+    }
+    let field: &[f32] = u;
+    let inside: Vec<Vec<usize>> = blocks
+        .par_iter()
+        .map(|&(lo, hi)| {
+            let mut out = Vec::new();
+            sign_block(field, dims, band, tree, lo, hi, &mut out);
+            out
+        })
+        .collect();
+    for c in inside.into_iter().flatten() {
+        u[c] = -u[c];
+    }
+}
+
+/// Signs nodes `lo..hi` (exclusive), pushing the inside ones.
+fn sign_block(
+    u: &[f32],
+    dims: UVec3,
+    band: f32,
+    tree: &WindingTree,
+    lo: UVec3,
+    hi: UVec3,
+    out: &mut Vec<usize>,
+) {
+    let rep = (lo + hi - UVec3::ONE) / 2;
+    let d = u[index(dims, rep.x, rep.y, rep.z)];
+    // Exact within the band; outside, allow for the sweep's overestimate.
+    let safe = if d <= band { d } else { 0.9 * d - 0.5 };
+    let reach = (rep - lo).max(hi - UVec3::ONE - rep).as_vec3().length();
+    let single = hi - lo == UVec3::ONE;
+    if single || safe > reach {
+        if tree.winding(rep.as_vec3()) > 0.5 {
+            for k in lo.z..hi.z {
+                for j in lo.y..hi.y {
+                    for i in lo.x..hi.x {
+                        out.push(index(dims, i, j, k));
+                    }
+                }
+            }
+        }
+        return;
+    }
+    // Split each axis that has more than one node.
+    let mid = (lo + hi + UVec3::ONE) / 2;
+    let halves = |a: usize| -> Vec<(u32, u32)> {
+        if hi[a] - lo[a] > 1 {
+            vec![(lo[a], mid[a]), (mid[a], hi[a])]
+        } else {
+            vec![(lo[a], hi[a])]
+        }
+    };
+    for &(z0, z1) in &halves(2) {
+        for &(y0, y1) in &halves(1) {
+            for &(x0, x1) in &halves(0) {
+                sign_block(
+                    u,
+                    dims,
+                    band,
+                    tree,
+                    UVec3::new(x0, y0, z0),
+                    UVec3::new(x1, y1, z1),
+                    out,
+                );
+            }
+        }
+    }
+}

@@ -1,0 +1,132 @@
+//! Signed distances: the sampled [`SdfGrid`] built from meshes, analytic walls, unions.
+//!
+//! Convention everywhere: distance is positive in the fluid (outside solids, inside the
+//! domain box), negative in solids, metres; the normal is the unit gradient, pointing into
+//! the fluid.
+
+mod build;
+mod geom;
+mod grid;
+mod winding;
+
+use glam::Vec3;
+
+pub use build::{SdfError, SdfSettings};
+pub use geom::{point_segment_dist2, point_triangle_dist2};
+pub use grid::SdfGrid;
+pub use winding::WindingTree;
+
+/// Anything that answers signed distance and normal at a point (metres).
+pub trait SignedDistance {
+    /// Signed distance (positive in the fluid) and unit normal (pointing into the fluid).
+    fn distance_and_normal(&self, p: Vec3) -> (f32, Vec3);
+}
+
+/// A half-space wall `normal · p = offset`: fluid on the side the normal points to.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Plane {
+    /// Unit normal, pointing into the fluid.
+    pub normal: Vec3,
+    /// Signed distance of the plane from the origin along `normal`, metres.
+    pub offset: f32,
+}
+
+impl Plane {
+    /// A plane with `normal` (normalised here; `+Y` if zero) through `point`.
+    pub fn through(point: Vec3, normal: Vec3) -> Self {
+        let normal = normal.try_normalize().unwrap_or(Vec3::Y);
+        Self {
+            normal,
+            offset: normal.dot(point),
+        }
+    }
+}
+
+impl SignedDistance for Plane {
+    #[inline]
+    fn distance_and_normal(&self, p: Vec3) -> (f32, Vec3) {
+        (self.normal.dot(p) - self.offset, self.normal)
+    }
+}
+
+/// The inside of an axis-aligned box as the fluid domain: positive inside (distance to the
+/// nearest face, normal pointing away from it, inwards), negative outside (Euclidean
+/// distance to the box, normal pointing back towards it).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BoxDomain {
+    /// Box minimum corner, metres.
+    pub min: Vec3,
+    /// Box maximum corner, metres.
+    pub max: Vec3,
+}
+
+impl SignedDistance for BoxDomain {
+    #[inline]
+    fn distance_and_normal(&self, p: Vec3) -> (f32, Vec3) {
+        let q = p.clamp(self.min.min(self.max), self.max.max(self.min));
+        let out = q - p;
+        let ol = out.length();
+        if ol > 0.0 {
+            return (-ol, out / ol);
+        }
+        let lo = p - self.min;
+        let hi = self.max - p;
+        let mut best = (lo.x, Vec3::X);
+        for (d, n) in [
+            (hi.x, -Vec3::X),
+            (lo.y, Vec3::Y),
+            (hi.y, -Vec3::Y),
+            (lo.z, Vec3::Z),
+            (hi.z, -Vec3::Z),
+        ] {
+            if d < best.0 {
+                best = (d, n);
+            }
+        }
+        best
+    }
+}
+
+/// The union of solids: the minimum distance of its parts (and that part's normal).
+/// Exact outside the union; inside, |distance| may be underestimated, which is harmless.
+#[derive(Default)]
+pub struct SdfUnion {
+    /// The parts.
+    pub parts: Vec<Box<dyn SignedDistance + Send + Sync>>,
+}
+
+impl SdfUnion {
+    /// Adds a part (builder style).
+    pub fn with(mut self, part: impl SignedDistance + Send + Sync + 'static) -> Self {
+        self.parts.push(Box::new(part));
+        self
+    }
+}
+
+impl SignedDistance for SdfUnion {
+    #[inline]
+    fn distance_and_normal(&self, p: Vec3) -> (f32, Vec3) {
+        let mut best = (f32::MAX, Vec3::Y);
+        for part in &self.parts {
+            let r = part.distance_and_normal(p);
+            if r.0 < best.0 {
+                best = r;
+            }
+        }
+        best
+    }
+}
+
+impl<T: SignedDistance + ?Sized> SignedDistance for &T {
+    #[inline]
+    fn distance_and_normal(&self, p: Vec3) -> (f32, Vec3) {
+        (**self).distance_and_normal(p)
+    }
+}
+
+impl<T: SignedDistance + ?Sized> SignedDistance for Box<T> {
+    #[inline]
+    fn distance_and_normal(&self, p: Vec3) -> (f32, Vec3) {
+        (**self).distance_and_normal(p)
+    }
+}
