@@ -1,0 +1,35 @@
+//! Rain weathering for 3-D models: SPH rain with adhesion that washes, carries and deposits dirt.
+//!
+//! This facade crate gathers the standard plugins into [`RainstainPlugins`] and re-exports the
+//! pieces. A host app adds the group and runs [`SimStep`](rainstain_sph::SimStep) from its own
+//! loop:
+//!
+//! ```
+//! use bevy_app::App;
+//! use glam::Vec3;
+//! use rainstain::prelude::*;
+//!
+//! let mut app = App::new();
+//! app.add_plugins(RainstainPlugins);
+//! app.finish();
+//! app.cleanup();
+//! app.world_mut().spawn(BlockEmitter::new(Vec3::ZERO, Vec3::splat(0.1)));
+//! rainstain::step(app.world_mut()).unwrap();
+//! assert_eq!(app.world().resource::<ParticleCounters>().emitted, 125);
+//! ```
+
+pub mod bench;
+pub mod memory;
+mod plugins;
+
+pub use plugins::RainstainPlugins;
+pub use rainstain_emit as emit;
+pub use rainstain_sph as sph;
+pub use rainstain_sph::{run_sim_step, step};
+
+/// The names most users need.
+pub mod prelude {
+    pub use crate::RainstainPlugins;
+    pub use rainstain_emit::{BlockEmitter, BlockEmitterPlugin};
+    pub use rainstain_sph::prelude::*;
+}
