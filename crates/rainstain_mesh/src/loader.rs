@@ -225,7 +225,7 @@ fn convert_model(
             count,
         });
     }
-    if mesh.indices.len() % 3 != 0 {
+    if !mesh.indices.chunks_exact(3).remainder().is_empty() {
         report.warnings.push(format!(
             "{}: object `{name}` has {} indices, not a multiple of 3; the rest is ignored",
             path.display(),

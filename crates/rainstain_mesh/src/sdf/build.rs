@@ -5,9 +5,9 @@
 //!    distance (parallel over triangles, atomic min). Every node whose true distance is
 //!    ≤ `band_cells` cells is therefore exact (to f32 rounding).
 //! 2. Farther out, the distance is propagated by fast sweeping of the eikonal equation
-//!    (8 Gauss-Seidel sweeps, first-order Godunov). This is an approximation: it may
-//!    overestimate by a few percent of the distance (typically ≤ 1 cell at 50 cells), which
-//!    is fine away from walls.
+//!    (8 Gauss-Seidel sweeps, first-order Godunov). This is an approximation, fine away
+//!    from walls: measured ≤ 3.5 % relative error outside a sphere, but where fronts meet
+//!    (medial axis, e.g. deep inside a box) it underestimates |d| by up to ~15 %.
 //! 3. The sign comes from the generalized winding number (`w > 0.5` = inside), which is
 //!    robust for open meshes (scans with holes) and for overlapping closed parts. Because
 //!    the sign cannot change inside a ball free of surface, nodes are signed in octree
@@ -21,7 +21,10 @@
 //! Why not the `mesh_to_sdf` crate (0.4.0)? Its sign methods are ray-parity (`Raycast`,
 //! documented as requiring a watertight mesh) and normal-based (`Normal`, documented as
 //! leaking negative distances), so neither is robust for the open bunny; its speed was not
-//! measured here (compiling and benchmarking it was not worth the shared build time).
+//! measured here: it pulls in nalgebra, cgmath, bvh and a second glam, too much to compile
+//! on the shared 2-core machine for a comparison. Ours: bunny (69k triangles) at 128 nodes,
+//! 0.8-1.2 s on 2 busy cores; sign of the open bunny agrees with the capped one at 99.997 %
+//! of nodes farther than 2h from the holes.
 
 use std::sync::atomic::{AtomicU32, Ordering};
 
