@@ -1,0 +1,81 @@
+//! Outputs for rainstain: what a finished run leaves on disk.
+//!
+//! - [`sample_vertex_dirt`]: the dirt amount at each mesh vertex (sampled at the surface, where
+//!   dirt models deposit), and [`DirtPalette`] to turn amounts into colours.
+//! - [`render`]: a headless, deterministic software rasteriser (perspective [`Camera`],
+//!   per-pixel Lambert shading, 2x2 supersampling) producing an [`RgbImage`]; [`write_png`] and
+//!   [`comparison_sheet`] (tiles side by side with captions) to save it.
+//! - [`write_mesh_ply`], [`write_points_ply`] and [`write_glb`]: mesh and particle exports for
+//!   Blender, MeshLab and glTF viewers.
+//! - [`bake_dirt_texture`]: dirt baked into the mesh's UV layout.
+//! - [`write_volume`] / [`read_volume`]: the dirt volume as a RON header plus raw f64 data.
+//!
+//! Every file is written through [`atomic_write`]: a temporary file in the same directory,
+//! synced and renamed, so an interrupted run never leaves a truncated output. Errors name the
+//! file ([`OutputError`], [`VolumeError`]); bad input is an error, never a panic.
+//!
+//! # Example
+//!
+//! ```
+//! use glam::Vec3;
+//! use rainstain_dirt::DirtVolume;
+//! use rainstain_mesh::TriMesh;
+//! use rainstain_output::{Camera, DirtPalette, render, sample_vertex_dirt, write_png};
+//!
+//! // A triangle facing the camera, with dirt increasing towards +x.
+//! let mesh = TriMesh {
+//!     name: "tri".into(),
+//!     positions: vec![Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0), Vec3::new(0.0, 1.0, 0.0)],
+//!     triangles: vec![[0, 1, 2]],
+//!     uvs: None,
+//! };
+//! let mut volume = DirtVolume::covering(Vec3::splat(-1.0), Vec3::splat(1.0), 0.5);
+//! let c = volume.ensure_channel("insoluble");
+//! for k in 0..volume.dims.z { for j in 0..volume.dims.y { for i in 0..volume.dims.x {
+//!     let idx = volume.index(i, j, k);
+//!     volume.channels[c].amount_kg[idx] = (volume.voxel_centre(i, j, k).x + 1.0) as f64;
+//! }}}
+//!
+//! let dirt = sample_vertex_dirt(&volume, &mesh)?;
+//! let colours = DirtPalette::default().vertex_colours(&dirt, mesh.positions.len());
+//! let (lo, hi) = mesh.bounds();
+//! let image = render(&[(&mesh, &colours)], &Camera::front(lo, hi), 64, 48)?;
+//! assert_eq!((image.width, image.height), (64, 48));
+//!
+//! let dir = tempfile::tempdir()?;
+//! write_png(&dir.path().join("tri.png"), &image)?;
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod atomic;
+mod camera;
+mod error;
+mod font;
+mod gltf;
+mod image;
+mod palette;
+mod ply;
+mod png_out;
+mod raster;
+mod sampling;
+mod uv_bake;
+mod volume_io;
+
+pub use atomic::{atomic_write, write_atomically};
+pub use camera::{Camera, DEFAULT_FOV_Y_DEG};
+pub use error::OutputError;
+pub use font::{GLYPH_PX, draw_text, text_size};
+pub use gltf::{GlbObject, encode_glb, gltf_attribute_name, write_glb};
+pub use image::RgbImage;
+pub use palette::{DirtPalette, ResolvedPalette, Saturation};
+pub use ply::{ply_property_name, write_mesh_ply, write_points_ply};
+pub use png_out::{
+    SheetStyle, comparison_sheet, encode_png, write_comparison_png, write_png, write_png_to,
+};
+pub use raster::{Background, MAX_SIDE_PX, Object, RenderOptions, render, render_with};
+pub use sampling::{VertexChannel, sample_vertex_dirt, validate_volume};
+pub use uv_bake::{BakeOptions, bake_dirt_texture, write_dirt_texture_png};
+pub use volume_io::{
+    VOLUME_BYTE_ORDER, VOLUME_FORMAT, VOLUME_FORMAT_VERSION, VolumeError, VolumeHeader,
+    read_volume, write_volume,
+};

@@ -1,0 +1,224 @@
+//! Dirt amounts to colours.
+//!
+//! The mapping, per point, with `t_i` and `t_s` the insoluble and soluble amounts divided by
+//! their saturation amounts and clamped to `[0, 1]`:
+//!
+//! ```text
+//! c = clean
+//! c = lerp(c, soluble_colour,   soluble_opacity   * t_s)   // a translucent stain
+//! c = lerp(c, insoluble_colour, insoluble_opacity * t_i)   // dust lies on top of stains
+//! ```
+//!
+//! Colours are display (sRGB-encoded) values in `[0, 1]`; the blend happens in that space
+//! because it is what an artist picking the colours sees. The saturation amount of each channel
+//! is either a fixed amount or a percentile of the nonzero values being coloured (the default,
+//! the 99th percentile, so a few extreme voxels do not wash everything else out).
+
+use glam::Vec3;
+use serde::{Deserialize, Serialize};
+
+use crate::VertexChannel;
+
+/// At which amount a channel's colour saturates.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Saturation {
+    /// The given percentile (0..=1, for example 0.99) of the nonzero amounts being coloured.
+    Percentile(f64),
+    /// A fixed amount, kilograms per voxel (the volume's sample unit).
+    AmountKg(f64),
+}
+
+/// How dirt is coloured: clean surface colour, dirt colours and saturation amounts.
+/// Every field has a default, so a scene may set only some of them.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct DirtPalette {
+    /// The clean surface, sRGB in 0..1 (default light stone).
+    pub clean: [f32; 3],
+    /// Fully saturated insoluble dirt (default dark brown-grey).
+    pub insoluble_colour: [f32; 3],
+    /// Fully saturated soluble stain (default rust brown).
+    pub soluble_colour: [f32; 3],
+    /// How far a saturated insoluble amount moves the colour towards `insoluble_colour`, 0..1.
+    pub insoluble_opacity: f32,
+    /// How far a saturated soluble amount moves the colour towards `soluble_colour`, 0..1.
+    pub soluble_opacity: f32,
+    /// The channel coloured as insoluble dirt.
+    pub insoluble_channel: String,
+    /// The channel coloured as soluble stain.
+    pub soluble_channel: String,
+    /// Saturation of the insoluble channel.
+    pub insoluble_saturation: Saturation,
+    /// Saturation of the soluble channel.
+    pub soluble_saturation: Saturation,
+}
+
+impl Default for DirtPalette {
+    fn default() -> Self {
+        Self {
+            clean: [0.78, 0.76, 0.72],
+            insoluble_colour: [0.20, 0.18, 0.16],
+            soluble_colour: [0.55, 0.30, 0.14],
+            insoluble_opacity: 0.9,
+            soluble_opacity: 0.75,
+            insoluble_channel: "insoluble".into(),
+            soluble_channel: "soluble".into(),
+            insoluble_saturation: Saturation::Percentile(0.99),
+            soluble_saturation: Saturation::Percentile(0.99),
+        }
+    }
+}
+
+/// A palette with its saturation amounts fixed for one set of values (see
+/// [`DirtPalette::resolve`]), ready to colour points one by one.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ResolvedPalette {
+    clean: Vec3,
+    insoluble: Vec3,
+    soluble: Vec3,
+    insoluble_opacity: f32,
+    soluble_opacity: f32,
+    /// Saturation amounts, kilograms per voxel (always positive).
+    pub insoluble_kg: f64,
+    /// Saturation amounts, kilograms per voxel (always positive).
+    pub soluble_kg: f64,
+}
+
+impl DirtPalette {
+    /// Fixes the saturation amounts for coloring `insoluble` and `soluble` amounts (either may
+    /// be empty when the channel is absent).
+    pub fn resolve(&self, insoluble: &[f64], soluble: &[f64]) -> ResolvedPalette {
+        ResolvedPalette {
+            clean: Vec3::from(self.clean),
+            insoluble: Vec3::from(self.insoluble_colour),
+            soluble: Vec3::from(self.soluble_colour),
+            insoluble_opacity: self.insoluble_opacity.clamp(0.0, 1.0),
+            soluble_opacity: self.soluble_opacity.clamp(0.0, 1.0),
+            insoluble_kg: saturation_amount(self.insoluble_saturation, insoluble),
+            soluble_kg: saturation_amount(self.soluble_saturation, soluble),
+        }
+    }
+
+    /// Colours each vertex from per-vertex channels (as from
+    /// [`sample_vertex_dirt`](crate::sample_vertex_dirt)). Missing channels count as clean;
+    /// `vertex_count` gives the length when no channel is present.
+    pub fn vertex_colours(&self, channels: &[VertexChannel], vertex_count: usize) -> Vec<Vec3> {
+        let find = |name: &str| {
+            channels
+                .iter()
+                .find(|c| c.name == name)
+                .map(|c| c.amount_kg.as_slice())
+                .unwrap_or(&[])
+        };
+        let ins = find(&self.insoluble_channel);
+        let sol = find(&self.soluble_channel);
+        let r = self.resolve(ins, sol);
+        (0..vertex_count)
+            .map(|i| {
+                r.colour(
+                    ins.get(i).copied().unwrap_or(0.0),
+                    sol.get(i).copied().unwrap_or(0.0),
+                )
+            })
+            .collect()
+    }
+}
+
+impl ResolvedPalette {
+    /// The sRGB colour (0..1) of a point with the given amounts, kilograms per voxel.
+    pub fn colour(&self, insoluble_kg: f64, soluble_kg: f64) -> Vec3 {
+        let t = |a: f64, s: f64| {
+            let t = (a / s) as f32;
+            if t.is_finite() {
+                t.clamp(0.0, 1.0)
+            } else {
+                0.0
+            }
+        };
+        let ts = t(soluble_kg, self.soluble_kg);
+        let ti = t(insoluble_kg, self.insoluble_kg);
+        let c = self.clean.lerp(self.soluble, self.soluble_opacity * ts);
+        c.lerp(self.insoluble, self.insoluble_opacity * ti)
+    }
+}
+
+/// The amount at which a channel saturates; 1 when there is nothing to scale by, so that the
+/// division in [`ResolvedPalette::colour`] is always defined.
+fn saturation_amount(s: Saturation, values: &[f64]) -> f64 {
+    let a = match s {
+        Saturation::AmountKg(a) => a,
+        Saturation::Percentile(p) => {
+            let mut nz: Vec<f64> = values
+                .iter()
+                .copied()
+                .filter(|v| v.is_finite() && *v > 0.0)
+                .collect();
+            if nz.is_empty() {
+                return 1.0;
+            }
+            nz.sort_by(f64::total_cmp);
+            let p = if p.is_finite() {
+                p.clamp(0.0, 1.0)
+            } else {
+                0.99
+            };
+            // Nearest-rank percentile: deterministic and never interpolates past the data.
+            let rank = ((p * nz.len() as f64).ceil() as usize).clamp(1, nz.len());
+            nz[rank - 1]
+        }
+    };
+    if a.is_finite() && a > 0.0 { a } else { 1.0 }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn clean_is_clean_and_dirt_is_darker() {
+        let p = DirtPalette::default();
+        let r = p.resolve(&[1.0], &[]);
+        let clean = r.colour(0.0, 0.0);
+        assert!((clean - Vec3::from(p.clean)).abs().max_element() < 1e-6);
+        let half = r.colour(0.5, 0.0);
+        let full = r.colour(1.0, 0.0);
+        let over = r.colour(10.0, 0.0);
+        assert!(half.element_sum() < clean.element_sum());
+        assert!(full.element_sum() < half.element_sum());
+        assert_eq!(full, over, "saturates");
+        let stain = r.colour(0.0, 1.0);
+        assert!(stain.x > stain.z, "soluble stain is warm");
+    }
+
+    #[test]
+    fn percentile_ignores_zeros_and_outliers() {
+        let mut v = vec![0.0; 1000];
+        v.extend((1..=100).map(|i| i as f64));
+        assert_eq!(saturation_amount(Saturation::Percentile(0.99), &v), 99.0);
+        assert_eq!(saturation_amount(Saturation::Percentile(0.5), &[]), 1.0);
+        assert_eq!(saturation_amount(Saturation::AmountKg(-1.0), &[]), 1.0);
+    }
+
+    #[test]
+    fn ron_round_trip_with_defaults() {
+        let p: DirtPalette =
+            ron::from_str("(insoluble_saturation: AmountKg(0.002), clean: (1.0, 1.0, 1.0))")
+                .unwrap();
+        assert_eq!(p.insoluble_saturation, Saturation::AmountKg(0.002));
+        assert_eq!(p.soluble_channel, "soluble");
+        let s = ron::to_string(&p).unwrap();
+        assert_eq!(ron::from_str::<DirtPalette>(&s).unwrap(), p);
+    }
+
+    #[test]
+    fn vertex_colours_follow_channels() {
+        let p = DirtPalette::default();
+        let ch = vec![VertexChannel {
+            name: "insoluble".into(),
+            amount_kg: vec![0.0, 1.0],
+        }];
+        let c = p.vertex_colours(&ch, 2);
+        assert!(c[1].element_sum() < c[0].element_sum());
+        assert_eq!(p.vertex_colours(&[], 3).len(), 3);
+    }
+}
