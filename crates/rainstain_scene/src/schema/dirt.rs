@@ -1,0 +1,98 @@
+//! `dirt` and `evaporation`: what the water changes on the surfaces.
+
+use serde::{Deserialize, Serialize};
+
+use crate::serde_util::{struct_variant_enum, vec3};
+
+/// A dirt model (each one a swappable plugin). A scene may list several.
+#[derive(Clone, Debug, PartialEq)]
+pub enum DirtModel {
+    /// Dust lying on the surface, washed off by flowing water and deposited where it stops.
+    Insoluble(InsolubleDirt),
+    /// Stain carried by the rain from the start, deposited on contact, never moving again.
+    Soluble(SolubleDirt),
+}
+
+struct_variant_enum!(DirtModel {
+    Insoluble(InsolubleDirt),
+    Soluble(SolubleDirt),
+});
+
+/// `Insoluble(...)`. Initial surface density at a point with unit normal n:
+/// `floor_kg_m2 + base_kg_m2 · max(0, n · up)^exponent_p` (more dust on faces looking up).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct InsolubleDirt {
+    /// Extra dust on a face looking straight `up`, kg/m², >= 0. Default `0.05`.
+    pub base_kg_m2: f32,
+    /// Exponent p of the orientation term, >= 0 (0 = uniform). Default `2.0`.
+    pub exponent_p: f32,
+    /// Dust on every face whatever its orientation (downward faces too), kg/m², >= 0.
+    /// Default `0.005`.
+    pub floor_kg_m2: f32,
+    /// The direction dust settles from (normalised when used; non-zero). Default `[0, 1, 0]`.
+    #[serde(with = "vec3")]
+    pub up: [f32; 3],
+    /// Wash-off: the fraction of the dust under a particle's footprint (spacing²) that it picks
+    /// up per metre it slides along the surface, 1/m, >= 0 (so the rate grows with speed).
+    /// Default `2.0`.
+    pub pickup_per_m: f32,
+    /// Most dust one particle can carry, kg, > 0. Default `1e-5` (1 % of a 1 g particle).
+    pub capacity_kg: f32,
+    /// Below this speed along the surface a particle deposits what it carries, m/s, >= 0.
+    /// Default `0.05`.
+    pub deposit_speed_m_s: f32,
+    /// Fraction of its load a slow particle deposits per second, 1/s, >= 0. Default `2.0`.
+    pub deposit_per_s: f32,
+}
+
+impl Default for InsolubleDirt {
+    fn default() -> Self {
+        Self {
+            base_kg_m2: 0.05,
+            exponent_p: 2.0,
+            floor_kg_m2: 0.005,
+            up: [0.0, 1.0, 0.0],
+            pickup_per_m: 2.0,
+            capacity_kg: 1e-5,
+            deposit_speed_m_s: 0.05,
+            deposit_per_s: 2.0,
+        }
+    }
+}
+
+/// `Soluble(...)`: every new rain particle carries `concentration_kg_m3 × its volume` kg of
+/// stain and transfers part of it to the surface while in contact.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SolubleDirt {
+    /// Stain dissolved in the rain, kg per m³ of water, > 0. Default `0.1` (100 mg/L).
+    pub concentration_kg_m3: f32,
+    /// Fraction of its stain a particle in contact transfers per second, 1/s, > 0.
+    /// Default `1.0`.
+    pub transfer_per_s: f32,
+}
+
+impl Default for SolubleDirt {
+    fn default() -> Self {
+        Self {
+            concentration_kg_m3: 0.1,
+            transfer_per_s: 1.0,
+        }
+    }
+}
+
+/// Removal of water that has landed: what keeps stalled water from piling up for ever. An
+/// evaporating particle deposits everything it carries where it is.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
+pub enum Evaporation {
+    /// Water never evaporates (it only leaves through the domain boundary).
+    #[default]
+    Off,
+    /// A particle is removed this many seconds after it first touched an object or the
+    /// ground, seconds, > 0.
+    LifetimeS(f32),
+    /// A particle touching an object or the ground evaporates with this probability per second,
+    /// 1/s, > 0.
+    RatePerS(f32),
+}

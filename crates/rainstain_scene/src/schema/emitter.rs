@@ -1,0 +1,242 @@
+//! `emitters`: where water comes from. One SPH particle is one "drop" of
+//! `sph.particle_volume_m3()` (1 cm³ with the defaults).
+
+use serde::{Deserialize, Serialize};
+
+use crate::serde_util::{struct_variant_enum, vec2, vec3};
+
+/// A source of water particles.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Emitter {
+    /// The paper's rain: drops at uniformly random points of a horizontal rectangle.
+    Rain(RainEmitter),
+    /// Drops at random points along a segment (a gutter, a leaking ledge).
+    DripLine(DripLineEmitter),
+    /// Drops from one point (a tap, a spout).
+    Point(PointEmitter),
+    /// A box filled with particles once (the dam-break block).
+    Block(BlockEmitter),
+}
+
+struct_variant_enum!(Emitter {
+    Rain(RainEmitter),
+    DripLine(DripLineEmitter),
+    Point(PointEmitter),
+    Block(BlockEmitter),
+});
+
+impl Emitter {
+    /// When the emitter starts, seconds of simulated time.
+    pub fn start_s(&self) -> f32 {
+        match self {
+            Emitter::Rain(e) => e.start_s,
+            Emitter::DripLine(e) => e.start_s,
+            Emitter::Point(e) => e.start_s,
+            Emitter::Block(e) => e.at_s,
+        }
+    }
+
+    /// When the emitter stops, seconds; `None` = at the end of the run (a block emits once).
+    pub fn stop_s(&self) -> Option<f32> {
+        match self {
+            Emitter::Rain(e) => e.stop_s,
+            Emitter::DripLine(e) => e.stop_s,
+            Emitter::Point(e) => e.stop_s,
+            Emitter::Block(e) => Some(e.at_s),
+        }
+    }
+}
+
+/// `Rain(area_min: [x, z], area_max: [x, z], height_m: .., intensity: MmPerHour(50), ...)`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RainEmitter {
+    /// Corner of the rain rectangle, `[x, z]` metres. Default `[-0.5, -0.5]`.
+    #[serde(with = "vec2")]
+    pub area_min: [f32; 2],
+    /// Opposite corner, `[x, z]` metres (> `area_min`). Default `[0.5, 0.5]`.
+    #[serde(with = "vec2")]
+    pub area_max: [f32; 2],
+    /// Height y of the rectangle, metres (inside the domain). Default `1.5`.
+    pub height_m: f32,
+    /// How much rain falls. Default `DropsPerSecondPerM2(2000.0)`.
+    pub intensity: Intensity,
+    /// Initial falling speed, m/s, along -y (then gravity accelerates the drops). >= 0.
+    /// Default `4.0`.
+    pub drop_speed_m_s: f32,
+    /// A velocity added to every new drop, m/s (wind-driven rain); zero = vertical rain.
+    /// Default `[0.0, 0.0, 0.0]`.
+    #[serde(with = "vec3")]
+    pub wind_m_s: [f32; 3],
+    /// When the rain starts, seconds (>= 0, < `duration_s`). Default `0.0`.
+    pub start_s: f32,
+    /// When it stops, seconds (> `start_s`); `None` (default) = at the end of the run.
+    pub stop_s: Option<f32>,
+}
+
+impl Default for RainEmitter {
+    fn default() -> Self {
+        Self {
+            area_min: [-0.5, -0.5],
+            area_max: [0.5, 0.5],
+            height_m: 1.5,
+            intensity: Intensity::default(),
+            drop_speed_m_s: 4.0,
+            wind_m_s: [0.0; 3],
+            start_s: 0.0,
+            stop_s: None,
+        }
+    }
+}
+
+impl RainEmitter {
+    /// The rectangle's area, m² (0 when inverted).
+    pub fn area_m2(&self) -> f32 {
+        let dx = (self.area_max[0] - self.area_min[0]).max(0.0);
+        let dz = (self.area_max[1] - self.area_min[1]).max(0.0);
+        dx * dz
+    }
+}
+
+/// Rain intensity.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Intensity {
+    /// Millimetres of water per hour, as weather reports give it (heavy rain: 10–50). With 1 cm
+    /// particles, 50 mm/h is only 13.9 drops/s/m²: simulations usually exaggerate it.
+    MmPerHour(f32),
+    /// SPH particles per second per m² of the rain rectangle.
+    DropsPerSecondPerM2(f32),
+}
+
+impl Default for Intensity {
+    fn default() -> Self {
+        Intensity::DropsPerSecondPerM2(2000.0)
+    }
+}
+
+impl Intensity {
+    /// Particles per second per m², for particles of `particle_volume_m3` (m³).
+    pub fn drops_per_s_per_m2(&self, particle_volume_m3: f32) -> f32 {
+        match *self {
+            Intensity::MmPerHour(mm_h) => mm_h * 1e-3 / 3600.0 / particle_volume_m3,
+            Intensity::DropsPerSecondPerM2(n) => n,
+        }
+    }
+
+    /// The number as written, whatever its unit.
+    pub fn value(&self) -> f32 {
+        match *self {
+            Intensity::MmPerHour(v) | Intensity::DropsPerSecondPerM2(v) => v,
+        }
+    }
+}
+
+/// `DripLine(from: [..], to: [..], rate_drops_per_s: .., velocity_m_s: [..])`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DripLineEmitter {
+    /// One end of the segment, metres. Default `[-0.5, 1.0, 0.0]`.
+    #[serde(with = "vec3")]
+    pub from: [f32; 3],
+    /// The other end, metres. Default `[0.5, 1.0, 0.0]`.
+    #[serde(with = "vec3")]
+    pub to: [f32; 3],
+    /// Drops per second along the whole segment, > 0. Default `50.0`.
+    pub rate_drops_per_s: f32,
+    /// Initial velocity of each drop, m/s. Default `[0.0, -0.5, 0.0]`.
+    #[serde(with = "vec3")]
+    pub velocity_m_s: [f32; 3],
+    /// Start, seconds. Default `0.0`.
+    pub start_s: f32,
+    /// Stop, seconds; `None` (default) = end of the run.
+    pub stop_s: Option<f32>,
+}
+
+impl Default for DripLineEmitter {
+    fn default() -> Self {
+        Self {
+            from: [-0.5, 1.0, 0.0],
+            to: [0.5, 1.0, 0.0],
+            rate_drops_per_s: 50.0,
+            velocity_m_s: [0.0, -0.5, 0.0],
+            start_s: 0.0,
+            stop_s: None,
+        }
+    }
+}
+
+/// `Point(position: [..], rate_drops_per_s: .., velocity_m_s: [..])`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PointEmitter {
+    /// Where drops appear, metres (inside the domain). Default `[0.0, 1.0, 0.0]`.
+    #[serde(with = "vec3")]
+    pub position: [f32; 3],
+    /// Drops per second, > 0. Default `20.0`.
+    pub rate_drops_per_s: f32,
+    /// Initial velocity, m/s. Default `[0.0, -1.0, 0.0]`.
+    #[serde(with = "vec3")]
+    pub velocity_m_s: [f32; 3],
+    /// Start, seconds. Default `0.0`.
+    pub start_s: f32,
+    /// Stop, seconds; `None` (default) = end of the run.
+    pub stop_s: Option<f32>,
+}
+
+impl Default for PointEmitter {
+    fn default() -> Self {
+        Self {
+            position: [0.0, 1.0, 0.0],
+            rate_drops_per_s: 20.0,
+            velocity_m_s: [0.0, -1.0, 0.0],
+            start_s: 0.0,
+            stop_s: None,
+        }
+    }
+}
+
+/// `Block(min: [..], max: [..])`: fills the box once, at `at_s`, with particles on a cubic
+/// lattice of edge `sph.spacing_m`, cell-centred: `floor((max - min) / spacing)` per axis.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct BlockEmitter {
+    /// Lower corner, metres. Default `[0.0, 0.0, 0.0]`.
+    #[serde(with = "vec3")]
+    pub min: [f32; 3],
+    /// Upper corner, metres. Default `[0.2, 0.4, 0.2]`.
+    #[serde(with = "vec3")]
+    pub max: [f32; 3],
+    /// Initial velocity of the block, m/s. Default `[0.0, 0.0, 0.0]`.
+    #[serde(with = "vec3")]
+    pub velocity_m_s: [f32; 3],
+    /// When the block appears, seconds. Default `0.0`.
+    pub at_s: f32,
+}
+
+impl Default for BlockEmitter {
+    fn default() -> Self {
+        Self {
+            min: [0.0, 0.0, 0.0],
+            max: [0.2, 0.4, 0.2],
+            velocity_m_s: [0.0; 3],
+            at_s: 0.0,
+        }
+    }
+}
+
+impl BlockEmitter {
+    /// Lattice points per axis for particles of `spacing_m`.
+    pub fn lattice_counts(&self, spacing_m: f32) -> [u64; 3] {
+        [0, 1, 2].map(|i| {
+            let n = ((self.max[i] - self.min[i]) / spacing_m).floor();
+            if n.is_finite() && n > 0.0 { n as u64 } else { 0 }
+        })
+    }
+
+    /// How many particles the block emits with particles of `spacing_m`.
+    pub fn particle_count(&self, spacing_m: f32) -> u64 {
+        self.lattice_counts(spacing_m)
+            .iter()
+            .fold(1u64, |a, &n| a.saturating_mul(n))
+    }
+}

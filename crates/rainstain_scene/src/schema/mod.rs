@@ -1,0 +1,154 @@
+//! The typed scene schema. Every struct is `#[serde(deny_unknown_fields, default)]`: every field
+//! may be left out (it takes the default documented on it) and a misspelt field is an error.
+//!
+//! Units are SI throughout: metres, seconds, kilograms (kg/m³ for densities, kg/m² for surface
+//! dirt), degrees only where a name ends in `_deg`. The frame is right-handed with +Y up.
+
+mod dirt;
+mod emitter;
+mod object;
+mod output;
+mod sph;
+mod wall;
+
+pub use dirt::{DirtModel, Evaporation, InsolubleDirt, SolubleDirt};
+pub use emitter::{
+    BlockEmitter, DripLineEmitter, Emitter, Intensity, PointEmitter, RainEmitter,
+};
+pub use object::{
+    Aabb, BoxShape, FacadeShape, Ground, InclineShape, MeshShape, Object, Shape, SphereShape,
+    Transform,
+};
+pub use output::{Camera, Outputs};
+pub use sph::{Eos, Sph, TimeStep};
+pub use wall::{BoundaryMethod, Wall};
+
+use std::path::PathBuf;
+
+use serde::{Deserialize, Serialize};
+
+use crate::serde_util::vec3;
+
+/// A whole simulation: what is simulated, for how long, and what is written afterwards.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Scene {
+    /// A name for the run, used in output file names and stats. Default `"untitled"`.
+    pub name: String,
+    /// Seed of every random choice (emitter positions, evaporation): a run is reproducible from
+    /// it, whatever the thread count. Default `0`.
+    pub seed: u64,
+    /// Simulated time, seconds. Default `2.0`.
+    pub duration_s: f32,
+    /// Worker threads; `None` (default) = one per core. `Some(0)` is an error.
+    pub threads: Option<usize>,
+    /// The simulation box; particles leaving it are removed. Default `[-1, -0.1, -1]..[1, 2, 1]`.
+    pub domain: Domain,
+    /// Resolution of the SDF and dirt grids.
+    pub resolution: Resolution,
+    /// The fluid (SPH) parameters.
+    pub sph: Sph,
+    /// How the fluid meets the objects: boundary method, adhesion, friction.
+    pub wall: Wall,
+    /// The static objects rain falls on. Default: none.
+    pub objects: Vec<Object>,
+    /// An optional horizontal ground plane. Default `None`.
+    pub ground: Option<Ground>,
+    /// Where water comes from. Default: none.
+    pub emitters: Vec<Emitter>,
+    /// The dirt models, each a plugin. Default: none.
+    pub dirt: Vec<DirtModel>,
+    /// How water particles disappear from surfaces. Default `Off`.
+    pub evaporation: Evaporation,
+    /// Render cameras; empty (default) = a front and a three-quarter view framing the objects.
+    pub cameras: Vec<Camera>,
+    /// What is written after the run.
+    pub outputs: Outputs,
+    /// The folder relative paths in the scene (mesh files) are resolved against: the scene file's
+    /// folder when loaded with [`Scene::from_path`], `None` otherwise (= the working directory).
+    /// Not part of the file.
+    #[serde(skip)]
+    pub base_dir: Option<PathBuf>,
+}
+
+impl Default for Scene {
+    fn default() -> Self {
+        Self {
+            name: "untitled".into(),
+            seed: 0,
+            duration_s: 2.0,
+            threads: None,
+            domain: Domain::default(),
+            resolution: Resolution::default(),
+            sph: Sph::default(),
+            wall: Wall::default(),
+            objects: Vec::new(),
+            ground: None,
+            emitters: Vec::new(),
+            dirt: Vec::new(),
+            evaporation: Evaporation::default(),
+            cameras: Vec::new(),
+            outputs: Outputs::default(),
+            base_dir: None,
+        }
+    }
+}
+
+impl Scene {
+    /// Resolves a path written in the scene (a mesh file) against [`Scene::base_dir`].
+    pub fn resolve_path(&self, path: &str) -> PathBuf {
+        match &self.base_dir {
+            Some(dir) => dir.join(path),
+            None => PathBuf::from(path),
+        }
+    }
+}
+
+/// The axis-aligned simulation box, metres.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Domain {
+    /// Lower corner, metres. Default `[-1.0, -0.1, -1.0]`.
+    #[serde(with = "vec3")]
+    pub min: [f32; 3],
+    /// Upper corner, metres; every component must exceed `min`'s. Default `[1.0, 2.0, 1.0]`.
+    #[serde(with = "vec3")]
+    pub max: [f32; 3],
+}
+
+impl Default for Domain {
+    fn default() -> Self {
+        Self {
+            min: [-1.0, -0.1, -1.0],
+            max: [1.0, 2.0, 1.0],
+        }
+    }
+}
+
+impl Domain {
+    /// Whether `p` lies inside the box (boundary included).
+    pub fn contains(&self, p: [f32; 3]) -> bool {
+        (0..3).all(|i| p[i] >= self.min[i] && p[i] <= self.max[i])
+    }
+}
+
+/// Resolution of the signed distance field and of the dirt volume around the objects.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Resolution {
+    /// SDF grid nodes along the longest side of the objects' bounding box (the paper's 64³);
+    /// the other sides get the same cell size. 8 ..= 1024. Default `64`.
+    pub sdf_nodes: u32,
+    /// Dirt voxel edge divided by the SDF cell edge: `1.0` = same grid, `0.5` = dirt voxels twice
+    /// as fine. Must be > 0. Default `1.0`.
+    pub dirt_voxel_ratio: f32,
+}
+
+impl Default for Resolution {
+    fn default() -> Self {
+        Self {
+            sdf_nodes: 64,
+            dirt_voxel_ratio: 1.0,
+        }
+    }
+}

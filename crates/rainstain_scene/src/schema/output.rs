@@ -1,0 +1,77 @@
+//! `cameras` and `outputs`: what is written after the run.
+
+use serde::{Deserialize, Serialize};
+
+use crate::serde_util::vec3;
+
+/// A render camera (perspective).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Camera {
+    /// Used in image file names. Default `"front"`.
+    pub name: String,
+    /// Eye position, metres. Default `[0.0, 1.0, 3.0]`.
+    #[serde(with = "vec3")]
+    pub eye: [f32; 3],
+    /// Point looked at, metres (≠ `eye`). Default `[0.0, 0.6, 0.0]`.
+    #[serde(with = "vec3")]
+    pub target: [f32; 3],
+    /// Up direction (not parallel to the view direction). Default `[0.0, 1.0, 0.0]`.
+    #[serde(with = "vec3")]
+    pub up: [f32; 3],
+    /// Vertical field of view, degrees, 0 < fov < 180. Default `40.0`.
+    pub fov_y_deg: f32,
+}
+
+impl Default for Camera {
+    fn default() -> Self {
+        Self {
+            name: "front".into(),
+            eye: [0.0, 1.0, 3.0],
+            target: [0.0, 0.6, 0.0],
+            up: [0.0, 1.0, 0.0],
+            fov_y_deg: 40.0,
+        }
+    }
+}
+
+/// Which files the run writes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Outputs {
+    /// Rendered image size, pixels (square), 16 ..= 16384. Default `1024`.
+    pub image_px: u32,
+    /// PNG renders of the dirtied objects, one per camera. Default `true`.
+    pub png: bool,
+    /// The dirtied meshes as PLY with per-vertex dirt colours. Default `true`.
+    pub ply: bool,
+    /// The dirtied meshes as binary glTF (GLB). Default `true`.
+    pub glb: bool,
+    /// A UV-unwrapped dirt texture with the exported meshes. Default `true`.
+    pub uv_texture: bool,
+    /// The raw dirt volume (3-D texture). Default `true`.
+    pub volume: bool,
+    /// `stats.json`: timings, particle counts, dirt conservation. Default `true`.
+    pub stats: bool,
+    /// Write the particles every this many steps (> 0); `None` (default) = never.
+    pub particles_every_steps: Option<u32>,
+    /// Render a time-lapse frame every this many simulated seconds (> 0); `None` (default) =
+    /// never.
+    pub timelapse_every_s: Option<f32>,
+}
+
+impl Default for Outputs {
+    fn default() -> Self {
+        Self {
+            image_px: 1024,
+            png: true,
+            ply: true,
+            glb: true,
+            uv_texture: true,
+            volume: true,
+            stats: true,
+            particles_every_steps: None,
+            timelapse_every_s: None,
+        }
+    }
+}

@@ -1,0 +1,594 @@
+//! `Scene::validate`: the rules a scene must keep before a run starts. Each error names the
+//! field (as a `--set` path) and the limit it breaks. What needs a loaded mesh (a mesh outside
+//! the domain, a mesh that is not watertight) is checked at load time, not here.
+
+use crate::schema::{
+    Aabb, DirtModel, Emitter, Eos, Evaporation, Intensity, Object, Shape, TimeStep,
+};
+use crate::tree::Node;
+use crate::{Scene, SceneError};
+
+/// The smallest SDF grid resolution accepted.
+pub const MIN_SDF_NODES: u32 = 8;
+/// The largest SDF grid resolution accepted (1024³ floats are 4 GiB).
+pub const MAX_SDF_NODES: u32 = 1024;
+
+struct Checker {
+    errors: Vec<SceneError>,
+}
+
+impl Checker {
+    fn fail(&mut self, field: impl Into<String>, message: impl Into<String>) {
+        self.errors.push(SceneError::invalid(field, message));
+    }
+
+    fn positive(&mut self, field: &str, v: f32) {
+        if v.is_finite() && v <= 0.0 {
+            self.fail(field, format!("must be > 0, got {v}"));
+        }
+    }
+
+    fn non_negative(&mut self, field: &str, v: f32) {
+        if v.is_finite() && v < 0.0 {
+            self.fail(field, format!("must be >= 0, got {v}"));
+        }
+    }
+
+    fn ordered(&mut self, field: &str, min: &[f32], max: &[f32]) {
+        const AXES: [&str; 3] = ["x", "y", "z"];
+        for i in 0..min.len() {
+            if min[i].is_finite() && max[i].is_finite() && min[i] >= max[i] {
+                let axis = if min.len() == 2 { ["x", "z"][i] } else { AXES[i] };
+                self.fail(
+                    field,
+                    format!(
+                        "min must be < max on every axis, but on {axis} min = {} >= max = {}",
+                        min[i], max[i]
+                    ),
+                );
+            }
+        }
+    }
+}
+
+fn fmt3(v: [f32; 3]) -> String {
+    format!("[{}, {}, {}]", v[0], v[1], v[2])
+}
+
+fn norm(v: [f32; 3]) -> f32 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}
+
+impl Scene {
+    /// Checks every rule and returns all broken ones (an empty scene is valid).
+    ///
+    /// ```
+    /// let mut scene = rainstain_scene::Scene::default();
+    /// scene.sph.support_radius_m = -1.0;
+    /// let errors = scene.validate().unwrap_err();
+    /// assert!(errors[0].to_string().starts_with("sph.support_radius_m: must be > 0"));
+    /// ```
+    pub fn validate(&self) -> Result<(), Vec<SceneError>> {
+        let mut c = Checker { errors: Vec::new() };
+        self.check_finite(&mut c);
+        self.check_run(&mut c);
+        self.check_sph(&mut c);
+        self.check_wall(&mut c);
+        for (i, o) in self.objects.iter().enumerate() {
+            self.check_object(&mut c, &format!("objects.{i}"), o);
+        }
+        for (i, e) in self.emitters.iter().enumerate() {
+            self.check_emitter(&mut c, &format!("emitters.{i}"), e);
+        }
+        self.check_dirt(&mut c);
+        self.check_outputs(&mut c);
+        if c.errors.is_empty() {
+            Ok(())
+        } else {
+            Err(c.errors)
+        }
+    }
+
+    /// Every number anywhere in the scene must be finite.
+    fn check_finite(&self, c: &mut Checker) {
+        let Ok(tree) = Node::from_value(self) else {
+            return;
+        };
+        tree.for_each_leaf(&mut String::new(), &mut |path, text| {
+            if matches!(text, "NaN" | "inf" | "-inf") {
+                c.fail(path, format!("must be a finite number, got {text}"));
+            }
+        });
+    }
+
+    fn check_run(&self, c: &mut Checker) {
+        c.positive("duration_s", self.duration_s);
+        if self.threads == Some(0) {
+            c.fail("threads", "must be >= 1 (or None for one per core), got 0");
+        }
+        c.ordered("domain", &self.domain.min, &self.domain.max);
+        let n = self.resolution.sdf_nodes;
+        if !(MIN_SDF_NODES..=MAX_SDF_NODES).contains(&n) {
+            c.fail(
+                "resolution.sdf_nodes",
+                format!("must be in {MIN_SDF_NODES} ..= {MAX_SDF_NODES}, got {n}"),
+            );
+        }
+        c.positive(
+            "resolution.dirt_voxel_ratio",
+            self.resolution.dirt_voxel_ratio,
+        );
+        if let Some(g) = &self.ground {
+            let (lo, hi) = (self.domain.min[1], self.domain.max[1]);
+            if g.height_m.is_finite() && (g.height_m < lo || g.height_m >= hi) {
+                c.fail(
+                    "ground.height_m",
+                    format!(
+                        "the ground plane must lie inside the domain's y range {lo} ..< {hi}, got {}",
+                        g.height_m
+                    ),
+                );
+            }
+        }
+    }
+
+    fn check_sph(&self, c: &mut Checker) {
+        let s = &self.sph;
+        let h = s.support_radius_m;
+        c.positive("sph.spacing_m", s.spacing_m);
+        c.positive("sph.support_radius_m", h);
+        if h > 0.0 && s.spacing_m > 0.0 && s.spacing_m >= h {
+            c.fail(
+                "sph.spacing_m",
+                format!(
+                    "must be < sph.support_radius_m = {h} (a particle needs neighbours), got {}",
+                    s.spacing_m
+                ),
+            );
+        }
+        c.positive("sph.rest_density_kg_m3", s.rest_density_kg_m3);
+        if let Some(m) = s.particle_mass_kg {
+            c.positive("sph.particle_mass_kg", m);
+        }
+        c.positive("sph.stiffness_k", s.stiffness_k);
+        c.non_negative("sph.viscosity_mu", s.viscosity_mu);
+        if let Eos::Tait { gamma } = s.eos {
+            if gamma.is_finite() && gamma < 1.0 {
+                c.fail("sph.eos.gamma", format!("must be >= 1, got {gamma}"));
+            }
+        }
+        if s.max_particles == 0 {
+            c.fail("sph.max_particles", "must be > 0, got 0");
+        }
+        match s.time_step {
+            TimeStep::Adaptive { cfl, max_dt_s } => {
+                if cfl.is_finite() && (cfl <= 0.0 || cfl > 1.0) {
+                    c.fail(
+                        "sph.time_step.cfl",
+                        format!("must be in 0 <.. 1, got {cfl}"),
+                    );
+                }
+                c.positive("sph.time_step.max_dt_s", max_dt_s);
+            }
+            TimeStep::Fixed { dt_s } => {
+                c.positive("sph.time_step.dt_s", dt_s);
+                self.check_fixed_dt(c, dt_s);
+            }
+        }
+    }
+
+    fn check_fixed_dt(&self, c: &mut Checker, dt: f32) {
+        let s = &self.sph;
+        let h = s.support_radius_m;
+        if !(dt > 0.0 && h > 0.0 && s.stiffness_k > 0.0 && s.rest_density_kg_m3 > 0.0) {
+            return; // the inputs are already reported
+        }
+        let field = "sph.time_step.dt_s";
+        let sound = s.speed_of_sound_m_s();
+        let cfl = 0.4 * h / sound;
+        if dt > cfl {
+            c.fail(
+                field,
+                format!(
+                    "{dt} s breaks the CFL bound 0.4 h / c = 0.4 × {h} / {sound:.3} = {cfl:.3e} s \
+                     (c = sqrt(sph.stiffness_k))"
+                ),
+            );
+        }
+        let g = s.gravity_magnitude();
+        if g > 0.0 {
+            let force = 0.25 * (h / g).sqrt();
+            if dt > force {
+                c.fail(
+                    field,
+                    format!(
+                        "{dt} s breaks the force bound 0.25 sqrt(h / |g|) = {force:.3e} s"
+                    ),
+                );
+            }
+        }
+        if s.viscosity_mu > 0.0 {
+            let visc = 0.125 * h * h * s.rest_density_kg_m3 / s.viscosity_mu;
+            if dt > visc {
+                c.fail(
+                    field,
+                    format!(
+                        "{dt} s breaks the viscous bound 0.125 h² rho_0 / mu = {visc:.3e} s"
+                    ),
+                );
+            }
+        }
+    }
+
+    fn check_wall(&self, c: &mut Checker) {
+        c.non_negative("wall.adhesion_k_w", self.wall.adhesion_k_w);
+        let f = self.wall.friction;
+        if f.is_finite() && !(0.0..=1.0).contains(&f) {
+            c.fail("wall.friction", format!("must be in 0 ..= 1, got {f}"));
+        }
+    }
+
+    fn check_object(&self, c: &mut Checker, at: &str, o: &Object) {
+        let f = |name: &str| format!("{at}.{name}");
+        match &o.shape {
+            Shape::Mesh(m) => {
+                if m.path.trim().is_empty() {
+                    c.fail(f("shape.path"), "a Mesh needs the path of an OBJ file");
+                }
+            }
+            Shape::Facade(s) => {
+                for (name, v) in [
+                    ("width_m", s.width_m),
+                    ("height_m", s.height_m),
+                    ("depth_m", s.depth_m),
+                    ("window_width_m", s.window_width_m),
+                    ("window_height_m", s.window_height_m),
+                ] {
+                    c.positive(&f(&format!("shape.{name}")), v);
+                }
+                for (name, v) in [
+                    ("window_recess_m", s.window_recess_m),
+                    ("sill_depth_m", s.sill_depth_m),
+                    ("sill_thickness_m", s.sill_thickness_m),
+                    ("cornice_depth_m", s.cornice_depth_m),
+                    ("cornice_height_m", s.cornice_height_m),
+                ] {
+                    c.non_negative(&f(&format!("shape.{name}")), v);
+                }
+                let across = s.windows_per_floor as f32 * s.window_width_m;
+                if s.width_m > 0.0 && across >= s.width_m {
+                    c.fail(
+                        f("shape.windows_per_floor"),
+                        format!(
+                            "{} windows of {} m do not fit in a facade {} m wide",
+                            s.windows_per_floor, s.window_width_m, s.width_m
+                        ),
+                    );
+                }
+                let up = s.floors as f32 * s.window_height_m;
+                if s.height_m > 0.0 && up >= s.height_m {
+                    c.fail(
+                        f("shape.floors"),
+                        format!(
+                            "{} floors of {} m windows do not fit in a facade {} m high",
+                            s.floors, s.window_height_m, s.height_m
+                        ),
+                    );
+                }
+                if s.depth_m > 0.0 && s.window_recess_m >= s.depth_m {
+                    c.fail(
+                        f("shape.window_recess_m"),
+                        format!(
+                            "must be < shape.depth_m = {}, got {}",
+                            s.depth_m, s.window_recess_m
+                        ),
+                    );
+                }
+            }
+            Shape::Box(b) => c.ordered(&f("shape"), &b.min, &b.max),
+            Shape::Sphere(s) => c.positive(&f("shape.radius_m"), s.radius_m),
+            Shape::Incline(s) => {
+                if s.angle_deg.is_finite() && !(0.0..90.0).contains(&s.angle_deg) {
+                    c.fail(
+                        f("shape.angle_deg"),
+                        format!("must be in 0 ..< 90, got {}", s.angle_deg),
+                    );
+                }
+                c.positive(&f("shape.length_m"), s.length_m);
+                c.positive(&f("shape.width_m"), s.width_m);
+                c.positive(&f("shape.thickness_m"), s.thickness_m);
+            }
+        }
+        for (i, &s) in o.transform.scale.iter().enumerate() {
+            if s.is_finite() && s <= 0.0 {
+                c.fail(
+                    f(&format!("transform.scale.{i}")),
+                    format!("must be > 0 (mirroring is not supported), got {s}"),
+                );
+            }
+        }
+        if let Some(fit) = &o.fit_into {
+            c.ordered(&f("fit_into"), &fit.min, &fit.max);
+        }
+        if let Some(bounds) = o.world_bounds() {
+            self.check_overlaps_domain(c, at, o, &bounds);
+        }
+    }
+
+    fn check_overlaps_domain(&self, c: &mut Checker, at: &str, o: &Object, b: &Aabb) {
+        let finite = b.min.iter().chain(&b.max).all(|v| v.is_finite());
+        if finite && !b.overlaps(self.domain.min, self.domain.max) {
+            let (field, what) = if o.fit_into.is_some() {
+                (format!("{at}.fit_into"), "the fit_into box (plus translation)")
+            } else {
+                (format!("{at}.transform"), "the transformed shape")
+            };
+            c.fail(
+                field,
+                format!(
+                    "{what} spans {} .. {}, entirely outside the domain {} .. {}",
+                    fmt3(b.min),
+                    fmt3(b.max),
+                    fmt3(self.domain.min),
+                    fmt3(self.domain.max)
+                ),
+            );
+        }
+    }
+
+    fn check_timing(&self, c: &mut Checker, at: &str, start_field: &str, e: &Emitter) {
+        let start = e.start_s();
+        c.non_negative(&format!("{at}.{start_field}"), start);
+        if start.is_finite() && self.duration_s.is_finite() && start >= self.duration_s {
+            c.fail(
+                format!("{at}.{start_field}"),
+                format!(
+                    "the emitter starts at {start} s, at or after the end of the run \
+                     (duration_s = {} s), so it emits nothing",
+                    self.duration_s
+                ),
+            );
+        }
+        let stop = e.stop_s().filter(|_| !matches!(e, Emitter::Block(_)));
+        if let Some(stop) = stop.filter(|s| s.is_finite() && start.is_finite() && *s <= start) {
+            c.fail(
+                format!("{at}.stop_s"),
+                format!("must be > start_s = {start} (the emitter emits nothing), got {stop}"),
+            );
+        }
+    }
+
+    fn check_inside(&self, c: &mut Checker, field: &str, p: [f32; 3]) {
+        if p.iter().all(|v| v.is_finite()) && !self.domain.contains(p) {
+            c.fail(
+                field,
+                format!(
+                    "{} is outside the domain {} .. {}: the emitter emits nothing",
+                    fmt3(p),
+                    fmt3(self.domain.min),
+                    fmt3(self.domain.max)
+                ),
+            );
+        }
+    }
+
+    fn check_emitter(&self, c: &mut Checker, at: &str, e: &Emitter) {
+        let f = |name: &str| format!("{at}.{name}");
+        let d = &self.domain;
+        match e {
+            Emitter::Rain(r) => {
+                self.check_timing(c, at, "start_s", e);
+                c.ordered(&f("area_min"), &r.area_min, &r.area_max);
+                let v = r.intensity.value();
+                if v.is_finite() && v <= 0.0 {
+                    let unit = match r.intensity {
+                        Intensity::MmPerHour(_) => "MmPerHour",
+                        Intensity::DropsPerSecondPerM2(_) => "DropsPerSecondPerM2",
+                    };
+                    c.fail(
+                        f("intensity"),
+                        format!("must be > 0 (the rain emits nothing), got {unit}({v})"),
+                    );
+                }
+                c.non_negative(&f("drop_speed_m_s"), r.drop_speed_m_s);
+                let (y0, y1) = (d.min[1], d.max[1]);
+                if r.height_m.is_finite() && (r.height_m < y0 || r.height_m > y1) {
+                    c.fail(
+                        f("height_m"),
+                        format!(
+                            "{} m is outside the domain's y range {y0} ..= {y1}: the rain emits nothing",
+                            r.height_m
+                        ),
+                    );
+                }
+                let area = Aabb {
+                    min: [r.area_min[0], d.min[1], r.area_min[1]],
+                    max: [r.area_max[0], d.max[1], r.area_max[1]],
+                };
+                let finite = r.area_min.iter().chain(&r.area_max).all(|v| v.is_finite());
+                if finite && r.area_m2() > 0.0 && !area.overlaps(d.min, d.max) {
+                    c.fail(
+                        f("area_min"),
+                        format!(
+                            "the rain rectangle [{}, {}] .. [{}, {}] (x, z) is entirely outside \
+                             the domain: the rain emits nothing",
+                            r.area_min[0], r.area_min[1], r.area_max[0], r.area_max[1]
+                        ),
+                    );
+                }
+            }
+            Emitter::DripLine(l) => {
+                self.check_timing(c, at, "start_s", e);
+                c.positive(&f("rate_drops_per_s"), l.rate_drops_per_s);
+                let finite = l.from.iter().chain(&l.to).all(|v| v.is_finite());
+                if finite && !segment_meets_box(l.from, l.to, d.min, d.max) {
+                    c.fail(
+                        f("from"),
+                        format!(
+                            "the segment {} .. {} is entirely outside the domain: the drip line \
+                             emits nothing",
+                            fmt3(l.from),
+                            fmt3(l.to)
+                        ),
+                    );
+                }
+            }
+            Emitter::Point(p) => {
+                self.check_timing(c, at, "start_s", e);
+                c.positive(&f("rate_drops_per_s"), p.rate_drops_per_s);
+                self.check_inside(c, &f("position"), p.position);
+            }
+            Emitter::Block(b) => {
+                self.check_timing(c, at, "at_s", e);
+                c.ordered(&f("min"), &b.min, &b.max);
+                let bx = Aabb {
+                    min: b.min,
+                    max: b.max,
+                };
+                let finite = b.min.iter().chain(&b.max).all(|v| v.is_finite());
+                if finite && !bx.overlaps(d.min, d.max) {
+                    c.fail(
+                        f("min"),
+                        format!(
+                            "the block {} .. {} is entirely outside the domain: it emits nothing",
+                            fmt3(b.min),
+                            fmt3(b.max)
+                        ),
+                    );
+                }
+                let s = self.sph.spacing_m;
+                let ordered = (0..3).all(|i| b.min[i] < b.max[i]);
+                if finite && ordered && s > 0.0 {
+                    let n = b.particle_count(s);
+                    if n == 0 {
+                        c.fail(
+                            f("max"),
+                            format!(
+                                "the block is thinner than sph.spacing_m = {s} m on some axis: \
+                                 it emits no particle"
+                            ),
+                        );
+                    } else if n > self.sph.max_particles as u64 {
+                        c.fail(
+                            f("max"),
+                            format!(
+                                "the block holds {n} particles, more than sph.max_particles = {}",
+                                self.sph.max_particles
+                            ),
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    fn check_dirt(&self, c: &mut Checker) {
+        for (i, m) in self.dirt.iter().enumerate() {
+            let f = |name: &str| format!("dirt.{i}.{name}");
+            match m {
+                DirtModel::Insoluble(d) => {
+                    c.non_negative(&f("base_kg_m2"), d.base_kg_m2);
+                    c.non_negative(&f("exponent_p"), d.exponent_p);
+                    c.non_negative(&f("floor_kg_m2"), d.floor_kg_m2);
+                    if norm(d.up) == 0.0 {
+                        c.fail(f("up"), "must be a non-zero direction, got [0, 0, 0]");
+                    }
+                    c.non_negative(&f("pickup_per_m"), d.pickup_per_m);
+                    c.positive(&f("capacity_kg"), d.capacity_kg);
+                    c.non_negative(&f("deposit_speed_m_s"), d.deposit_speed_m_s);
+                    c.non_negative(&f("deposit_per_s"), d.deposit_per_s);
+                }
+                DirtModel::Soluble(d) => {
+                    c.positive(&f("concentration_kg_m3"), d.concentration_kg_m3);
+                    c.positive(&f("transfer_per_s"), d.transfer_per_s);
+                }
+            }
+        }
+        match self.evaporation {
+            Evaporation::Off => {}
+            Evaporation::LifetimeS(t) => c.positive("evaporation", t),
+            Evaporation::RatePerS(r) => c.positive("evaporation", r),
+        }
+    }
+
+    fn check_outputs(&self, c: &mut Checker) {
+        for (i, cam) in self.cameras.iter().enumerate() {
+            let f = |name: &str| format!("cameras.{i}.{name}");
+            let fov = cam.fov_y_deg;
+            if fov.is_finite() && (fov <= 0.0 || fov >= 180.0) {
+                c.fail(f("fov_y_deg"), format!("must be in 0 <..< 180, got {fov}"));
+            }
+            let dir = [0, 1, 2].map(|a| cam.target[a] - cam.eye[a]);
+            let dn = norm(dir);
+            let un = norm(cam.up);
+            if dn == 0.0 {
+                c.fail(f("target"), "must differ from eye");
+            } else if un == 0.0 {
+                c.fail(f("up"), "must be a non-zero direction");
+            } else if dn.is_finite() && un.is_finite() {
+                let cross = [
+                    dir[1] * cam.up[2] - dir[2] * cam.up[1],
+                    dir[2] * cam.up[0] - dir[0] * cam.up[2],
+                    dir[0] * cam.up[1] - dir[1] * cam.up[0],
+                ];
+                if norm(cross) <= 1e-6 * dn * un {
+                    c.fail(f("up"), "must not be parallel to the view direction");
+                }
+            }
+        }
+        let o = &self.outputs;
+        if !(16..=16384).contains(&o.image_px) {
+            c.fail(
+                "outputs.image_px",
+                format!("must be in 16 ..= 16384, got {}", o.image_px),
+            );
+        }
+        if o.particles_every_steps == Some(0) {
+            c.fail(
+                "outputs.particles_every_steps",
+                "must be > 0 (or None for never), got 0",
+            );
+        }
+        if let Some(t) = o.timelapse_every_s {
+            c.positive("outputs.timelapse_every_s", t);
+        }
+    }
+}
+
+/// Whether the segment a–b meets the box (slab clipping).
+fn segment_meets_box(a: [f32; 3], b: [f32; 3], min: [f32; 3], max: [f32; 3]) -> bool {
+    let (mut t0, mut t1) = (0.0f32, 1.0f32);
+    for i in 0..3 {
+        let d = b[i] - a[i];
+        if d == 0.0 {
+            if a[i] < min[i] || a[i] > max[i] {
+                return false;
+            }
+            continue;
+        }
+        let (mut lo, mut hi) = ((min[i] - a[i]) / d, (max[i] - a[i]) / d);
+        if lo > hi {
+            core::mem::swap(&mut lo, &mut hi);
+        }
+        t0 = t0.max(lo);
+        t1 = t1.min(hi);
+        if t0 > t1 {
+            return false;
+        }
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::segment_meets_box;
+
+    #[test]
+    fn segment_box() {
+        let (lo, hi) = ([0.0; 3], [1.0; 3]);
+        assert!(segment_meets_box([0.5; 3], [0.6; 3], lo, hi));
+        assert!(segment_meets_box([-1.0, 0.5, 0.5], [2.0, 0.5, 0.5], lo, hi));
+        assert!(!segment_meets_box([2.0; 3], [3.0; 3], lo, hi));
+        assert!(!segment_meets_box([-1.0, 2.0, 0.5], [2.0, 2.0, 0.5], lo, hi));
+    }
+}
