@@ -240,3 +240,31 @@ fn tiny_huge_and_flat_meshes_do_not_panic() {
     assert!(SdfGrid::build(&broken, &s).is_err());
     let _ = Vec2::ZERO;
 }
+
+#[test]
+fn slanted_incline_band_is_exact_near_its_top_face() {
+    let mesh = incline_mesh();
+    let sdf = SdfGrid::build(
+        &mesh,
+        &SdfSettings {
+            max_nodes: 96,
+            margin_m: 0.2,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let h = sdf.cell_m;
+    let up = Vec3::new(-1.0, 1.0, 0.0).normalize(); // top-face normal after +45° about z
+    for s in [-0.5f32, 0.0, 0.4] {
+        for off in [0.3 * h, 1.0 * h, 2.5 * h] {
+            let on_face = Vec3::new(s, s, 0.1) * std::f32::consts::FRAC_1_SQRT_2 * 2.0_f32.sqrt();
+            let (d, n) = sdf.distance_and_normal(on_face + up * off);
+            assert!((d - off).abs() < 0.05 * h, "{d} vs {off}");
+            assert!(n.dot(up) > 0.99, "{n}");
+        }
+    }
+}
+
+fn incline_mesh() -> TriMesh {
+    rainstain_mesh::incline(45.0, 2.0, 1.0, 0.2)
+}

@@ -189,9 +189,24 @@ fn narrow_band(tris: &[[Vec3; 3]], dims: UVec3, band: f32) -> Vec<f32> {
             .floor()
             .clamp(Vec3::ZERO, top);
         let (lo, hi) = (lo.as_uvec3(), hi.as_uvec3());
+        // Big slanted triangles have huge boxes: limit each x row to the slab of nodes
+        // within `band` of the triangle's plane (n · p = c, n unit).
+        let n = (t[1] - t[0]).cross(t[2] - t[0]).normalize_or_zero();
+        let c = n.dot(t[0]);
         for k in lo.z..=hi.z {
             for j in lo.y..=hi.y {
-                for i in lo.x..=hi.x {
+                let (mut x0, mut x1) = (lo.x, hi.x);
+                if n.x.abs() > 0.1 {
+                    let rest = c - n.y * j as f32 - n.z * k as f32;
+                    let (a, b) = ((rest - band) / n.x, (rest + band) / n.x);
+                    let (a, b) = (a.min(b).floor() - 1.0, a.max(b).ceil() + 1.0);
+                    if b < lo.x as f32 || a > hi.x as f32 {
+                        continue;
+                    }
+                    x0 = x0.max(a.max(0.0) as u32);
+                    x1 = x1.min(b.max(0.0) as u32);
+                }
+                for i in x0..=x1 {
                     let p = Vec3::new(i as f32, j as f32, k as f32);
                     let d = point_triangle_dist2(p, t[0], t[1], t[2]).sqrt();
                     // Non-negative f32 order equals their bit patterns' u32 order.
