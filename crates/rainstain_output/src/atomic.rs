@@ -50,10 +50,9 @@ where
     } else {
         // Syncing the directory makes the rename itself durable; not all platforms allow
         // opening a directory, so a failure here is not an error.
-        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            if let Ok(d) = File::open(dir) {
-                let _ = d.sync_all();
-            }
+        let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
+        if let Some(d) = dir.and_then(|dir| File::open(dir).ok()) {
+            let _ = d.sync_all();
         }
     }
     result

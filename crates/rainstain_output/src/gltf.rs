@@ -202,12 +202,8 @@ pub fn encode_glb(objects: &[GlbObject<'_>]) -> Result<Vec<u8>, OutputError> {
     let mut json_bytes =
         serde_json::to_vec(&doc).map_err(|e| OutputError::Invalid(format!("glTF JSON: {e}")))?;
     // Chunks must be 4-byte aligned: JSON is padded with spaces, BIN with zeros.
-    while json_bytes.len() % 4 != 0 {
-        json_bytes.push(b' ');
-    }
-    while bin.len() % 4 != 0 {
-        bin.push(0);
-    }
+    json_bytes.resize(json_bytes.len().next_multiple_of(4), b' ');
+    bin.resize(bin.len().next_multiple_of(4), 0);
     let total = 12 + 8 + json_bytes.len() + 8 + bin.len();
     let total32 = u32::try_from(total)
         .map_err(|_| OutputError::Invalid(format!("glTF of {total} bytes exceeds 4 GiB")))?;

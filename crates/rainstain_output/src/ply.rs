@@ -120,17 +120,15 @@ pub fn write_points_ply(
     points: &[Vec3],
     scalar: Option<(&str, &[f32])>,
 ) -> Result<(), OutputError> {
-    if let Some((name, values)) = scalar {
-        if values.len() != points.len() {
-            return Err(OutputError::BadInput {
-                path: path.to_path_buf(),
-                reason: format!(
-                    "property '{name}' has {} values for {} points",
-                    values.len(),
-                    points.len()
-                ),
-            });
-        }
+    if let Some((name, values)) = scalar.filter(|(_, v)| v.len() != points.len()) {
+        return Err(OutputError::BadInput {
+            path: path.to_path_buf(),
+            reason: format!(
+                "property '{name}' has {} values for {} points",
+                values.len(),
+                points.len()
+            ),
+        });
     }
     let prop = scalar.map(|(name, values)| {
         let clean: String = name

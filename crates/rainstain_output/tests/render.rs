@@ -1,0 +1,307 @@
+//! Renderer behaviour: placement, orientation, shading, determinism, robustness.
+
+use glam::{Vec2, Vec3};
+use rainstain_mesh::TriMesh;
+use rainstain_output::{
+    Background, Camera, DirtPalette, RenderOptions, RgbImage, Saturation, SheetStyle,
+    VertexChannel, comparison_sheet, render, render_with, write_png,
+};
+
+/// An axis-aligned box with 24 vertices (flat faces), CCW seen from outside.
+fn cube(min: Vec3, max: Vec3) -> TriMesh {
+    let mut m = TriMesh {
+        name: "box".into(),
+        ..Default::default()
+    };
+    let c = |x: usize, y: usize, z: usize| {
+        Vec3::new([min.x, max.x][x], [min.y, max.y][y], [min.z, max.z][z])
+    };
+    // Each face: four corners CCW seen from outside.
+    let faces = [
+        [c(1, 0, 0), c(1, 1, 0), c(1, 1, 1), c(1, 0, 1)], // +x
+        [c(0, 0, 0), c(0, 0, 1), c(0, 1, 1), c(0, 1, 0)], // -x
+        [c(0, 1, 0), c(0, 1, 1), c(1, 1, 1), c(1, 1, 0)], // +y
+        [c(0, 0, 0), c(1, 0, 0), c(1, 0, 1), c(0, 0, 1)], // -y
+        [c(0, 0, 1), c(1, 0, 1), c(1, 1, 1), c(0, 1, 1)], // +z
+        [c(0, 0, 0), c(0, 1, 0), c(1, 1, 0), c(1, 0, 0)], // -z
+    ];
+    for f in faces {
+        let b = m.positions.len() as u32;
+        m.positions.extend_from_slice(&f);
+        m.triangles.push([b, b + 1, b + 2]);
+        m.triangles.push([b, b + 2, b + 3]);
+    }
+    m
+}
+
+fn sphere(centre: Vec3, r: f32, slices: u32, stacks: u32) -> TriMesh {
+    let mut m = TriMesh {
+        name: "sphere".into(),
+        ..Default::default()
+    };
+    let mut uvs = Vec::new();
+    for j in 0..=stacks {
+        let th = std::f32::consts::PI * j as f32 / stacks as f32;
+        for i in 0..=slices {
+            let ph = std::f32::consts::TAU * i as f32 / slices as f32;
+            m.positions
+                .push(centre + r * Vec3::new(th.sin() * ph.sin(), th.cos(), th.sin() * ph.cos()));
+            uvs.push(Vec2::new(
+                i as f32 / slices as f32,
+                1.0 - j as f32 / stacks as f32,
+            ));
+        }
+    }
+    let w = slices + 1;
+    for j in 0..stacks {
+        for i in 0..slices {
+            let (a, b, c, d) = (
+                j * w + i,
+                j * w + i + 1,
+                (j + 1) * w + i + 1,
+                (j + 1) * w + i,
+            );
+            m.triangles.push([a, d, c]);
+            m.triangles.push([a, c, b]);
+        }
+    }
+    m.uvs = Some(uvs);
+    m
+}
+
+fn lum(img: &RgbImage, x: u32, y: u32) -> u32 {
+    let p = img.get(x, y).unwrap();
+    p[0] as u32 + p[1] as u32 + p[2] as u32
+}
+
+const FLAT_BG: [f32; 3] = [0.0, 0.0, 1.0];
+
+fn flat_options() -> RenderOptions {
+    RenderOptions {
+        background: Background::Flat(FLAT_BG),
+        ..Default::default()
+    }
+}
+
+fn is_bg(img: &RgbImage, x: u32, y: u32) -> bool {
+    img.get(x, y) == Some([0, 0, 255])
+}
+
+#[test]
+fn unit_box_front_view_covers_centre_and_leaves_corners() {
+    let m = cube(Vec3::splat(-0.5), Vec3::splat(0.5));
+    let cols = vec![Vec3::splat(0.8); m.positions.len()];
+    let cam = Camera::front(Vec3::splat(-0.5), Vec3::splat(0.5));
+    let img = render_with(&[(&m, &cols)], &cam, 64, 48, &flat_options()).unwrap();
+    assert_eq!((img.width, img.height), (64, 48));
+    assert!(!is_bg(&img, 32, 24));
+    for (x, y) in [(0, 0), (63, 0), (0, 47), (63, 47)] {
+        assert!(is_bg(&img, x, y), "corner {x},{y}");
+    }
+    // The front face is one flat colour (faceted shading, fixed directional lights).
+    assert_eq!(img.get(30, 22), img.get(34, 26));
+}
+
+#[test]
+fn orientation_up_is_up_and_right_is_right() {
+    // A small box above-right of the target.
+    let m = cube(Vec3::new(0.5, 0.5, -0.1), Vec3::new(0.9, 0.9, 0.1));
+    let cols = vec![Vec3::ONE; m.positions.len()];
+    let cam = Camera {
+        eye: Vec3::new(0.0, 0.0, 5.0),
+        target: Vec3::ZERO,
+        up: Vec3::Y,
+        fov_y_deg: 30.0,
+    };
+    let img = render_with(&[(&m, &cols)], &cam, 100, 100, &flat_options()).unwrap();
+    let mut sum = (0u64, 0u64, 0u64);
+    for y in 0..100 {
+        for x in 0..100 {
+            if !is_bg(&img, x, y) {
+                sum = (sum.0 + x as u64, sum.1 + y as u64, sum.2 + 1);
+            }
+        }
+    }
+    assert!(sum.2 > 20);
+    let (cx, cy) = (sum.0 / sum.2, sum.1 / sum.2);
+    assert!(
+        cx > 60 && cy < 40,
+        "centroid {cx},{cy}: should be upper right"
+    );
+}
+
+#[test]
+fn darker_dirt_gives_darker_pixels_and_lit_side_is_brighter() {
+    let m = cube(Vec3::splat(-0.5), Vec3::splat(0.5));
+    let n = m.positions.len();
+    let cam = Camera::front(Vec3::splat(-0.5), Vec3::splat(0.5));
+    let p = DirtPalette {
+        insoluble_saturation: Saturation::AmountKg(1.0),
+        ..Default::default()
+    };
+    let colours = |a: f64| {
+        p.vertex_colours(
+            &[VertexChannel {
+                name: "insoluble".into(),
+                amount_kg: vec![a; n],
+            }],
+            n,
+        )
+    };
+    let (clean, dirty) = (colours(0.0), colours(0.7));
+    let a = render(&[(&m, &clean)], &cam, 64, 64).unwrap();
+    let b = render(&[(&m, &dirty)], &cam, 64, 64).unwrap();
+    assert!(lum(&b, 32, 32) + 60 < lum(&a, 32, 32));
+
+    // The key light is upper left: in a three-quarter view the top face is brighter than
+    // the right (+x) face.
+    let cam = Camera::three_quarter(Vec3::splat(-0.5), Vec3::splat(0.5));
+    let img = render_with(&[(&m, &clean)], &cam, 200, 200, &flat_options()).unwrap();
+    // Find the top face (first non-background pixel in the centre column) and a pixel on the
+    // right face (right of centre, below the middle).
+    let top_y = (0..200).find(|&y| !is_bg(&img, 100, y)).unwrap();
+    let top = lum(&img, 100, top_y + 10);
+    let right = lum(&img, 125, 120);
+    assert!(top > right, "top {top} right {right}");
+}
+
+#[test]
+fn deterministic_across_thread_counts() {
+    let m = sphere(Vec3::ZERO, 1.0, 48, 24);
+    let cols: Vec<Vec3> = m
+        .positions
+        .iter()
+        .map(|p| Vec3::new(0.5 + 0.5 * p.x, 0.5, 0.5 - 0.5 * p.y))
+        .collect();
+    let cam = Camera::three_quarter(Vec3::splat(-1.0), Vec3::splat(1.0));
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap()
+        .install(|| render(&[(&m, &cols)], &cam, 120, 90).unwrap());
+    let many = rayon::ThreadPoolBuilder::new()
+        .num_threads(3)
+        .build()
+        .unwrap()
+        .install(|| render(&[(&m, &cols)], &cam, 120, 90).unwrap());
+    assert_eq!(one, many);
+}
+
+#[test]
+fn several_objects_and_occlusion() {
+    // A red box in front of a green one, both on the view axis.
+    let front = cube(Vec3::new(-0.3, -0.3, 0.5), Vec3::new(0.3, 0.3, 0.8));
+    let back = cube(Vec3::new(-1.0, -1.0, -0.5), Vec3::new(1.0, 1.0, 0.0));
+    let red = vec![Vec3::new(1.0, 0.0, 0.0); front.positions.len()];
+    let green = vec![Vec3::new(0.0, 1.0, 0.0); back.positions.len()];
+    let cam = Camera::front(Vec3::splat(-1.0), Vec3::splat(1.0));
+    // Back object first: the depth test, not the order, must decide.
+    let img = render_with(
+        &[(&back, &green), (&front, &red)],
+        &cam,
+        80,
+        80,
+        &flat_options(),
+    )
+    .unwrap();
+    let img2 = render_with(
+        &[(&front, &red), (&back, &green)],
+        &cam,
+        80,
+        80,
+        &flat_options(),
+    )
+    .unwrap();
+    let c = img.get(40, 40).unwrap();
+    assert!(c[0] > 100 && c[1] < 30, "{c:?}");
+    assert_eq!(img2.get(40, 40), img.get(40, 40));
+    let g = img.get(40, 20).unwrap();
+    assert!(g[1] > 100 && g[0] < 30, "{g:?}");
+}
+
+#[test]
+fn bad_input_is_an_error_and_near_clipping_does_not_panic() {
+    let m = cube(Vec3::splat(-0.5), Vec3::splat(0.5));
+    let cols = vec![Vec3::ONE; 3];
+    let cam = Camera::front(Vec3::splat(-0.5), Vec3::splat(0.5));
+    assert!(render(&[(&m, &cols)], &cam, 10, 10).is_err());
+    let cols = vec![Vec3::ONE; m.positions.len()];
+    assert!(render(&[(&m, &cols)], &cam, 0, 10).is_err());
+    assert!(render(&[(&m, &cols)], &cam, 100_000, 10).is_err());
+    let mut bad = m.clone();
+    bad.triangles.push([0, 1, 99]);
+    assert!(render(&[(&bad, &cols)], &cam, 10, 10).is_err());
+    // Camera inside the box: every face straddles or is behind the near plane somewhere.
+    let inside = Camera {
+        eye: Vec3::new(0.1, 0.0, 0.2),
+        target: Vec3::new(0.1, 0.0, -1.0),
+        up: Vec3::Y,
+        fov_y_deg: 120.0,
+    };
+    let img = render(&[(&m, &cols)], &inside, 40, 30).unwrap();
+    assert!(
+        (0..40).all(|x| lum(&img, x, 15) > 0),
+        "walls seen from inside everywhere"
+    );
+    // No objects at all: just background.
+    let empty = render(&[], &cam, 8, 8).unwrap();
+    assert_eq!(empty.data.len(), 8 * 8 * 3);
+}
+
+/// Writes a shaded sphere and box with a dirt gradient to the temp directory for a look.
+/// Run with `cargo test --release -p rainstain_output -- --ignored visual_check --nocapture`.
+#[test]
+#[ignore]
+fn visual_check() {
+    let s = sphere(Vec3::new(-0.7, 0.0, 0.0), 0.6, 96, 48);
+    let b = cube(Vec3::new(0.2, -0.6, -0.5), Vec3::new(1.2, 0.6, 0.5));
+    let p = DirtPalette {
+        insoluble_saturation: Saturation::AmountKg(1.0),
+        soluble_saturation: Saturation::AmountKg(1.0),
+        ..Default::default()
+    };
+    let colour = |m: &TriMesh| {
+        // Insoluble dirt increasing downwards, a soluble stain on the +x side.
+        let ins = m
+            .positions
+            .iter()
+            .map(|q| ((0.6 - q.y) / 1.2) as f64)
+            .collect();
+        let sol = m
+            .positions
+            .iter()
+            .map(|q| (q.x.max(0.0) - 0.8).max(0.0) as f64 * 2.5)
+            .collect();
+        p.vertex_colours(
+            &[
+                VertexChannel {
+                    name: "insoluble".into(),
+                    amount_kg: ins,
+                },
+                VertexChannel {
+                    name: "soluble".into(),
+                    amount_kg: sol,
+                },
+            ],
+            m.positions.len(),
+        )
+    };
+    let (cs, cb) = (colour(&s), colour(&b));
+    let lo = Vec3::new(-1.3, -0.6, -0.6);
+    let hi = Vec3::new(1.2, 0.6, 0.6);
+    let front = render(&[(&s, &cs), (&b, &cb)], &Camera::front(lo, hi), 512, 384).unwrap();
+    let tq = render(
+        &[(&s, &cs), (&b, &cb)],
+        &Camera::three_quarter(lo, hi),
+        512,
+        384,
+    )
+    .unwrap();
+    let sheet = comparison_sheet(
+        &[(&front, "front"), (&tq, "three-quarter k_w = 100")],
+        &SheetStyle::default(),
+    );
+    let path = std::env::temp_dir().join("rainstain_visual_check.png");
+    write_png(&path, &sheet).unwrap();
+    println!("wrote {}", path.display());
+}
