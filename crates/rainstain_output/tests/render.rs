@@ -1,10 +1,11 @@
 //! Renderer behaviour: placement, orientation, shading, determinism, robustness.
 
 use glam::{Vec2, Vec3};
+use rainstain_dirt::DirtVolume;
 use rainstain_mesh::TriMesh;
 use rainstain_output::{
-    Background, Camera, DirtPalette, RenderOptions, RgbImage, Saturation, SheetStyle,
-    VertexChannel, comparison_sheet, render, render_with, write_png,
+    Background, BakeOptions, Camera, DirtPalette, RenderOptions, RgbImage, Saturation, SheetStyle,
+    VertexChannel, bake_dirt_texture, comparison_sheet, render, render_with, write_png,
 };
 
 /// An axis-aligned box with 24 vertices (flat faces), CCW seen from outside.
@@ -303,5 +304,36 @@ fn visual_check() {
     );
     let path = std::env::temp_dir().join("rainstain_visual_check.png");
     write_png(&path, &sheet).unwrap();
+    println!("wrote {}", path.display());
+
+    // The sphere's dirt baked into its UV layout: dirt grows downwards, a stain towards +x.
+    let mut vol = DirtVolume::covering(Vec3::new(-1.4, -0.7, -0.7), Vec3::new(0.0, 0.7, 0.7), 0.05);
+    let (ci, cs) = (
+        vol.ensure_channel("insoluble"),
+        vol.ensure_channel("soluble"),
+    );
+    for k in 0..vol.dims.z {
+        for j in 0..vol.dims.y {
+            for i in 0..vol.dims.x {
+                let q = vol.voxel_centre(i, j, k);
+                let idx = vol.index(i, j, k);
+                vol.channels[ci].amount_kg[idx] = ((0.6 - q.y) / 1.2).max(0.0) as f64;
+                vol.channels[cs].amount_kg[idx] = (q.x + 0.7).max(0.0) as f64;
+            }
+        }
+    }
+    let tex = bake_dirt_texture(
+        &s,
+        &vol,
+        &p,
+        &BakeOptions {
+            width: 256,
+            height: 128,
+            dilate_texels: 4,
+        },
+    )
+    .unwrap();
+    let path = std::env::temp_dir().join("rainstain_visual_uv.png");
+    write_png(&path, &tex).unwrap();
     println!("wrote {}", path.display());
 }
