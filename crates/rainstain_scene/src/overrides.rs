@@ -9,7 +9,7 @@
 
 use core::str::FromStr;
 
-use crate::parse::ron_options;
+use crate::parse::{error_message, ron_options};
 use crate::tree::Node;
 use crate::{Scene, SceneError};
 
@@ -204,7 +204,8 @@ impl Scene {
         let mut scene: Scene = ron_options().from_str(&text).map_err(|e| {
             err(format!(
                 "cannot set `{}` to `{value}`: {} (the current value is `{old}`)",
-                o.path, e.code
+                o.path,
+                error_message(&e.code)
             ))
         })?;
         scene.base_dir = self.base_dir.take();

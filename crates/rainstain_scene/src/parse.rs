@@ -15,13 +15,54 @@ pub(crate) fn ron_options() -> ron::Options {
     ron::Options::default().with_default_extension(Extensions::IMPLICIT_SOME)
 }
 
-pub(crate) fn parse_error(origin: &str, e: ron::error::SpannedError) -> SceneError {
+pub(crate) fn parse_error(text: &str, origin: &str, e: ron::error::SpannedError) -> SceneError {
+    let (line, column) = skip_whitespace(text, e.span.start.line, e.span.start.col);
     SceneError::Parse {
         origin: origin.to_string(),
-        line: e.span.start.line,
-        column: e.span.start.col,
-        message: e.code.to_string(),
+        line,
+        column,
+        message: error_message(&e.code),
     }
+}
+
+/// ron's message, reworded where it is misleading for scene files.
+pub(crate) fn error_message(code: &ron::Error) -> String {
+    match code {
+        // ron reads an enum variant name as an identifier; a number there is not a typo for a
+        // raw identifier but a missing variant name.
+        ron::Error::SuggestRawIdentifier(found) => {
+            format!("expected a variant name such as `Name` or `Name(...)`, found `{found}`")
+        }
+        other => other.to_string(),
+    }
+}
+
+/// ron reports some errors at the whitespace before the offending value: move such a 1-based
+/// (line, column) position forward to the value itself.
+fn skip_whitespace(text: &str, line: usize, col: usize) -> (usize, usize) {
+    let Some(line_start) = text
+        .split_inclusive('\n')
+        .take(line.saturating_sub(1))
+        .map(str::len)
+        .try_fold(0usize, |a, n| a.checked_add(n))
+    else {
+        return (line, col);
+    };
+    let Some(rest) = text.get(line_start..) else {
+        return (line, col);
+    };
+    let (mut line, mut col) = (line, col);
+    for c in rest.chars().skip(col.saturating_sub(1)) {
+        match c {
+            '\n' => {
+                line += 1;
+                col = 1;
+            }
+            c if c.is_whitespace() => col += 1,
+            _ => break,
+        }
+    }
+    (line, col)
 }
 
 impl Scene {
@@ -32,7 +73,7 @@ impl Scene {
     pub fn from_str(text: &str, origin: &str) -> Result<Scene, SceneError> {
         ron_options()
             .from_str(text)
-            .map_err(|e| parse_error(origin, e))
+            .map_err(|e| parse_error(text, origin, e))
     }
 
     /// Reads and parses a scene file; relative paths in it are resolved against its folder.

@@ -21,7 +21,10 @@ impl<'de, const N: usize> Visitor<'de> for ArrayVisitor<N> {
 
     fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         if self.uniform {
-            write!(f, "a number or an array of {N} numbers like [1.0, 1.0, 1.0]")
+            write!(
+                f,
+                "a number or an array of {N} numbers like [1.0, 1.0, 1.0]"
+            )
         } else {
             write!(f, "an array of {N} numbers like [0.0, 1.0, 0.0]")
         }
@@ -126,6 +129,27 @@ impl<'de, T: DeserializeOwned> Visitor<'de> for StructVisitor<T> {
 
     fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<T, A::Error> {
         T::deserialize(de::value::MapAccessDeserializer::new(map))
+    }
+}
+
+/// A variant name, read as an identifier.
+pub(crate) struct VariantName(pub String);
+
+impl<'de> serde::Deserialize<'de> for VariantName {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct NameVisitor;
+        impl Visitor<'_> for NameVisitor {
+            type Value = VariantName;
+
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                write!(f, "a variant name")
+            }
+
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<VariantName, E> {
+                Ok(VariantName(v.to_string()))
+            }
+        }
+        d.deserialize_identifier(NameVisitor)
     }
 }
 
@@ -326,8 +350,8 @@ macro_rules! struct_variant_enum {
                         data: A,
                     ) -> Result<$enum, A::Error> {
                         use serde::de::{Error, VariantAccess};
-                        let (name, access) = data.variant::<String>()?;
-                        match name.as_str() {
+                        let (name, access) = data.variant::<$crate::serde_util::VariantName>()?;
+                        match name.0.as_str() {
                             $(stringify!($var) => access
                                 .struct_variant(&[], $crate::serde_util::StructVisitor::<$ty>::new())
                                 .map($enum::$var),)+

@@ -142,7 +142,9 @@ impl Node {
                     ));
                 }
                 Node::Map(_) => {
-                    return Err(format!("{here} is a map: paths into maps are not supported"));
+                    return Err(format!(
+                        "{here} is a map: paths into maps are not supported"
+                    ));
                 }
                 Node::Some(_) => unreachable!("Some is looked through above"),
             };

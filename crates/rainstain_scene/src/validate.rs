@@ -38,7 +38,11 @@ impl Checker {
         const AXES: [&str; 3] = ["x", "y", "z"];
         for i in 0..min.len() {
             if min[i].is_finite() && max[i].is_finite() && min[i] >= max[i] {
-                let axis = if min.len() == 2 { ["x", "z"][i] } else { AXES[i] };
+                let axis = if min.len() == 2 {
+                    ["x", "z"][i]
+                } else {
+                    AXES[i]
+                };
                 self.fail(
                     field,
                     format!(
@@ -201,9 +205,7 @@ impl Scene {
             if dt > force {
                 c.fail(
                     field,
-                    format!(
-                        "{dt} s breaks the force bound 0.25 sqrt(h / |g|) = {force:.3e} s"
-                    ),
+                    format!("{dt} s breaks the force bound 0.25 sqrt(h / |g|) = {force:.3e} s"),
                 );
             }
         }
@@ -212,9 +214,7 @@ impl Scene {
             if dt > visc {
                 c.fail(
                     field,
-                    format!(
-                        "{dt} s breaks the viscous bound 0.125 h² rho_0 / mu = {visc:.3e} s"
-                    ),
+                    format!("{dt} s breaks the viscous bound 0.125 h² rho_0 / mu = {visc:.3e} s"),
                 );
             }
         }
@@ -319,7 +319,10 @@ impl Scene {
         let finite = b.min.iter().chain(&b.max).all(|v| v.is_finite());
         if finite && !b.overlaps(self.domain.min, self.domain.max) {
             let (field, what) = if o.fit_into.is_some() {
-                (format!("{at}.fit_into"), "the fit_into box (plus translation)")
+                (
+                    format!("{at}.fit_into"),
+                    "the fit_into box (plus translation)",
+                )
             } else {
                 (format!("{at}.transform"), "the transformed shape")
             };
@@ -589,6 +592,11 @@ mod tests {
         assert!(segment_meets_box([0.5; 3], [0.6; 3], lo, hi));
         assert!(segment_meets_box([-1.0, 0.5, 0.5], [2.0, 0.5, 0.5], lo, hi));
         assert!(!segment_meets_box([2.0; 3], [3.0; 3], lo, hi));
-        assert!(!segment_meets_box([-1.0, 2.0, 0.5], [2.0, 2.0, 0.5], lo, hi));
+        assert!(!segment_meets_box(
+            [-1.0, 2.0, 0.5],
+            [2.0, 2.0, 0.5],
+            lo,
+            hi
+        ));
     }
 }

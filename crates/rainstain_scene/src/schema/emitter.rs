@@ -229,7 +229,11 @@ impl BlockEmitter {
     pub fn lattice_counts(&self, spacing_m: f32) -> [u64; 3] {
         [0, 1, 2].map(|i| {
             let n = ((self.max[i] - self.min[i]) / spacing_m).floor();
-            if n.is_finite() && n > 0.0 { n as u64 } else { 0 }
+            if n.is_finite() && n > 0.0 {
+                n as u64
+            } else {
+                0
+            }
         })
     }
 

@@ -12,9 +12,7 @@ mod sph;
 mod wall;
 
 pub use dirt::{DirtModel, Evaporation, InsolubleDirt, SolubleDirt};
-pub use emitter::{
-    BlockEmitter, DripLineEmitter, Emitter, Intensity, PointEmitter, RainEmitter,
-};
+pub use emitter::{BlockEmitter, DripLineEmitter, Emitter, Intensity, PointEmitter, RainEmitter};
 pub use object::{
     Aabb, BoxShape, FacadeShape, Ground, InclineShape, MeshShape, Object, Shape, SphereShape,
     Transform,
@@ -101,6 +99,12 @@ impl Scene {
             Some(dir) => dir.join(path),
             None => PathBuf::from(path),
         }
+    }
+
+    /// The same scene with another [`Scene::base_dir`].
+    pub fn with_base_dir(mut self, dir: Option<PathBuf>) -> Self {
+        self.base_dir = dir;
+        self
     }
 }
 

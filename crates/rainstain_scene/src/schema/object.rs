@@ -291,9 +291,21 @@ impl Transform {
         };
         for i in 0..8 {
             let corner = Vec3::new(
-                if i & 1 == 0 { local.min[0] } else { local.max[0] },
-                if i & 2 == 0 { local.min[1] } else { local.max[1] },
-                if i & 4 == 0 { local.min[2] } else { local.max[2] },
+                if i & 1 == 0 {
+                    local.min[0]
+                } else {
+                    local.max[0]
+                },
+                if i & 2 == 0 {
+                    local.min[1]
+                } else {
+                    local.max[1]
+                },
+                if i & 4 == 0 {
+                    local.min[2]
+                } else {
+                    local.max[2]
+                },
             );
             let p = m.transform_point3(corner).to_array();
             for a in 0..3 {
