@@ -156,10 +156,11 @@ impl Scene {
         }
         c.positive("sph.stiffness_k", s.stiffness_k);
         c.non_negative("sph.viscosity_mu", s.viscosity_mu);
-        if let Eos::Tait { gamma } = s.eos {
-            if gamma.is_finite() && gamma < 1.0 {
-                c.fail("sph.eos.gamma", format!("must be >= 1, got {gamma}"));
-            }
+        if let Eos::Tait { gamma } = s.eos
+            && gamma.is_finite()
+            && gamma < 1.0
+        {
+            c.fail("sph.eos.gamma", format!("must be >= 1, got {gamma}"));
         }
         if s.max_particles == 0 {
             c.fail("sph.max_particles", "must be > 0, got 0");

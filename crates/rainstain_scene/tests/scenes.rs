@@ -142,10 +142,11 @@ fn reference_scene_documents_every_field() {
     // Fields of Fixed and Tait, which the scene above does not use.
     let mut fields = vec!["gamma".to_string(), "dt_s".to_string()];
     for line in everything.to_ron_string().lines() {
-        if let Some((key, _)) = line.trim_start().split_once(':') {
-            if !key.is_empty() && key.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
-                fields.push(key.to_string());
-            }
+        if let Some((key, _)) = line.trim_start().split_once(':')
+            && !key.is_empty()
+            && key.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+        {
+            fields.push(key.to_string());
         }
     }
     missing.extend(

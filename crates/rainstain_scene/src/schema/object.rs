@@ -308,9 +308,9 @@ impl Transform {
                 },
             );
             let p = m.transform_point3(corner).to_array();
-            for a in 0..3 {
-                out.min[a] = out.min[a].min(p[a]);
-                out.max[a] = out.max[a].max(p[a]);
+            for (a, v) in p.into_iter().enumerate() {
+                out.min[a] = out.min[a].min(v);
+                out.max[a] = out.max[a].max(v);
             }
         }
         out
