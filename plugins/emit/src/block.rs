@@ -1,4 +1,7 @@
 //! The block spawner: a box of particles on a cubic lattice, spawned once (the dam break).
+//!
+//! Not random: the lattice is the rest spacing, cell-centred, so the block starts at rest
+//! density.
 
 use bevy_app::{App, Plugin};
 use bevy_ecs::prelude::*;
@@ -6,7 +9,11 @@ use glam::Vec3;
 use rainstain_sph::prelude::*;
 use serde::{Deserialize, Serialize};
 
-/// An emitter entity that fills `[min, max]` with particles at the rest spacing on its first step.
+use crate::rate::validate_finite;
+use crate::spawn::{ParticleSpawner, QueuedThisStep};
+
+/// An emitter entity that fills `[min, max]` with particles at the rest spacing, once: on the
+/// first step that reaches `at_s`.
 #[derive(Component, Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct BlockEmitter {
     /// Minimum corner of the block, metres.
@@ -17,6 +24,9 @@ pub struct BlockEmitter {
     pub velocity: Vec3,
     /// True once the block has been spawned.
     pub done: bool,
+    /// When the block appears, seconds of simulated time (0: on the first step).
+    #[serde(default)]
+    pub at_s: f64,
 }
 
 impl BlockEmitter {
@@ -27,19 +37,65 @@ impl BlockEmitter {
             max,
             velocity: Vec3::ZERO,
             done: false,
+            at_s: 0.0,
         }
+    }
+
+    /// With this initial velocity, m/s.
+    pub fn with_velocity(mut self, velocity: Vec3) -> Self {
+        self.velocity = velocity;
+        self
+    }
+
+    /// Appearing at `at_s`, seconds of simulated time.
+    pub fn with_time(mut self, at_s: f64) -> Self {
+        self.at_s = at_s;
+        self
+    }
+
+    /// Checks every field; the error names the first bad one.
+    pub fn validate(&self) -> Result<(), String> {
+        validate_finite("min", self.min)?;
+        validate_finite("max", self.max)?;
+        for (axis, lo, hi) in [
+            ("x", self.min.x, self.max.x),
+            ("y", self.min.y, self.max.y),
+            ("z", self.min.z, self.max.z),
+        ] {
+            if hi <= lo {
+                return Err(format!(
+                    "`max.{axis}` = {hi}: expected more than min.{axis} = {lo} (the block is empty)"
+                ));
+            }
+        }
+        validate_finite("velocity", self.velocity)?;
+        if !self.at_s.is_finite() {
+            return Err(format!(
+                "`at_s` = {}: expected a finite time, seconds",
+                self.at_s
+            ));
+        }
+        Ok(())
     }
 
     /// Lattice points of the block: first point half a spacing in from `min`, spacing `s`.
     pub fn lattice_points(&self, s: f32) -> Vec<Vec3> {
+        self.first_lattice_points(s, usize::MAX)
+    }
+
+    /// The first `max` points of [`lattice_points`](Self::lattice_points), in the same order.
+    fn first_lattice_points(&self, s: f32, max: usize) -> Vec<Vec3> {
         let n = ((self.max - self.min) / s)
             .floor()
             .max(Vec3::ZERO)
             .as_uvec3();
-        let mut out = Vec::with_capacity((n.x * n.y * n.z) as usize);
-        for k in 0..n.z {
+        let mut out = Vec::with_capacity(lattice_count(self, s).min(max));
+        'fill: for k in 0..n.z {
             for j in 0..n.y {
                 for i in 0..n.x {
+                    if out.len() == max {
+                        break 'fill;
+                    }
                     out.push(self.min + (Vec3::new(i as f32, j as f32, k as f32) + 0.5) * s);
                 }
             }
@@ -48,33 +104,42 @@ impl BlockEmitter {
     }
 }
 
-/// Spawns every pending [`BlockEmitter`] (respecting the [`ParticleLimit`]).
-pub fn spawn_blocks(
-    mut commands: Commands,
-    mut emitters: Query<&mut BlockEmitter>,
-    params: Res<SphParams>,
-    arrays: Res<FluidArrays>,
-    mut limit: ResMut<ParticleLimit>,
-    mut counters: ResMut<ParticleCounters>,
-) {
-    let mut alive = arrays.len();
+/// Spawns every pending [`BlockEmitter`] whose time has come (respecting the [`ParticleLimit`]).
+/// An invalid block is skipped, with a warning.
+pub fn spawn_blocks(mut emitters: Query<&mut BlockEmitter>, mut spawner: ParticleSpawner) {
+    // The block appears on the step whose interval [now, now + dt) reaches `at_s`.
+    let end_of_step = spawner.now_s() + spawner.expected_dt_s();
+    let spacing = spawner.params().spacing_m;
     for mut block in &mut emitters {
-        if block.done {
+        if block.done || block.at_s >= end_of_step {
             continue;
         }
         block.done = true;
-        let points = block.lattice_points(params.spacing_m);
-        let allowed = limit.allow(alive, points.len());
+        if let Err(e) = block.validate() {
+            eprintln!("warning: BlockEmitter does not emit: {e}");
+            continue;
+        }
         let v = block.velocity;
-        commands.spawn_batch(
-            points[..allowed]
-                .iter()
-                .map(move |&p| (FluidParticle, Position(p), Velocity(v)))
-                .collect::<Vec<_>>(),
-        );
-        alive += allowed;
-        counters.emitted += allowed as u64;
+        // Ask before building the lattice, so that a huge block under the ceiling costs nothing.
+        let wanted = lattice_count(&block, spacing);
+        let allowed = spawner.allow(wanted);
+        if allowed == 0 {
+            continue;
+        }
+        let points = block.first_lattice_points(spacing, allowed);
+        spawner.spawn(points.into_iter().map(|p| (p, v)).collect());
     }
+}
+
+/// How many lattice points the block has at spacing `s` (saturating).
+fn lattice_count(block: &BlockEmitter, s: f32) -> usize {
+    let n = ((block.max - block.min) / s).floor().max(Vec3::ZERO);
+    if !n.is_finite() {
+        return 0;
+    }
+    (n.x as usize)
+        .saturating_mul(n.y as usize)
+        .saturating_mul(n.z as usize)
 }
 
 /// Adds [`spawn_blocks`] to the emit stage.
@@ -83,7 +148,8 @@ pub struct BlockEmitterPlugin;
 
 impl Plugin for BlockEmitterPlugin {
     fn build(&self, app: &mut App) {
-        app.add_systems(SimStep, spawn_blocks.in_set(SimSet::Emit));
+        app.init_resource::<QueuedThisStep>()
+            .add_systems(SimStep, spawn_blocks.in_set(SimSet::Emit));
     }
 }
 
