@@ -504,3 +504,45 @@ impl ser::SerializeMap for MapBuilder {
         Ok(Node::Map(self.entries))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::Node;
+    use crate::Scene;
+
+    #[test]
+    fn render_parses_back_to_the_same_scene() {
+        let scene = Scene::default_scene();
+        let text = Node::from_value(&scene).unwrap().render();
+        let back: Scene = crate::parse::ron_options().from_str(&text).unwrap();
+        assert_eq!(back, scene);
+    }
+
+    #[test]
+    fn leaves_have_dotted_paths() {
+        let tree = Node::from_value(&Scene::default_scene()).unwrap();
+        let mut leaves = Vec::new();
+        tree.for_each_leaf(&mut String::new(), &mut |p, v| {
+            leaves.push((p.to_string(), v.to_string()))
+        });
+        assert!(leaves.contains(&("sph.gravity_m_s2.1".into(), "-9.81".into())));
+        assert!(leaves.contains(&("emitters.0.intensity.0".into(), "3000.0".into())));
+        assert!(leaves.contains(&("ground.height_m".into(), "0.0".into())));
+        assert!(leaves.contains(&("wall.boundary".into(), "WallWeights".into())));
+    }
+
+    #[test]
+    fn paths_look_through_some_and_variants() {
+        let mut tree = Node::from_value(&Scene::default_scene()).unwrap();
+        assert_eq!(tree.get_mut("ground.height_m").unwrap().render(), "0.0");
+        assert_eq!(
+            tree.get_mut("objects.0.shape.floors").unwrap().render(),
+            "2"
+        );
+        assert!(
+            tree.get_mut("objects.0.shape.nope")
+                .unwrap_err()
+                .contains("`Facade`")
+        );
+    }
+}

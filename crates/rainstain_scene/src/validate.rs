@@ -64,7 +64,14 @@ fn norm(v: [f32; 3]) -> f32 {
 }
 
 impl Scene {
-    /// Checks every rule and returns all broken ones (an empty scene is valid).
+    /// Checks every rule and returns all broken ones, each naming the field (as a `--set`
+    /// path) and the limit (an empty scene is valid). Rules: positive sizes, densities, masses,
+    /// stiffness and times; `spacing_m < support_radius_m`; a fixed time step within the CFL,
+    /// force and viscous bounds ([`Sph::stable_dt_s`](crate::Sph::stable_dt_s)); min < max for
+    /// every box; emitters that emit something (area, rate, start/stop, inside the domain);
+    /// analytic objects and fit boxes that meet the domain; finite numbers everywhere;
+    /// `threads >= 1`; `resolution.sdf_nodes` in 8 ..= 1024. What needs a loaded mesh (a mesh
+    /// outside the domain, one that is not watertight) is left to load time.
     ///
     /// ```
     /// let mut scene = rainstain_scene::Scene::default();

@@ -244,3 +244,30 @@ impl BlockEmitter {
             .fold(1u64, |a, &n| a.saturating_mul(n))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mm_per_hour_to_drops() {
+        // 36 mm/h = 1e-5 m/s; with 1 cm³ particles that is 10 drops per second per m².
+        let n = Intensity::MmPerHour(36.0).drops_per_s_per_m2(1e-6);
+        assert!((n - 10.0).abs() < 1e-3, "{n}");
+        assert_eq!(
+            Intensity::DropsPerSecondPerM2(7.0).drops_per_s_per_m2(1e-6),
+            7.0
+        );
+    }
+
+    #[test]
+    fn block_lattice() {
+        let b = BlockEmitter {
+            min: [0.0; 3],
+            max: [0.1, 0.205, 0.0099],
+            ..Default::default()
+        };
+        assert_eq!(b.lattice_counts(0.01), [10, 20, 0]);
+        assert_eq!(b.particle_count(0.01), 0);
+    }
+}

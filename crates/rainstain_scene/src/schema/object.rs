@@ -369,3 +369,62 @@ pub struct Ground {
     /// Height of the plane, metres, inside the domain's y range. Default `0.0`.
     pub height_m: f32,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(a: [f32; 3], b: [f32; 3]) -> bool {
+        (0..3).all(|i| (a[i] - b[i]).abs() < 1e-5)
+    }
+
+    #[test]
+    fn rotation_is_x_then_y_then_z_about_world_axes() {
+        let t = Transform {
+            rotation_deg: [90.0, 90.0, 0.0],
+            ..Default::default()
+        };
+        // x by 90°: +y -> +z; then y by 90°: +z -> +x.
+        let p = t.to_affine().transform_point3(Vec3::Y).to_array();
+        assert!(close(p, [1.0, 0.0, 0.0]), "{p:?}");
+    }
+
+    #[test]
+    fn world_bounds() {
+        let o = Object {
+            shape: Shape::Sphere(SphereShape {
+                center: [0.0, 1.0, 0.0],
+                radius_m: 0.5,
+            }),
+            transform: Transform {
+                scale: [2.0; 3],
+                translation: [1.0, 0.0, 0.0],
+                ..Default::default()
+            },
+            fit_into: None,
+            ..Default::default()
+        };
+        let b = o.world_bounds().unwrap();
+        assert!(
+            close(b.min, [0.0, 1.0, -1.0]) && close(b.max, [2.0, 3.0, 1.0]),
+            "{b:?}"
+        );
+        let mesh = Object {
+            shape: Shape::Mesh(MeshShape::default()),
+            ..Default::default()
+        };
+        assert_eq!(mesh.world_bounds(), None);
+    }
+
+    #[test]
+    fn incline_bounds() {
+        let b = InclineShape {
+            angle_deg: 90.0 - 1e-4,
+            length_m: 1.0,
+            width_m: 0.5,
+            thickness_m: 0.0,
+        }
+        .local_bounds();
+        assert!(close(b.max, [0.25, 0.5, 0.0]), "{b:?}");
+    }
+}
