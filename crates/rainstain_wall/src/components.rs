@@ -27,3 +27,32 @@ impl std::fmt::Debug for Wall {
             .finish()
     }
 }
+
+impl Wall {
+    /// An analytic wall (a ground [`Plane`](rainstain_mesh::Plane), the domain
+    /// [`BoxDomain`](rainstain_mesh::BoxDomain), a union…) with no mesh.
+    pub fn analytic(
+        name: impl Into<String>,
+        sdf: impl SignedDistance + Send + Sync + 'static,
+    ) -> Self {
+        Self {
+            name: name.into(),
+            sdf: Arc::new(sdf),
+            mesh: None,
+        }
+    }
+
+    /// A mesh wall: builds the mesh's [`SdfGrid`](rainstain_mesh::SdfGrid) with `settings` (use a
+    /// margin of at least the support radius h).
+    pub fn from_mesh(
+        mesh: TriMesh,
+        settings: &rainstain_mesh::SdfSettings,
+    ) -> Result<Self, rainstain_mesh::SdfError> {
+        let sdf = rainstain_mesh::SdfGrid::build(&mesh, settings)?;
+        Ok(Self {
+            name: mesh.name.clone(),
+            sdf: Arc::new(sdf),
+            mesh: Some(Arc::new(mesh)),
+        })
+    }
+}

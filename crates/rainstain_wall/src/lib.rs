@@ -1,6 +1,71 @@
-//! Walls for rainstain: objects as signed distance fields, Harada wall weights, adhesion and
-//! collision.
+//! Walls for rainstain: objects as signed distance fields, Harada's wall weight functions,
+//! the paper's adhesion, and a collision that keeps every particle out of every object.
+//!
+//! A [`Wall`] entity holds an SDF (positive in the fluid): a mesh's [`SdfGrid`], a ground
+//! [`Plane`], the domain [`BoxDomain`]. Each step:
+//!
+//! | stage | system | what |
+//! | --- | --- | --- |
+//! | `GridSet::Boundary` | [`compute_wall_contacts`] | [`WallContacts`]: d and n per sorted slot |
+//! | `GridSet::Boundary` | [`update_wall_tables`] | [`WallTables`] rebuilt if h/spacing changed |
+//! | `DensitySet::Boundary` | [`add_wall_density`] | ρ += Z_rho(d) |
+//! | `ForceSet::Boundary` | [`apply_wall_pressure`] | a += p Z_press n / ρ² |
+//! | `ForceSet::Boundary` | [`apply_wall_friction`] | a += μ_w (0 − v) Z_visc / (ρ0 ρ) |
+//! | `ForceSet::Boundary` | [`apply_wall_adhesion`] | a −= k_w Z_w n / ρ |
+//! | `IntegrateSet::Constrain` | [`resolve_wall_collisions`] | nobody ends inside; [`WallStats`] |
+//!
+//! [`WallPlugin`] (a plugin group) adds them all: [`WallCollisionPlugin`] (contacts, collision)
+//! and [`WallWeightsPlugin`] (tables, density and forces), so another boundary method can
+//! replace the wall weights and keep the collision.
+//!
+//! ```
+//! use bevy_app::App;
+//! use glam::Vec3;
+//! use rainstain_mesh::Plane;
+//! use rainstain_sph::prelude::*;
+//! use rainstain_wall::{Wall, WallParams, WallPlugin, particles_inside};
+//!
+//! let mut app = App::new();
+//! app.insert_resource(SphParams { spacing_m: 0.01, support_radius_m: 0.02, ..Default::default() });
+//! app.insert_resource(WallParams { adhesion_k_w: 100.0, ..Default::default() });
+//! app.add_plugins((SphPlugin, WallPlugin));
+//! app.finish();
+//! app.cleanup();
+//! let world = app.world_mut();
+//! world.spawn(Wall::analytic("ground", Plane::through(Vec3::ZERO, Vec3::Y)));
+//! // A particle falling fast onto the ground.
+//! world.spawn((FluidParticle, Position(Vec3::new(0.0, 0.05, 0.0)), Velocity(Vec3::new(0.0, -5.0, 0.0))));
+//! for _ in 0..200 {
+//!     rainstain_sph::step(world).unwrap();
+//! }
+//! assert_eq!(particles_inside(world), 0);
+//! let y = world.query::<&Position>().single(world).unwrap().0.y;
+//! assert!(y > 0.0 && y < 0.02, "it rests on the ground, y = {y}");
+//! ```
+//!
+//! [`SdfGrid`]: rainstain_mesh::SdfGrid
+//! [`Plane`]: rainstain_mesh::Plane
+//! [`BoxDomain`]: rainstain_mesh::BoxDomain
 
+pub mod adhesion;
+pub mod collision;
 pub mod components;
+pub mod contacts;
+pub mod density;
+pub mod friction;
+pub mod params;
+pub mod plugin;
+pub mod pressure;
+pub mod tables;
+pub mod testing;
 
+pub use adhesion::apply_wall_adhesion;
+pub use collision::{WallStats, particles_inside, resolve_wall_collisions};
 pub use components::Wall;
+pub use contacts::{NO_WALL, SharedSdf, WallContacts, compute_wall_contacts, nearest_wall};
+pub use density::{add_wall_density, update_wall_tables};
+pub use friction::apply_wall_friction;
+pub use params::{WallParamError, WallParams};
+pub use plugin::{WallCollisionPlugin, WallPlugin, WallWeightsPlugin};
+pub use pressure::apply_wall_pressure;
+pub use tables::{WallSample, WallTables, wall_sums};

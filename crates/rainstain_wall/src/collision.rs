@@ -1,0 +1,204 @@
+//! Integrate stage, constrain: no particle ends a step inside an object.
+//!
+//! After the motion, a particle closer to the nearest wall than the skin
+//! ([`WallParams::collision_skin_spacing`] × spacing, 0.25 by default: well inside the rest
+//! distance s/2 of a resting layer, so it only catches what the wall pressure did not stop) is
+//! moved along the normal to the skin, `x ← x + (skin − d) n`; the SDF is sampled again and the
+//! move repeated (up to [`WallParams::collision_iterations`] times) because at a corner the
+//! first move can land inside the neighbouring face or another wall. Then the velocity loses its
+//! component into the wall (and, optionally, a fraction of its tangential part).
+//!
+//! The test is on the end position only: a particle faster than the thinnest part of an object
+//! per step could cross it whole (the CFL time step makes that unlikely for objects thicker than
+//! a few spacings).
+
+use bevy_ecs::prelude::*;
+use glam::{Vec3, Vec3A};
+use rainstain_sph::{FluidArrays, FluidParticle, Position, SphParams};
+use rayon::prelude::*;
+
+use crate::components::Wall;
+use crate::contacts::{SharedSdf, collect_walls, nearest_wall};
+use crate::params::WallParams;
+
+/// Counts of the collision stage, over the whole run.
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct WallStats {
+    /// Particles found inside an object (d < 0) after the motion and put back.
+    pub penetrations_corrected: u64,
+    /// Particles found within the skin (0 ≤ d < skin) and pushed out to it.
+    pub skin_corrections: u64,
+    /// Particles still closer than the skin after all iterations (a crevice narrower than the
+    /// skin); never inside: those are the ones [`particles_inside`] would count.
+    pub unresolved: u64,
+}
+
+/// What one particle's collision did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Outcome {
+    Free,
+    Skin,
+    Inside,
+}
+
+/// Moves `x` out of the walls and removes the inward velocity; returns what happened and whether
+/// it is resolved.
+#[inline]
+fn collide(
+    sdfs: &[SharedSdf],
+    skin: f32,
+    iterations: u32,
+    friction: f32,
+    x: &mut Vec3A,
+    v: &mut Vec3A,
+) -> (Outcome, bool) {
+    let (_, d0, mut n) = nearest_wall(sdfs, Vec3::from(*x));
+    if d0 >= skin || d0.is_nan() {
+        return (Outcome::Free, true);
+    }
+    let outcome = if d0 < 0.0 {
+        Outcome::Inside
+    } else {
+        Outcome::Skin
+    };
+    let mut d = d0;
+    let mut pushed_n = Vec3A::ZERO;
+    for _ in 0..iterations {
+        let nn = Vec3A::from(n);
+        *x += nn * (skin - d);
+        pushed_n += nn;
+        let (_, d2, n2) = nearest_wall(sdfs, Vec3::from(*x));
+        d = d2;
+        n = n2;
+        if d >= skin * 0.999 || d.is_nan() {
+            break;
+        }
+    }
+    // Remove the velocity into the wall along each normal the particle was pushed along.
+    let nn = pushed_n.normalize_or_zero();
+    let vn = v.dot(nn);
+    if vn < 0.0 {
+        *v -= nn * vn;
+        let vt = *v;
+        *v = vt * (1.0 - friction);
+    }
+    // Resolved unless still inside (d < 0); within the skin but outside counts as fine.
+    (outcome, d >= 0.0 || !d.is_finite())
+}
+
+/// Puts every particle that ended the motion inside (or within the skin of) a wall back out.
+pub fn resolve_wall_collisions(
+    walls: Query<(Entity, &Wall)>,
+    params: Res<SphParams>,
+    wall_params: Res<WallParams>,
+    mut arrays: ResMut<FluidArrays>,
+    mut stats: ResMut<WallStats>,
+) {
+    let (_, sdfs) = collect_walls(&walls);
+    if sdfs.is_empty() {
+        return;
+    }
+    let skin = params.spacing_m * wall_params.collision_skin_spacing.clamp(0.0, 1.0);
+    let iterations = wall_params.collision_iterations.clamp(1, 64);
+    let friction = wall_params.collision_friction.clamp(0.0, 1.0);
+    let a = &mut *arrays;
+    // Integer counts: order-independent sums, so the result does not depend on threads.
+    let (inside, skinned, unresolved) = a
+        .position
+        .par_iter_mut()
+        .zip(a.velocity.par_iter_mut())
+        .with_min_len(1024)
+        .map(|(x, v)| {
+            let (o, ok) = collide(&sdfs, skin, iterations, friction, x, v);
+            (
+                (o == Outcome::Inside) as u64,
+                (o == Outcome::Skin) as u64,
+                (!ok) as u64,
+            )
+        })
+        .reduce(|| (0, 0, 0), |p, q| (p.0 + q.0, p.1 + q.1, p.2 + q.2));
+    stats.penetrations_corrected += inside;
+    stats.skin_corrections += skinned;
+    stats.unresolved += unresolved;
+}
+
+/// Number of fluid particles (by their [`Position`] components) inside any [`Wall`] (d < 0).
+pub fn particles_inside(world: &mut World) -> usize {
+    let mut wq = world.query::<&Wall>();
+    let sdfs: Vec<SharedSdf> = wq.iter(world).map(|w| w.sdf.clone()).collect();
+    let mut pq = world.query_filtered::<&Position, With<FluidParticle>>();
+    let positions: Vec<Vec3> = pq.iter(world).map(|p| p.0).collect();
+    positions
+        .par_iter()
+        .filter(|p| nearest_wall(&sdfs, **p).1 < 0.0)
+        .count()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testing::world_on_floor;
+    use rainstain_mesh::{Plane, box_mesh};
+    use rainstain_sph::testing::run_system;
+
+    #[test]
+    fn a_particle_inside_the_floor_is_put_back_and_stops_sinking() {
+        let mut world = world_on_floor(&[Vec3::new(0.0, 0.01, 0.0)]);
+        world.insert_resource(WallStats::default());
+        {
+            let mut a = world.resource_mut::<FluidArrays>();
+            a.position[0] = Vec3A::new(0.0, -0.03, 0.0);
+            a.velocity[0] = Vec3A::new(1.0, -2.0, 0.0);
+        }
+        run_system(&mut world, resolve_wall_collisions);
+        let a = world.resource::<FluidArrays>();
+        assert!(
+            (a.position[0].y - 0.0025).abs() < 1e-6,
+            "{:?}",
+            a.position[0]
+        );
+        assert_eq!(a.velocity[0], Vec3A::new(1.0, 0.0, 0.0));
+        let s = *world.resource::<WallStats>();
+        assert_eq!(s.penetrations_corrected, 1);
+        assert_eq!(s.unresolved, 0);
+    }
+
+    #[test]
+    fn corners_of_a_box_and_a_floor_are_resolved() {
+        // A particle deep in the corner between a box (a mesh SDF) and the floor.
+        let mut world = world_on_floor(&[Vec3::new(0.5, 0.5, 0.5)]);
+        world.insert_resource(WallStats::default());
+        let cube = box_mesh(Vec3::new(0.0, -0.1, 0.0), Vec3::new(0.2, 0.2, 0.2));
+        let settings = rainstain_mesh::SdfSettings {
+            max_nodes: 32,
+            margin_m: 0.05,
+            ..Default::default()
+        };
+        world.spawn(Wall::from_mesh(cube, &settings).unwrap());
+        world.spawn(Wall::analytic(
+            "side",
+            Plane::through(Vec3::new(-0.05, 0.0, 0.0), Vec3::X),
+        ));
+        let starts = [
+            Vec3A::new(0.01, 0.01, 0.1),
+            Vec3A::new(0.19, 0.005, 0.19),
+            Vec3A::new(0.1, 0.19, 0.1),
+        ];
+        for start in starts {
+            world.resource_mut::<FluidArrays>().position[0] = start;
+            run_system(&mut world, resolve_wall_collisions);
+            let p = world.resource::<FluidArrays>().position[0];
+            world.resource_mut::<FluidArrays>().velocity[0] = Vec3A::ZERO;
+            let mut wq = world.query::<&Wall>();
+            let sdfs: Vec<SharedSdf> = wq.iter(&world).map(|w| w.sdf.clone()).collect();
+            let d = nearest_wall(&sdfs, Vec3::from(p)).1;
+            assert!(d >= 0.0, "from {start:?} to {p:?}: d = {d}");
+        }
+    }
+
+    #[test]
+    fn particles_inside_counts_components() {
+        let mut world = world_on_floor(&[Vec3::new(0.0, 0.01, 0.0), Vec3::new(0.0, -0.01, 0.0)]);
+        assert_eq!(particles_inside(&mut world), 1);
+    }
+}

@@ -1,0 +1,116 @@
+//! The walls' parameters (a resource).
+
+use bevy_ecs::resource::Resource;
+use serde::{Deserialize, Serialize};
+
+/// Parameters of the wall terms and the collision. Insert before the first step to change them;
+/// the systems read them every step.
+#[derive(Resource, Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct WallParams {
+    /// The paper's adhesion coefficient k_w (its "interfacial tension coefficient"), N/m³ per
+    /// unit of Z_w: the adhesion force density is `−k_w Z_w(d) n`, divided by ρ_i into an
+    /// acceleration. The paper compares 100 (weak, well under g) with 10000 (strong, several g).
+    pub adhesion_k_w: f32,
+    /// Viscosity μ between fluid and wall (wall friction), Pa·s: `μ (0 − v_i)/ρ0 Z_visc(d)`.
+    pub wall_viscosity_mu: f32,
+    /// A particle closer to a wall than this fraction of the rest spacing at the end of a step is
+    /// put back to that distance (0 = exactly on the surface).
+    pub collision_skin_spacing: f32,
+    /// Fraction of the tangential velocity removed when a particle is put back (0 = frictionless
+    /// collision, 1 = it sticks). The wall viscosity already acts on particles near the wall.
+    pub collision_friction: f32,
+    /// How many times the collision re-samples the SDF and pushes out (corners need several).
+    pub collision_iterations: u32,
+    /// Samples of each wall-weight table over [0, h] (at least 2).
+    pub table_samples: usize,
+}
+
+impl Default for WallParams {
+    fn default() -> Self {
+        Self {
+            adhesion_k_w: 1000.0,
+            wall_viscosity_mu: 0.5,
+            collision_skin_spacing: 0.25,
+            collision_friction: 0.0,
+            collision_iterations: 4,
+            table_samples: 128,
+        }
+    }
+}
+
+/// A wall parameter that cannot work.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("invalid wall parameter `{field}` = {value}: {expected}")]
+pub struct WallParamError {
+    /// The parameter's name, as in the scene file (`walls.<field>`).
+    pub field: &'static str,
+    /// The value given.
+    pub value: String,
+    /// What was expected instead.
+    pub expected: &'static str,
+}
+
+impl WallParams {
+    /// Checks every parameter. The systems never panic on bad values (they clamp them), but a
+    /// scene loader should refuse them with this message.
+    pub fn validate(&self) -> Result<(), WallParamError> {
+        let err = |field, value: f32, expected| {
+            Err(WallParamError {
+                field,
+                value: value.to_string(),
+                expected,
+            })
+        };
+        if !self.adhesion_k_w.is_finite() {
+            return err("adhesion_k_w", self.adhesion_k_w, "a finite number");
+        }
+        if !(self.wall_viscosity_mu.is_finite() && self.wall_viscosity_mu >= 0.0) {
+            return err(
+                "wall_viscosity_mu",
+                self.wall_viscosity_mu,
+                "a finite number ≥ 0",
+            );
+        }
+        if !(self.collision_skin_spacing >= 0.0 && self.collision_skin_spacing <= 1.0) {
+            return err(
+                "collision_skin_spacing",
+                self.collision_skin_spacing,
+                "in [0, 1]",
+            );
+        }
+        if !(self.collision_friction >= 0.0 && self.collision_friction <= 1.0) {
+            return err("collision_friction", self.collision_friction, "in [0, 1]");
+        }
+        if self.collision_iterations == 0 || self.collision_iterations > 64 {
+            return err(
+                "collision_iterations",
+                self.collision_iterations as f32,
+                "in 1..=64",
+            );
+        }
+        if self.table_samples < 2 || self.table_samples > 1 << 16 {
+            return err("table_samples", self.table_samples as f32, "in 2..=65536");
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid_and_bad_values_are_named() {
+        WallParams::default().validate().unwrap();
+        let bad = WallParams {
+            collision_friction: 2.0,
+            ..Default::default()
+        };
+        assert_eq!(bad.validate().unwrap_err().field, "collision_friction");
+        let bad = WallParams {
+            adhesion_k_w: f32::NAN,
+            ..Default::default()
+        };
+        assert_eq!(bad.validate().unwrap_err().field, "adhesion_k_w");
+    }
+}

@@ -1,0 +1,75 @@
+//! The wall plugins: [`WallPlugin`] = [`WallCollisionPlugin`] + [`WallWeightsPlugin`].
+
+use bevy_app::{App, Plugin, PluginGroup, PluginGroupBuilder};
+use bevy_ecs::prelude::*;
+use rainstain_sph::{DensitySet, ForceSet, GridSet, IntegrateSet, SimStep};
+
+use crate::adhesion::apply_wall_adhesion;
+use crate::collision::{WallStats, resolve_wall_collisions};
+use crate::contacts::{WallContacts, compute_wall_contacts};
+use crate::density::{add_wall_density, update_wall_tables};
+use crate::friction::apply_wall_friction;
+use crate::params::WallParams;
+use crate::pressure::apply_wall_pressure;
+use crate::tables::WallTables;
+
+/// Wall contacts (distance and normal per particle, in `GridSet::Boundary`) and the collision
+/// (in `IntegrateSet::Constrain`). Every boundary method needs it: it is what keeps particles
+/// out of objects.
+#[derive(Default)]
+pub struct WallCollisionPlugin;
+
+impl Plugin for WallCollisionPlugin {
+    fn build(&self, app: &mut App) {
+        app.init_resource::<WallParams>()
+            .init_resource::<WallContacts>()
+            .init_resource::<WallStats>();
+        app.add_systems(
+            SimStep,
+            (
+                compute_wall_contacts.in_set(GridSet::Boundary),
+                resolve_wall_collisions.in_set(IntegrateSet::Constrain),
+            ),
+        );
+    }
+}
+
+/// Harada's wall weights: the tables, and the wall density, pressure, friction and adhesion
+/// systems, each its own system. Needs the contacts of [`WallCollisionPlugin`].
+#[derive(Default)]
+pub struct WallWeightsPlugin;
+
+impl Plugin for WallWeightsPlugin {
+    fn build(&self, app: &mut App) {
+        app.init_resource::<WallParams>()
+            .init_resource::<WallContacts>()
+            .init_resource::<WallTables>();
+        app.add_systems(
+            SimStep,
+            (
+                update_wall_tables.in_set(GridSet::Boundary),
+                add_wall_density.in_set(DensitySet::Boundary),
+                (
+                    apply_wall_pressure,
+                    apply_wall_friction,
+                    apply_wall_adhesion,
+                )
+                    .chain()
+                    .in_set(ForceSet::Boundary),
+            ),
+        );
+    }
+}
+
+/// All of the walls: [`WallCollisionPlugin`] and [`WallWeightsPlugin`]. Swap the boundary
+/// method with `WallPlugin.build().disable::<WallWeightsPlugin>().add(OtherMethod)`.
+#[derive(Default)]
+pub struct WallPlugin;
+
+impl PluginGroup for WallPlugin {
+    fn build(self) -> PluginGroupBuilder {
+        PluginGroupBuilder::start::<Self>()
+            .add(WallCollisionPlugin)
+            .add(WallWeightsPlugin)
+    }
+}

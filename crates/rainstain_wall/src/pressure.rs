@@ -1,0 +1,57 @@
+//! Forces stage, boundary: the wall's pressure force.
+//!
+//! Reading of METHOD.md: the wall particles get the fluid particle's own pressure and density
+//! (p_j = p_i, ρ_j = ρ_i); the symmetric pressure sum then gives the force density
+//! `f = (p_i/ρ_i) Z_press(d) n`, and the acceleration is `f/ρ_i = p_i Z_press(d) n / ρ_i²`.
+
+use bevy_ecs::prelude::*;
+use rainstain_sph::FluidArrays;
+use rayon::prelude::*;
+
+use crate::contacts::WallContacts;
+use crate::tables::WallTables;
+
+/// a_i += p_i Z_press(d_i) n_i / ρ_i² (pushes away from the wall where p_i > 0).
+pub fn apply_wall_pressure(
+    tables: Res<WallTables>,
+    contacts: Res<WallContacts>,
+    mut arrays: ResMut<FluidArrays>,
+) {
+    if contacts.len() != arrays.len() {
+        return;
+    }
+    let a = &mut *arrays;
+    let (rho, p) = (&a.density, &a.pressure);
+    a.acceleration
+        .par_iter_mut()
+        .enumerate()
+        .with_min_len(4096)
+        .for_each(|(i, acc)| {
+            if !contacts.in_contact(i) || rho[i] <= 0.0 {
+                return;
+            }
+            let z = tables.z_press(contacts.distance_m[i]);
+            *acc += contacts.normal[i] * (p[i] * z / (rho[i] * rho[i]));
+        });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testing::world_on_floor;
+    use glam::Vec3;
+    use rainstain_sph::testing::run_system;
+
+    #[test]
+    fn pushes_a_compressed_particle_off_the_wall() {
+        let mut world = world_on_floor(&[Vec3::new(0.0, 0.004, 0.0)]);
+        world.resource_mut::<FluidArrays>().pressure[0] = 200.0;
+        run_system(&mut world, apply_wall_pressure);
+        let a = world.resource::<FluidArrays>();
+        let t = world.resource::<WallTables>();
+        let want = 200.0 * t.z_press(0.004) / (a.density[0] * a.density[0]);
+        assert!(want > 0.0);
+        assert!((a.acceleration[0].y - want).abs() < 1e-3 * want);
+        assert_eq!(a.acceleration[0].x, 0.0);
+    }
+}
