@@ -66,3 +66,6 @@ pub use rate::{
     mm_per_hour_to_particles_per_s, particle_volume_m3, particles_per_s_to_mm_per_hour,
 };
 pub use spawn::{ParticleSpawner, QueuedThisStep};
+
+#[cfg(test)]
+mod test_util;

@@ -248,3 +248,263 @@ impl Plugin for RainEmitterPlugin {
             .add_systems(SimStep, emit_rain.in_set(SimSet::Emit));
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rate::particle_volume_m3;
+    use crate::test_util::*;
+
+    /// 1000 drops/s over the unit square at 1 m.
+    fn rain(seed: u64) -> RainEmitter {
+        RainEmitter::new(
+            Vec2::splat(-0.5),
+            Vec2::splat(0.5),
+            1.0,
+            RainIntensity::DropsPerSecondPerM2(1000.0),
+            seed,
+        )
+    }
+
+    #[test]
+    fn rate_is_right_for_a_fixed_dt() {
+        let mut app = app(fixed_params(), RainEmitterPlugin);
+        let w = app.world_mut();
+        w.spawn(rain(1));
+        run_until(w, 1.0);
+        // The last step emitted for [t, t + dt): 1 s in all.
+        assert_close(emitted(w) as f64, 1000.0, 0.02);
+        assert!((emitted(w) as i64 - 1000).abs() <= 1, "{}", emitted(w));
+    }
+
+    #[test]
+    fn rate_is_right_for_a_varying_dt() {
+        let mut app = app(fixed_params(), RainEmitterPlugin);
+        let w = app.world_mut();
+        w.spawn(rain(2));
+        let mut i = 0u64;
+        while w.resource::<SimClock>().time_s < 1.0 {
+            // dt between 1e-4 and 5e-4 s in an irregular pattern.
+            let dt = 1e-4 + 4e-4 * ((i * 7919) % 13) as f32 / 12.0;
+            w.resource_mut::<SphParams>().time_step = TimeStepMode::Fixed { dt_s: dt };
+            rainstain_sph::step(w).unwrap();
+            i += 1;
+        }
+        assert_close(emitted(w) as f64, 1000.0, 0.02);
+    }
+
+    #[test]
+    fn rate_is_right_with_the_adaptive_dt() {
+        let mut app = app(SphParams::default(), RainEmitterPlugin);
+        let w = app.world_mut();
+        w.spawn(rain(3));
+        run_until(w, 1.0);
+        assert_close(emitted(w) as f64, 1000.0, 0.02);
+    }
+
+    #[test]
+    fn mm_per_hour_uses_the_particle_volume() {
+        let params = SphParams::default();
+        let vol = particle_volume_m3(&params);
+        let r = RainEmitter::new(
+            Vec2::ZERO,
+            Vec2::new(2.0, 0.5),
+            1.0,
+            RainIntensity::MmPerHour(50.0),
+            0,
+        );
+        let want = 50.0 / 3.6e6 * 1.0 / vol;
+        assert!((r.particles_per_s(vol) - want).abs() < 1e-9 * want);
+        // One particle is close to one lattice cell of water.
+        let cell = (params.spacing_m as f64).powi(3);
+        assert!((vol / cell - 1.0).abs() < 0.1, "{vol} vs {cell}");
+    }
+
+    #[test]
+    fn drops_start_in_the_rectangle_and_band_with_the_velocity() {
+        let mut app = app(fixed_params(), RainEmitterPlugin);
+        let w = app.world_mut();
+        let wind = Vec3::new(1.0, 0.0, 0.5);
+        let mut r = rain(4).with_wind(wind).with_drop_speed(5.0);
+        r.intensity = RainIntensity::DropsPerSecondPerM2(400_000.0);
+        let (lo, hi) = (r.area_min, r.area_max);
+        w.spawn(r);
+        let drops = spawn_once(w, emit_rain);
+        assert_eq!(drops.len(), 200);
+        let band = 5.0 * DT_S;
+        let (mut ymin, mut ymax) = (f32::MAX, f32::MIN);
+        for (p, v) in &drops {
+            assert!(
+                p.x >= lo.x && p.x < hi.x && p.z >= lo.y && p.z < hi.y,
+                "{p}"
+            );
+            assert!(p.y >= 1.0 && p.y <= 1.0 + band * 1.0001, "{p}");
+            assert_eq!(*v, Vec3::new(0.0, -5.0, 0.0) + wind);
+            ymin = ymin.min(p.y);
+            ymax = ymax.max(p.y);
+        }
+        assert!(ymax - ymin > 0.8 * band, "heights are spread over the band");
+    }
+
+    #[test]
+    fn slant_sets_a_horizontal_wind() {
+        let r = rain(0)
+            .with_drop_speed(4.0)
+            .with_slant(Vec2::new(0.0, 2.0), std::f32::consts::FRAC_PI_4);
+        assert!((r.wind_m_s - Vec3::new(0.0, 0.0, 4.0)).length() < 1e-5);
+        let v = r.drop_velocity();
+        assert!((v.z / -v.y - 1.0).abs() < 1e-5, "45°");
+    }
+
+    fn sample(seed: u64, steps: usize) -> Vec<(Vec3, Vec3)> {
+        let mut r = rain(seed);
+        let mut out = Vec::new();
+        for i in 0..steps {
+            let wdw = r.advance(i as f64 * 1e-3, 1e-3, 1e-6);
+            r.sample_drops(&wdw, wdw.count, &mut out);
+        }
+        out
+    }
+
+    #[test]
+    fn same_seed_same_drops_different_seed_different_drops() {
+        let a = sample(11, 50);
+        assert_eq!(a.len(), 50);
+        assert_eq!(a, sample(11, 50));
+        let b = sample(12, 50);
+        assert_eq!(b.len(), a.len());
+        assert!(a.iter().zip(&b).all(|(x, y)| x.0 != y.0));
+    }
+
+    #[test]
+    fn same_seed_same_run() {
+        let run = |seed| {
+            let mut app = app(fixed_params(), RainEmitterPlugin);
+            let w = app.world_mut();
+            w.spawn(rain(seed));
+            run_until(w, 0.05);
+            particles(w)
+        };
+        let a = run(5);
+        assert!(a.len() > 40);
+        assert_eq!(a, run(5));
+        assert_ne!(a, run(6));
+    }
+
+    #[test]
+    fn a_deserialised_emitter_resumes_exactly() {
+        let mut r = rain(9);
+        let mut out = Vec::new();
+        for i in 0..7 {
+            let wdw = r.advance(i as f64 * 1.3e-3, 1.3e-3, 1e-6);
+            r.sample_drops(&wdw, wdw.count, &mut out);
+        }
+        let json = serde_json::to_string(&r).unwrap();
+        let mut copy: RainEmitter = serde_json::from_str(&json).unwrap();
+        assert_eq!(copy, r);
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        for i in 7..20 {
+            let wa = r.advance(i as f64 * 1.3e-3, 1.3e-3, 1e-6);
+            r.sample_drops(&wa, wa.count, &mut a);
+            let wb = copy.advance(i as f64 * 1.3e-3, 1.3e-3, 1e-6);
+            copy.sample_drops(&wb, wb.count, &mut b);
+        }
+        assert!(!a.is_empty());
+        assert_eq!(a, b);
+    }
+
+    #[test]
+    fn rain_starts_and_stops_on_time() {
+        let mut app = app(fixed_params(), RainEmitterPlugin);
+        let w = app.world_mut();
+        w.spawn(rain(7).with_times(0.05, Some(0.15)));
+        run_until(w, 0.05 - 2.0 * DT_S as f64);
+        assert_eq!(emitted(w), 0, "not before start_s");
+        run_until(w, 0.15);
+        let at_stop = emitted(w);
+        assert!((at_stop as i64 - 100).abs() <= 1, "{at_stop}");
+        run_until(w, 0.3);
+        assert_eq!(emitted(w), at_stop, "nothing after stop_s");
+    }
+
+    #[test]
+    fn the_particle_ceiling_is_respected() {
+        let mut app = app(fixed_params(), RainEmitterPlugin);
+        let w = app.world_mut();
+        w.resource_mut::<ParticleLimit>().max_particles = 30;
+        w.spawn(rain(8));
+        w.spawn(rain(9));
+        for _ in 0..200 {
+            rainstain_sph::step(w).unwrap();
+            assert!(w.query::<&FluidParticle>().iter(w).count() <= 30);
+        }
+        assert_eq!(emitted(w), 30);
+        assert!(w.resource::<ParticleLimit>().reached);
+    }
+
+    #[test]
+    fn validation_names_the_field() {
+        let cases: Vec<(RainEmitter, &str)> = vec![
+            (
+                RainEmitter {
+                    area_max: Vec2::new(-0.5, 0.5),
+                    ..rain(0)
+                },
+                "area_max.x",
+            ),
+            (
+                RainEmitter {
+                    area_max: Vec2::new(0.5, -0.6),
+                    ..rain(0)
+                },
+                "area_max.z",
+            ),
+            (
+                RainEmitter {
+                    area_min: Vec2::new(f32::NAN, 0.0),
+                    ..rain(0)
+                },
+                "area_min",
+            ),
+            (
+                RainEmitter {
+                    intensity: RainIntensity::MmPerHour(0.0),
+                    ..rain(0)
+                },
+                "intensity",
+            ),
+            (
+                RainEmitter {
+                    intensity: RainIntensity::DropsPerSecondPerM2(f32::INFINITY),
+                    ..rain(0)
+                },
+                "intensity",
+            ),
+            (rain(0).with_drop_speed(-1.0), "drop_speed_m_s"),
+            (rain(0).with_wind(Vec3::new(0.0, f32::NAN, 0.0)), "wind_m_s"),
+            (rain(0).with_times(1.0, Some(1.0)), "stop_s"),
+            (rain(0).with_times(f64::NAN, None), "start_s"),
+            (
+                RainEmitter {
+                    height_m: f32::INFINITY,
+                    ..rain(0)
+                },
+                "height_m",
+            ),
+        ];
+        for (r, field) in cases {
+            let e = r.validate().unwrap_err();
+            assert!(e.contains(&format!("`{field}`")), "{field}: {e}");
+        }
+        rain(0).validate().unwrap();
+    }
+
+    #[test]
+    fn an_invalid_emitter_emits_nothing_and_does_not_panic() {
+        let mut app = app(fixed_params(), RainEmitterPlugin);
+        let w = app.world_mut();
+        w.spawn(rain(0).with_drop_speed(f32::NAN));
+        run_until(w, 0.01);
+        assert_eq!(emitted(w), 0);
+    }
+}
