@@ -161,3 +161,21 @@ fn reference_scene_documents_every_field() {
         "scenes/reference.ron lacks: {missing:?}"
     );
 }
+
+#[test]
+fn bunny_override_to_the_shared_test_model() {
+    let mut scene = load("bunny.ron");
+    scene
+        .apply_override("objects.0.shape.path=../../shared/models/stanford-bunny-closed.obj")
+        .unwrap();
+    scene.validate().unwrap();
+    let Shape::Mesh(mesh) = &scene.objects[0].shape else {
+        panic!("the bunny is a mesh")
+    };
+    let path = scene.resolve_path(&mesh.path);
+    if scenes_dir().join("../../shared/models").exists() {
+        assert!(path.exists(), "{} does not exist", path.display());
+    } else {
+        eprintln!("skipped: no shared/models beside the repository");
+    }
+}
