@@ -1,0 +1,200 @@
+//! The paper's adhesion (k_w = 100 versus k_w = 10000, everything else the same) with Harada's
+//! wall weights: a droplet under a ceiling, water down a 60° incline, water over a sphere.
+//!
+//! Run with `--nocapture` to see the numbers.
+
+use bevy_app::App;
+use bevy_ecs::prelude::*;
+use glam::Vec3;
+use rainstain_mesh::{Plane, SdfSettings, uv_sphere};
+use rainstain_sph::prelude::*;
+use rainstain_wall::{Wall, WallParams, WallPlugin, WallStats, particles_inside};
+
+const S: f32 = 0.01;
+const H: f32 = 0.02;
+
+fn sph_params() -> SphParams {
+    let mut p = SphParams {
+        spacing_m: S,
+        support_radius_m: H,
+        // The core's default: no tension. A free block at the rest spacing has a density well
+        // under ρ0 at its surface, and with tension it collapses violently (tensile
+        // instability). So the fluid has no cohesion, and adhesion holds what is within h.
+        clamp_negative_pressure: true,
+        ..Default::default()
+    };
+    p.time_step = TimeStepMode::Fixed {
+        dt_s: p.max_stable_dt_s(),
+    };
+    p
+}
+
+fn app(k_w: f32) -> App {
+    let mut app = App::new();
+    app.insert_resource(sph_params());
+    app.insert_resource(WallParams {
+        adhesion_k_w: k_w,
+        ..Default::default()
+    });
+    app.add_plugins((SphPlugin, WallPlugin));
+    app.finish();
+    app.cleanup();
+    app
+}
+
+/// Spawns a block of `n` lattice points in the frame (`u`, `v`, `w`) at `origin`, the first
+/// layer at half a spacing along `v`.
+fn spawn_block(world: &mut World, origin: Vec3, axes: [Vec3; 3], n: [u32; 3], vel: Vec3) -> usize {
+    let mut count = 0;
+    for i in 0..n[0] {
+        for j in 0..n[1] {
+            for k in 0..n[2] {
+                let p = origin
+                    + axes[0] * (i as f32 - (n[0] - 1) as f32 * 0.5) * S
+                    + axes[1] * (j as f32 + 0.5) * S
+                    + axes[2] * (k as f32 - (n[2] - 1) as f32 * 0.5) * S;
+                world.spawn((FluidParticle, Position(p), Velocity(vel)));
+                count += 1;
+            }
+        }
+    }
+    count
+}
+
+fn positions_velocities(world: &mut World) -> Vec<(Vec3, Vec3)> {
+    let mut q = world.query_filtered::<(&Position, &Velocity), With<FluidParticle>>();
+    q.iter(world).map(|(p, v)| (p.0, v.0)).collect()
+}
+
+fn time(world: &World) -> f64 {
+    world.resource::<SimClock>().time_s
+}
+
+/// The droplet under a ceiling: the time (s) until no particle is within h of it any more,
+/// capped at `t_max`.
+fn ceiling_attach_time(k_w: f32, t_max: f64) -> (f64, usize) {
+    let mut app = app(k_w);
+    let world = app.world_mut();
+    // The ceiling y = 0, fluid below.
+    world.spawn(Wall::analytic("ceiling", Plane::through(Vec3::ZERO, -Vec3::Y)));
+    let n = spawn_block(world, Vec3::ZERO, [Vec3::X, -Vec3::Y, Vec3::Z], [6, 2, 6], Vec3::ZERO);
+    assert_eq!(n, 72);
+    let mut in_contact = n;
+    while time(world) < t_max {
+        rainstain_sph::step(world).expect("stable");
+        in_contact = positions_velocities(world)
+            .iter()
+            .filter(|(p, _)| -p.y < H)
+            .count();
+        if in_contact == 0 {
+            break;
+        }
+    }
+    assert_eq!(particles_inside(world), 0);
+    (time(world), in_contact)
+}
+
+#[test]
+fn droplet_hangs_under_a_ceiling_only_with_strong_adhesion() {
+    let (t_strong, touching) = ceiling_attach_time(10000.0, 1.0);
+    let (t_weak, _) = ceiling_attach_time(100.0, 1.0);
+    eprintln!(
+        "ceiling: k_w = 10000 attached for {t_strong:.3} s ({touching} of 72 particles within h \
+         at the end); k_w = 100 detached after {t_weak:.3} s"
+    );
+    assert!(t_strong >= 1.0 && touching > 0, "k_w = 10000 let go at {t_strong} s");
+    assert!(t_weak < 0.3, "k_w = 100 still attached at {t_weak} s");
+}
+
+/// Water released on a 60° incline: its mean speed along the slope (m/s) after `t` seconds.
+fn incline_speed(k_w: f32, t: f64) -> (f32, f32) {
+    let theta = 60f32.to_radians();
+    let n = Vec3::new(-theta.sin(), theta.cos(), 0.0);
+    let down = Vec3::new(-theta.cos(), -theta.sin(), 0.0);
+    let mut app = app(k_w);
+    let world = app.world_mut();
+    world.spawn(Wall::analytic("incline", Plane::through(Vec3::ZERO, n)));
+    spawn_block(world, Vec3::ZERO, [down, n, Vec3::Z], [6, 3, 6], Vec3::ZERO);
+    while time(world) < t {
+        rainstain_sph::step(world).expect("stable");
+    }
+    assert_eq!(particles_inside(world), 0);
+    let pv = positions_velocities(world);
+    let speed = pv.iter().map(|(_, v)| v.dot(down)).sum::<f32>() / pv.len() as f32;
+    let on_wall = pv.iter().filter(|(p, _)| p.dot(n) < H).count() as f32 / pv.len() as f32;
+    (speed, on_wall)
+}
+
+#[test]
+fn water_runs_slower_down_an_incline_with_strong_adhesion() {
+    let t = 0.3;
+    let (fast, wet_weak) = incline_speed(100.0, t);
+    let (slow, wet_strong) = incline_speed(10000.0, t);
+    let free = 9.81 * 60f32.to_radians().sin() * t as f32;
+    eprintln!(
+        "incline 60°, after {t} s: mean speed along the slope k_w = 100: {fast:.3} m/s \
+         ({:.0}% within h), k_w = 10000: {slow:.3} m/s ({:.0}% within h); frictionless {free:.3}",
+        wet_weak * 100.0,
+        wet_strong * 100.0
+    );
+    assert!(fast > 0.0 && slow >= 0.0);
+    assert!(slow < 0.95 * fast, "strong adhesion should slow the water: {slow} vs {fast}");
+}
+
+/// Water dropped on the top of a sphere: per particle, the largest polar angle (degrees from
+/// the top, about the centre) it reached while within h of the surface. Returns the median and
+/// the 90th percentile over the particles that touched.
+fn sphere_leave_angles(k_w: f32, t: f64) -> (f32, f32) {
+    let r = 0.08;
+    let mesh = uv_sphere(Vec3::ZERO, r, 48);
+    let settings = SdfSettings {
+        max_nodes: 64,
+        margin_m: 2.0 * H,
+        ..Default::default()
+    };
+    let mut app = app(k_w);
+    let world = app.world_mut();
+    world.spawn(Wall::from_mesh(mesh, &settings).expect("sphere SDF"));
+    // A block sitting on the top, a little off the pole, pushed gently along +x.
+    spawn_block(
+        world,
+        Vec3::new(0.02, r, 0.0),
+        [Vec3::X, Vec3::Y, Vec3::Z],
+        [5, 3, 5],
+        Vec3::new(0.3, 0.0, 0.0),
+    );
+    let mut max_angle: std::collections::HashMap<Entity, f32> = Default::default();
+    let mut q = world.query_filtered::<(Entity, &Position), With<FluidParticle>>();
+    while time(world) < t {
+        rainstain_sph::step(world).expect("stable");
+        for (e, p) in q.iter(world) {
+            let dist = p.0.length() - r;
+            if dist < H {
+                let angle = (p.0.y / p.0.length()).clamp(-1.0, 1.0).acos().to_degrees();
+                let m = max_angle.entry(e).or_insert(0.0);
+                *m = m.max(angle);
+            }
+        }
+    }
+    assert_eq!(particles_inside(world), 0);
+    assert_eq!(world.resource::<WallStats>().unresolved, 0);
+    let mut a: Vec<f32> = max_angle.into_values().collect();
+    assert!(!a.is_empty());
+    a.sort_by(f32::total_cmp);
+    (a[a.len() / 2], a[a.len() * 9 / 10])
+}
+
+#[test]
+fn water_follows_a_sphere_further_round_with_strong_adhesion() {
+    let t = 0.5;
+    let (weak_med, weak_p90) = sphere_leave_angles(100.0, t);
+    let (strong_med, strong_p90) = sphere_leave_angles(10000.0, t);
+    eprintln!(
+        "sphere: angle from the top where the water leaves (median / 90th percentile): \
+         k_w = 100: {weak_med:.1}° / {weak_p90:.1}°, k_w = 10000: {strong_med:.1}° / {strong_p90:.1}°"
+    );
+    assert!(
+        strong_med > weak_med + 10.0,
+        "strong adhesion should hold the water further round: {strong_med} vs {weak_med}"
+    );
+}
