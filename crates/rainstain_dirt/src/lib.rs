@@ -1,5 +1,66 @@
-//! Dirt volumes for rainstain: what every dirt model shares.
+//! Dirt for rainstain: what every dirt model shares.
+//!
+//! * [`DirtVolume`]: a voxel grid with one channel (kg per voxel) per dirt kind, on the same
+//!   entity as the object's `Wall`. Models deposit at and take from the **surface point**
+//!   `x − d·n` under a particle ([`surface_point`]) through the trilinear stencil
+//!   ([`DirtVolume::deposit_at`], [`DirtVolume::take_at`]), both exactly conservative.
+//! * [`CarriedDirt`]: kilograms of each [`DirtKind`] a fluid particle carries.
+//! * [`SurfaceContact`] and [`DirtContacts`]: which particle touches which wall this step, in a
+//!   fixed (slot) order, so deposits do not depend on the thread count.
+//! * [`DirtLedger`]: initial = on surface + carried + left the domain (+ removed otherwise),
+//!   recounted every step; [`DirtLedger::check`] tests it.
+//! * [`Evaporation`]: resting water dries, leaving its dirt where it rests.
+//!
+//! [`DirtPlugin`] adds all that and names no model; the insoluble and soluble models are the
+//! plugins `rainstain_dirt_insoluble` and `rainstain_dirt_soluble`. A model registers its kind
+//! with [`register_kind`] and adds systems to [`DirtSet::Transfer`].
+//!
+//! ```
+//! use bevy_app::App;
+//! use bevy_ecs::prelude::*;
+//! use glam::Vec3;
+//! use rainstain_dirt::{DirtLedger, DirtPlugin, DirtVolume, INSOLUBLE};
+//!
+//! // A volume around a 1 m cube, 5 cm voxels, with 1 g of dust dropped on its top face.
+//! let mut v = DirtVolume::around_box(Vec3::ZERO, Vec3::ONE, 0.1, 0.05).unwrap();
+//! let dust = v.ensure_channel(INSOLUBLE);
+//! v.deposit_at(dust, Vec3::new(0.5, 1.0, 0.5), 1e-3);
+//! assert!((v.total_kg(dust) - 1e-3).abs() < 1e-15);
+//! // One take gets at most the amount sampled there, and exactly what it gets leaves the voxels.
+//! let here = v.sample(dust, Vec3::new(0.5, 1.0, 0.5));
+//! let got = v.take_at(dust, Vec3::new(0.5, 1.0, 0.5), 1.0);
+//! assert!((got - here).abs() < 1e-15);
+//! assert!((v.total_kg(dust) + got - 1e-3).abs() < 1e-15);
+//!
+//! // The plugin, next to the SPH core; a step with no dirt balances trivially.
+//! let mut app = App::new();
+//! app.add_plugins((rainstain_sph::SphPlugin, DirtPlugin));
+//! let world = app.world_mut();
+//! rainstain_sph::step(world).unwrap();
+//! assert!(world.resource::<DirtLedger>().check(1e-6).is_ok());
+//! ```
 
+mod carried;
+mod contact;
+mod evaporation;
+mod kinds;
+mod ledger;
+mod plugin;
+mod removal;
+mod surface;
 mod volume;
 
-pub use volume::{DirtChannel, DirtVolume};
+pub use carried::CarriedDirt;
+pub use contact::{
+    Contact, ContactEvent, ContactParams, DirtContacts, SurfaceContact, update_contacts,
+};
+pub use evaporation::{Evaporation, evaporate_resting};
+pub use kinds::{DirtKind, DirtKinds, INSOLUBLE, MAX_DIRT_KINDS, SOLUBLE};
+pub use ledger::{ConservationError, DirtLedger, KindLedger, update_ledger};
+pub use plugin::{
+    DirtPlugin, DirtSet, DirtVolumeSettings, attach_volumes, insert_missing_components,
+    register_kind, sync_channels,
+};
+pub use removal::book_removed_particles;
+pub use surface::surface_point;
+pub use volume::{DirtChannel, DirtVolume, VolumeError};

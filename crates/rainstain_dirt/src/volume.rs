@@ -49,7 +49,8 @@ impl DirtVolume {
 
     /// Linear index of voxel `(i, j, k)` (x fastest).
     pub fn index(&self, i: u32, j: u32, k: u32) -> usize {
-        (i as usize) + (self.dims.x as usize) * ((j as usize) + (self.dims.y as usize) * (k as usize))
+        (i as usize)
+            + (self.dims.x as usize) * ((j as usize) + (self.dims.y as usize) * (k as usize))
     }
 
     /// The centre of voxel `(i, j, k)`, metres.
@@ -90,7 +91,10 @@ impl DirtVolume {
         let g = (p - self.origin) / self.voxel_size_m - 0.5;
         let max = (self.dims.as_vec3() - 1.0).max(Vec3::ZERO);
         let g = g.clamp(Vec3::ZERO, max);
-        let base = g.floor().as_uvec3().min(self.dims.saturating_sub(UVec3::ONE));
+        let base = g
+            .floor()
+            .as_uvec3()
+            .min(self.dims.saturating_sub(UVec3::ONE));
         let f = g - base.as_vec3();
         let mut out = [(0usize, 0f64); 8];
         for (n, slot) in out.iter_mut().enumerate() {
@@ -111,5 +115,196 @@ impl DirtVolume {
             .iter()
             .map(|&(i, w)| data[i] * w)
             .sum()
+    }
+}
+
+/// Why a volume could not be laid out.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum VolumeError {
+    /// The voxel size is not a positive finite number.
+    #[error("dirt volume: voxel size must be positive and finite, got {0} m")]
+    BadVoxelSize(f32),
+    /// The box is empty or not finite (an empty mesh, NaN coordinates).
+    #[error("dirt volume: bounds are empty or not finite ({min:?} .. {max:?})")]
+    BadBounds {
+        /// Minimum corner, metres.
+        min: Vec3,
+        /// Maximum corner, metres.
+        max: Vec3,
+    },
+    /// The grid would hold more than [`DirtVolume::MAX_VOXELS`] voxels.
+    #[error("dirt volume: {0} voxels is too many (at most {max}); use larger voxels", max = DirtVolume::MAX_VOXELS)]
+    TooManyVoxels(u64),
+}
+
+impl DirtVolume {
+    /// The most voxels a volume built by [`DirtVolume::around_box`] may have (64 M, 512 MB per
+    /// channel), so a typo in the voxel size cannot exhaust memory.
+    pub const MAX_VOXELS: u64 = 64 << 20;
+
+    /// A volume around the box `[min, max]` grown by `margin_m` on every side, with cubic voxels
+    /// of `voxel_size_m` (use at most the SDF's cell size so the volume is at least as fine).
+    pub fn around_box(
+        min: Vec3,
+        max: Vec3,
+        margin_m: f32,
+        voxel_size_m: f32,
+    ) -> Result<Self, VolumeError> {
+        if !(voxel_size_m.is_finite() && voxel_size_m > 0.0) {
+            return Err(VolumeError::BadVoxelSize(voxel_size_m));
+        }
+        let margin = if margin_m.is_finite() {
+            margin_m.abs()
+        } else {
+            0.0
+        };
+        let (lo, hi) = (min - margin, max + margin);
+        if !(lo.is_finite() && hi.is_finite()) || hi.cmplt(lo).any() {
+            return Err(VolumeError::BadBounds { min, max });
+        }
+        let n = ((hi - lo).max(Vec3::splat(voxel_size_m)) / voxel_size_m)
+            .ceil()
+            .as_dvec3();
+        let count = n.x * n.y * n.z;
+        if count > Self::MAX_VOXELS as f64 {
+            return Err(VolumeError::TooManyVoxels(count as u64));
+        }
+        Ok(Self::covering(lo, hi, voxel_size_m))
+    }
+
+    /// A volume around a mesh's bounds grown by `margin_m`, voxels of `voxel_size_m`.
+    pub fn around_mesh(
+        mesh: &rainstain_mesh::TriMesh,
+        margin_m: f32,
+        voxel_size_m: f32,
+    ) -> Result<Self, VolumeError> {
+        let (min, max) = mesh.bounds();
+        Self::around_box(min, max, margin_m, voxel_size_m)
+    }
+
+    /// The box covered by the voxels, `(min, max)` in metres.
+    pub fn bounds(&self) -> (Vec3, Vec3) {
+        (
+            self.origin,
+            self.origin + self.dims.as_vec3() * self.voxel_size_m,
+        )
+    }
+
+    /// Total amount of dirt kind `name`, kilograms (0 if the channel is missing).
+    pub fn channel_total_kg(&self, name: &str) -> f64 {
+        self.channel(name).map_or(0.0, |c| c.amount_kg.iter().sum())
+    }
+
+    /// Adds `kg` of `channel` at point `p` through the trilinear stencil (weights sum to 1, so
+    /// exactly `kg` is added, up to rounding). Returns the amount added: 0 for a missing channel
+    /// or an amount that is negative or not finite.
+    pub fn deposit_at(&mut self, channel: usize, p: Vec3, kg: f64) -> f64 {
+        if !(kg.is_finite() && kg > 0.0 && p.is_finite()) || channel >= self.channels.len() {
+            return 0.0;
+        }
+        let stencil = self.trilinear_stencil(p);
+        let count = self.voxel_count();
+        let data = &mut self.channels[channel].amount_kg;
+        if data.len() != count {
+            return 0.0;
+        }
+        // The f32 weights sum to 1 only to ~1e-7: normalise in f64 so the deposit is exact to
+        // ~1e-16, and every part is non-negative (a deposit never lowers a voxel).
+        let wsum: f64 = stencil.iter().map(|&(_, w)| w.max(0.0)).sum();
+        if wsum <= 0.0 {
+            return 0.0;
+        }
+        for &(i, w) in &stencil {
+            data[i] += kg * (w.max(0.0) / wsum);
+        }
+        kg
+    }
+
+    /// Takes up to `want_kg` of `channel` from the stencil at `p`, each voxel giving in
+    /// proportion to its weighted content `w_i · m_i`, so no voxel gives more than it holds.
+    /// At most the sampled amount `Σ w_i m_i` can be taken. Returns the amount taken, which is
+    /// exactly what left the voxels.
+    pub fn take_at(&mut self, channel: usize, p: Vec3, want_kg: f64) -> f64 {
+        if !(want_kg.is_finite() && want_kg > 0.0 && p.is_finite())
+            || channel >= self.channels.len()
+        {
+            return 0.0;
+        }
+        let stencil = self.trilinear_stencil(p);
+        let count = self.voxel_count();
+        let data = &mut self.channels[channel].amount_kg;
+        if data.len() != count {
+            return 0.0;
+        }
+        let available: f64 = stencil.iter().map(|&(i, w)| w * data[i].max(0.0)).sum();
+        if available <= 0.0 {
+            return 0.0;
+        }
+        let f = (want_kg / available).min(1.0);
+        let mut taken = 0.0;
+        for &(i, w) in &stencil {
+            let before = data[i];
+            let part = (f * w * before.max(0.0)).min(before.max(0.0));
+            data[i] = before - part;
+            // Count what actually left the voxel (after rounding), so the books balance.
+            taken += before - data[i];
+        }
+        taken
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn volume() -> (DirtVolume, usize) {
+        let mut v = DirtVolume::around_box(Vec3::ZERO, Vec3::ONE, 0.1, 0.1).unwrap();
+        let c = v.ensure_channel("dust");
+        (v, c)
+    }
+
+    #[test]
+    fn deposit_is_exact_and_never_negative() {
+        let (mut v, c) = volume();
+        let mut expected = 0.0;
+        for i in 0..1000 {
+            let p = Vec3::new(i as f32 * 0.0013, 0.5 + (i % 7) as f32 * 0.01, 1.0);
+            v.deposit_at(c, p, 1e-6 * (1 + i % 5) as f64);
+            expected += 1e-6 * (1 + i % 5) as f64;
+        }
+        assert!((v.total_kg(c) - expected).abs() < 1e-12 * expected);
+        assert!(v.channels[c].amount_kg.iter().all(|&m| m >= 0.0));
+        // Bad input adds nothing and does not panic.
+        assert_eq!(v.deposit_at(c, Vec3::NAN, 1.0), 0.0);
+        assert_eq!(v.deposit_at(c, Vec3::ZERO, f64::NAN), 0.0);
+        assert_eq!(v.deposit_at(c, Vec3::ZERO, -1.0), 0.0);
+        assert_eq!(v.deposit_at(99, Vec3::ZERO, 1.0), 0.0);
+    }
+
+    #[test]
+    fn take_is_proportional_bounded_and_exact() {
+        let (mut v, c) = volume();
+        let p = Vec3::new(0.52, 1.0, 0.47);
+        v.deposit_at(c, p, 1e-3);
+        let q = Vec3::new(0.55, 1.02, 0.45);
+        let before = v.total_kg(c);
+        let got = v.take_at(c, q, 1e-4);
+        assert!((got - 1e-4).abs() < 1e-15, "{got}");
+        assert!((before - v.total_kg(c) - got).abs() < 1e-18);
+        let rest = v.take_at(c, q, 1.0);
+        assert!(rest > 0.0 && rest <= v.sample(c, q) + rest);
+        assert!(v.channels[c].amount_kg.iter().all(|&m| m >= 0.0));
+        assert!((before - v.total_kg(c) - got - rest).abs() < 1e-18);
+        assert_eq!(v.take_at(c, Vec3::splat(f32::NAN), 1.0), 0.0);
+    }
+
+    #[test]
+    fn bad_layouts_are_refused() {
+        assert!(DirtVolume::around_box(Vec3::ZERO, Vec3::ONE, 0.0, 0.0).is_err());
+        assert!(DirtVolume::around_box(Vec3::ZERO, Vec3::ONE, 0.0, f32::NAN).is_err());
+        assert!(DirtVolume::around_box(Vec3::ZERO, Vec3::ONE, 0.0, 1e-5).is_err());
+        assert!(DirtVolume::around_box(Vec3::ONE, Vec3::ZERO, 0.0, 0.1).is_err());
+        let empty = rainstain_mesh::TriMesh::default();
+        assert!(DirtVolume::around_mesh(&empty, 0.1, 0.1).is_err());
     }
 }

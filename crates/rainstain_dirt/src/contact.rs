@@ -1,0 +1,201 @@
+//! Which particles touch which dirty wall, this step: the input of every dirt model.
+
+use bevy_ecs::prelude::*;
+use glam::{Vec3, Vec3A};
+use rainstain_sph::{FluidArrays, SimClock, SphParams};
+use rainstain_wall::Wall;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::evaporation::Evaporation;
+use crate::surface::surface_point;
+use crate::volume::DirtVolume;
+
+/// How contact with a wall is decided.
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ContactParams {
+    /// A particle closer than this to a wall touches it, metres. `None`: the SPH support
+    /// radius h (where the wall forces act).
+    pub contact_distance_m: Option<f32>,
+}
+
+impl ContactParams {
+    /// The contact distance in metres for `sph` (finite and ≥ 0).
+    pub fn distance_m(&self, sph: &SphParams) -> f32 {
+        let d = self.contact_distance_m.unwrap_or(sph.support_radius_m);
+        if d.is_finite() { d.max(0.0) } else { 0.0 }
+    }
+}
+
+/// A particle's wetting history (a required component of fluid particles under
+/// [`DirtPlugin`](crate::DirtPlugin)). Only walls with a [`DirtVolume`] count.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
+pub struct SurfaceContact {
+    /// Touching a wall at the end of this step.
+    pub in_contact: bool,
+    /// The wall entity touched last (its `Wall` and `DirtVolume`).
+    pub wall: Option<Entity>,
+    /// The surface point `x − d·n` of the last contact, metres.
+    pub last_surface_point: Vec3,
+    /// The simulated time of the last contact, seconds.
+    pub last_contact_time_s: f64,
+    /// Total time spent touching walls, seconds.
+    pub contact_time_s: f64,
+    /// Time spent touching and resting without a break (reset when it moves or leaves), seconds.
+    pub resting_time_s: f64,
+}
+
+/// What happened between a particle and a wall this step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ContactEvent {
+    /// The particle touches the wall.
+    Touching,
+    /// The particle touched the wall last step and is now farther than the contact distance:
+    /// models deposit what they want to drop where it left (`surface_point` is the last
+    /// contact point).
+    Left,
+}
+
+/// One particle's contact this step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Contact {
+    /// The particle.
+    pub particle: Entity,
+    /// The wall entity (it has a [`DirtVolume`]).
+    pub wall: Entity,
+    /// Touching or just left.
+    pub event: ContactEvent,
+    /// Distance to the wall, metres.
+    pub distance_m: f32,
+    /// Unit wall normal, into the fluid.
+    pub normal: Vec3,
+    /// Where to deposit and sample: `x − d·n`, metres (for `Left`, the last contact point).
+    pub surface_point: Vec3,
+    /// Particle velocity, m/s.
+    pub velocity: Vec3,
+    /// Speed along the surface `|v − (v·n) n|`, m/s.
+    pub tangential_speed_m_s: f32,
+    /// Time in contact so far, including this step, seconds.
+    pub contact_time_s: f64,
+    /// Unbroken resting time, seconds.
+    pub resting_time_s: f64,
+}
+
+/// This step's contacts, in `FluidArrays` slot order (a fixed order: models apply deposits in
+/// it, so results do not depend on the thread count). Rebuilt at the start of
+/// [`DirtSet::Contact`](crate::DirtSet::Contact).
+#[derive(Resource, Clone, Debug, Default)]
+pub struct DirtContacts {
+    /// The contacts.
+    pub contacts: Vec<Contact>,
+    /// The step's time step, seconds.
+    pub dt_s: f64,
+    /// Simulated time at the start of the step, seconds.
+    pub time_s: f64,
+}
+
+/// The nearest dirty wall of one slot: (wall index, distance, normal, surface point).
+type Nearest = Option<(usize, f32, Vec3, Vec3)>;
+
+/// Dirt stage, contact: finds for every particle the nearest wall with a [`DirtVolume`],
+/// updates its [`SurfaceContact`] and lists the contacts in slot order.
+#[allow(clippy::too_many_arguments)]
+pub fn update_contacts(
+    walls: Query<(Entity, &Wall), With<DirtVolume>>,
+    mut particles: Query<&mut SurfaceContact>,
+    arrays: Res<FluidArrays>,
+    clock: Res<SimClock>,
+    sph: Res<SphParams>,
+    params: Res<ContactParams>,
+    evaporation: Res<Evaporation>,
+    mut out: ResMut<DirtContacts>,
+    mut nearest: Local<Vec<Nearest>>,
+) {
+    let mut walls: Vec<(Entity, &Wall)> = walls.iter().collect();
+    walls.sort_by_key(|(e, _)| *e);
+    let reach = params.distance_m(&sph);
+    let dt = f64::from(clock.dt_s);
+    // The clock was advanced after the write-back; this step started at time − dt.
+    let now = clock.time_s;
+    out.contacts.clear();
+    out.dt_s = dt;
+    out.time_s = now - dt;
+
+    // Per-slot SDF queries in parallel: each slot is computed by one thread alone.
+    nearest.clear();
+    arrays
+        .position
+        .par_iter()
+        .with_min_len(1024)
+        .map(|&x: &Vec3A| {
+            let x = Vec3::from(x);
+            let mut best: Nearest = None;
+            for (w, (_, wall)) in walls.iter().enumerate() {
+                let (p, d, n) = surface_point(&*wall.sdf, x);
+                if d.is_finite() && best.is_none_or(|b| d < b.1) {
+                    best = Some((w, d, n, p));
+                }
+            }
+            best
+        })
+        .collect_into_vec(&mut nearest);
+
+    for (slot, &e) in arrays.entity.iter().enumerate() {
+        // Particles removed this step are still listed in the arrays.
+        let Ok(mut c) = particles.get_mut(e) else {
+            continue;
+        };
+        let v = Vec3::from(arrays.velocity[slot]);
+        match nearest.get(slot).copied().flatten() {
+            Some((w, d, n, p)) if d < reach => {
+                let wall = walls[w].0;
+                if c.wall != Some(wall) {
+                    c.resting_time_s = 0.0;
+                }
+                c.in_contact = true;
+                c.wall = Some(wall);
+                c.last_surface_point = p;
+                c.last_contact_time_s = now;
+                c.contact_time_s += dt;
+                if v.length() < evaporation.resting_speed_m_s {
+                    c.resting_time_s += dt;
+                } else {
+                    c.resting_time_s = 0.0;
+                }
+                out.contacts.push(Contact {
+                    particle: e,
+                    wall,
+                    event: ContactEvent::Touching,
+                    distance_m: d,
+                    normal: n,
+                    surface_point: p,
+                    velocity: v,
+                    tangential_speed_m_s: (v - v.dot(n) * n).length(),
+                    contact_time_s: c.contact_time_s,
+                    resting_time_s: c.resting_time_s,
+                });
+            }
+            found => {
+                if c.in_contact
+                    && let Some(wall) = c.wall
+                {
+                    let (d, n) = found.map_or((f32::MAX, Vec3::Y), |f| (f.1, f.2));
+                    out.contacts.push(Contact {
+                        particle: e,
+                        wall,
+                        event: ContactEvent::Left,
+                        distance_m: d,
+                        normal: n,
+                        surface_point: c.last_surface_point,
+                        velocity: v,
+                        tangential_speed_m_s: (v - v.dot(n) * n).length(),
+                        contact_time_s: c.contact_time_s,
+                        resting_time_s: 0.0,
+                    });
+                }
+                c.in_contact = false;
+                c.resting_time_s = 0.0;
+            }
+        }
+    }
+}

@@ -1,0 +1,154 @@
+//! `DirtPlugin`: the shared dirt machinery (volumes, contacts, evaporation, accounting).
+
+use bevy_app::{App, Plugin};
+use bevy_ecs::prelude::*;
+use bevy_ecs::schedule::ApplyDeferred;
+use rainstain_sph::domain::remove_pending_particles;
+use rainstain_sph::{FluidParticle, IntegrateSet, SimSet, SimStep, SphParams};
+use rainstain_wall::Wall;
+use serde::{Deserialize, Serialize};
+
+use crate::carried::CarriedDirt;
+use crate::contact::{ContactParams, DirtContacts, SurfaceContact, update_contacts};
+use crate::evaporation::{Evaporation, evaporate_resting};
+use crate::kinds::{DirtKind, DirtKinds};
+use crate::ledger::{DirtLedger, update_ledger};
+use crate::removal::book_removed_particles;
+use crate::volume::DirtVolume;
+
+/// Order inside [`SimSet::Dirt`].
+#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum DirtSet {
+    /// Volumes are attached to walls and given every kind's channel; models seed surfaces and
+    /// fill newborn particles (book what they add with `DirtLedger::add_initial`).
+    Prepare,
+    /// [`DirtContacts`] and [`SurfaceContact`] are updated.
+    Contact,
+    /// Models wash, carry, stain and deposit, in contact (slot) order.
+    Transfer,
+    /// Resting particles evaporate.
+    Evaporate,
+    /// The ledger is recounted.
+    Account,
+}
+
+/// How the volumes that [`DirtPlugin`] attaches to mesh walls are laid out.
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct DirtVolumeSettings {
+    /// Voxel edge, metres. `None`: half the SPH support radius. Use at most the SDF cell size.
+    pub voxel_size_m: Option<f32>,
+    /// Margin around the mesh bounds, metres. `None`: the SPH support radius.
+    pub margin_m: Option<f32>,
+}
+
+/// The core dirt plugin: [`DirtKinds`], [`DirtLedger`], [`DirtContacts`], evaporation and the
+/// booking of dirt that leaves the domain. Names no dirt model: add one (or several) of those
+/// plugins next to it. Needs `SphPlugin` first.
+///
+/// Every mesh [`Wall`] without a [`DirtVolume`] gets one (see [`DirtVolumeSettings`]); walls
+/// without a mesh (planes) only collect dirt if you insert a volume yourself.
+#[derive(Default)]
+pub struct DirtPlugin;
+
+impl Plugin for DirtPlugin {
+    fn build(&self, app: &mut App) {
+        app.init_resource::<DirtKinds>()
+            .init_resource::<DirtLedger>()
+            .init_resource::<DirtContacts>()
+            .init_resource::<ContactParams>()
+            .init_resource::<Evaporation>()
+            .init_resource::<DirtVolumeSettings>();
+        // Fails harmlessly if particles already exist; `insert_missing_components` covers that.
+        let world = app.world_mut();
+        let _ = world.try_register_required_components::<FluidParticle, CarriedDirt>();
+        let _ = world.try_register_required_components::<FluidParticle, SurfaceContact>();
+        app.init_schedule(SimStep);
+        app.edit_schedule(SimStep, |s| {
+            s.configure_sets(
+                (
+                    DirtSet::Prepare,
+                    DirtSet::Contact,
+                    DirtSet::Transfer,
+                    DirtSet::Evaporate,
+                    DirtSet::Account,
+                )
+                    .chain()
+                    .in_set(SimSet::Dirt),
+            );
+            s.add_systems((
+                book_removed_particles
+                    .in_set(IntegrateSet::WriteBack)
+                    .after(rainstain_sph::arrays::write_back)
+                    .before(remove_pending_particles),
+                (attach_volumes, insert_missing_components, ApplyDeferred)
+                    .chain()
+                    .before(sync_channels)
+                    .in_set(DirtSet::Prepare),
+                sync_channels.in_set(DirtSet::Prepare),
+                update_contacts.in_set(DirtSet::Contact),
+                (evaporate_resting, ApplyDeferred)
+                    .chain()
+                    .in_set(DirtSet::Evaporate),
+                update_ledger.in_set(DirtSet::Account),
+            ));
+        });
+    }
+}
+
+/// Registers dirt kind `name` for a model plugin (creating [`DirtKinds`] if needed). Returns
+/// `None` when all kinds are taken.
+pub fn register_kind(app: &mut App, name: &str) -> Option<DirtKind> {
+    let world = app.world_mut();
+    world.init_resource::<DirtKinds>();
+    world.init_resource::<DirtLedger>();
+    let kind = world.resource_mut::<DirtKinds>().register(name)?;
+    world.resource_mut::<DirtLedger>().entry(kind).name = name.to_string();
+    Some(kind)
+}
+
+/// Dirt stage, prepare: gives every mesh wall without a volume one around its mesh.
+pub fn attach_volumes(
+    mut commands: Commands,
+    walls: Query<(Entity, &Wall), Without<DirtVolume>>,
+    settings: Res<DirtVolumeSettings>,
+    sph: Res<SphParams>,
+) {
+    let h = sph.support_radius_m;
+    let voxel = settings.voxel_size_m.unwrap_or(0.5 * h);
+    let margin = settings.margin_m.unwrap_or(h);
+    for (e, wall) in &walls {
+        let Some(mesh) = &wall.mesh else { continue };
+        match DirtVolume::around_mesh(mesh, margin, voxel) {
+            Ok(v) => {
+                commands.entity(e).insert(v);
+            }
+            Err(err) => eprintln!("warning: wall `{}` gets no dirt volume: {err}", wall.name),
+        }
+    }
+}
+
+/// Dirt stage, prepare: particles spawned before the plugin was built get their dirt components.
+pub fn insert_missing_components(
+    mut commands: Commands,
+    no_dirt: Query<Entity, (With<FluidParticle>, Without<CarriedDirt>)>,
+    no_contact: Query<Entity, (With<FluidParticle>, Without<SurfaceContact>)>,
+) {
+    for e in &no_dirt {
+        commands.entity(e).insert(CarriedDirt::default());
+    }
+    for e in &no_contact {
+        commands.entity(e).insert(SurfaceContact::default());
+    }
+}
+
+/// Dirt stage, prepare: every volume gets a channel for every registered kind.
+pub fn sync_channels(kinds: Res<DirtKinds>, mut volumes: Query<&mut DirtVolume>) {
+    for mut v in &mut volumes {
+        let missing = kinds.iter().any(|(_, n)| v.channel_index(n).is_none());
+        if missing {
+            for (_, name) in kinds.iter() {
+                v.ensure_channel(name);
+            }
+        }
+    }
+}

@@ -1,0 +1,58 @@
+//! Parameters of the insoluble (dust) model.
+
+use bevy_ecs::resource::Resource;
+use glam::Vec3;
+use serde::{Deserialize, Serialize};
+
+/// The dust model's parameters (a resource; edit before the first step).
+#[derive(Resource, Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct InsolubleParams {
+    /// Dust on a face looking straight up, kg/m² (on top of `floor_kg_m2`).
+    pub base_kg_m2: f64,
+    /// Dust on every face, whatever its orientation, kg/m².
+    pub floor_kg_m2: f64,
+    /// Exponent p of the orientation factor `max(0, n·up)^p`.
+    pub exponent: f64,
+    /// The direction dust settles from (normalised when used; `+Y` if zero).
+    pub up: Vec3,
+    /// Washing strength: a touching particle sliding a distance `s` along the surface picks up
+    /// the fraction `1 − exp(−wash_per_m · s)` of the dust sampled under it, per metre.
+    pub wash_per_m: f64,
+    /// Most dust one particle carries, kg.
+    pub capacity_kg: f64,
+    /// Below this speed a touching particle drops dust instead of picking it up, m/s.
+    pub deposit_speed_m_s: f32,
+    /// A slow touching particle drops the fraction `1 − exp(−deposit_rate_per_s · dt)` of its
+    /// dust per step, per second.
+    pub deposit_rate_per_s: f64,
+}
+
+impl Default for InsolubleParams {
+    fn default() -> Self {
+        Self {
+            base_kg_m2: 0.01,
+            floor_kg_m2: 0.001,
+            exponent: 1.0,
+            up: Vec3::Y,
+            wash_per_m: 5.0,
+            capacity_kg: 1e-5,
+            deposit_speed_m_s: 0.1,
+            deposit_rate_per_s: 20.0,
+        }
+    }
+}
+
+impl InsolubleParams {
+    /// Dust per area on a face with unit outward normal `n`, kg/m² (0 for bad parameters).
+    pub fn density_kg_m2(&self, n: Vec3) -> f64 {
+        let up = self.up.try_normalize().unwrap_or(Vec3::Y);
+        let c = f64::from(n.dot(up)).max(0.0);
+        let p = if self.exponent.is_finite() {
+            self.exponent.max(0.0)
+        } else {
+            1.0
+        };
+        let v = self.base_kg_m2 * c.powf(p) + self.floor_kg_m2;
+        if v.is_finite() { v.max(0.0) } else { 0.0 }
+    }
+}

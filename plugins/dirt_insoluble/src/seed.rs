@@ -1,0 +1,141 @@
+//! The initial dust: by face orientation, distributed into the volume mass-exactly.
+
+use bevy_ecs::prelude::*;
+use rainstain_dirt::{DirtKinds, DirtLedger, DirtVolume, INSOLUBLE, surface_point};
+use rainstain_mesh::{SignedDistance, TriMesh};
+use rainstain_wall::Wall;
+
+use crate::params::InsolubleParams;
+
+/// Marks a volume whose dust has been seeded (so it is seeded once).
+#[derive(Component, Clone, Copy, Debug, Default)]
+pub struct InsolubleSeeded;
+
+/// Most sub-triangles per triangle edge, so a huge triangle cannot stall the start.
+const MAX_SUBDIVISIONS: u32 = 2048;
+
+/// Seeds `channel` of `volume` with the dust of every triangle of `mesh`: density
+/// [`InsolubleParams::density_kg_m2`] times area, split over sub-triangles no larger than a
+/// voxel and deposited at their centroids through the trilinear stencil. Returns the kg added
+/// (exactly the sum of density × area, up to rounding).
+pub fn seed_from_mesh(
+    volume: &mut DirtVolume,
+    channel: usize,
+    mesh: &TriMesh,
+    params: &InsolubleParams,
+) -> f64 {
+    let voxel = volume.voxel_size_m;
+    let mut total = 0.0;
+    for t in 0..mesh.triangles.len() {
+        let tri = mesh.triangles[t];
+        if tri.iter().any(|&i| i as usize >= mesh.positions.len()) {
+            continue;
+        }
+        let [a, b, c] = mesh.triangle(t);
+        let cross = (b - a).cross(c - a);
+        let area = 0.5 * f64::from(cross.length());
+        let Some(n) = cross.try_normalize() else {
+            continue;
+        };
+        let kg = params.density_kg_m2(n) * area;
+        if !(kg > 0.0 && kg.is_finite()) {
+            continue;
+        }
+        let edge = (b - a).length().max((c - b).length()).max((a - c).length());
+        let m = ((edge / voxel).ceil() as u32).clamp(1, MAX_SUBDIVISIONS);
+        let part = kg / f64::from(m * m);
+        let (u, v) = ((b - a) / m as f32, (c - a) / m as f32);
+        for i in 0..m {
+            for j in 0..(m - i) {
+                let corner = a + u * i as f32 + v * j as f32;
+                // The "up" sub-triangle at (i, j), then the "down" one beside it.
+                total += volume.deposit_at(channel, corner + (u + v) / 3.0, part);
+                if i + j + 1 < m {
+                    total += volume.deposit_at(channel, corner + (u + v) * (2.0 / 3.0), part);
+                }
+            }
+        }
+    }
+    total
+}
+
+/// Seeds a volume whose wall has no mesh (a plane): every voxel whose centre is within half a
+/// voxel of the surface gets density × voxel² at its surface point. Returns the kg added.
+pub fn seed_from_sdf(
+    volume: &mut DirtVolume,
+    channel: usize,
+    sdf: &(impl SignedDistance + ?Sized),
+    params: &InsolubleParams,
+) -> f64 {
+    let s = volume.voxel_size_m;
+    let area = f64::from(s) * f64::from(s);
+    let dims = volume.dims;
+    let mut total = 0.0;
+    for k in 0..dims.z {
+        for j in 0..dims.y {
+            for i in 0..dims.x {
+                let centre = volume.voxel_centre(i, j, k);
+                let (p, d, n) = surface_point(sdf, centre);
+                if d.abs() <= 0.5 * s {
+                    total += volume.deposit_at(channel, p, params.density_kg_m2(n) * area);
+                }
+            }
+        }
+    }
+    total
+}
+
+/// Dirt stage, prepare: seeds every not yet seeded volume and books the dust as initial.
+pub fn seed_insoluble(
+    mut commands: Commands,
+    mut volumes: Query<(Entity, &Wall, &mut DirtVolume), Without<InsolubleSeeded>>,
+    params: Res<InsolubleParams>,
+    kinds: Res<DirtKinds>,
+    mut ledger: ResMut<DirtLedger>,
+) {
+    let Some(kind) = kinds.get(INSOLUBLE) else {
+        return;
+    };
+    let mut list: Vec<_> = volumes.iter_mut().collect();
+    list.sort_by_key(|(e, _, _)| *e);
+    for (e, wall, mut volume) in list {
+        let channel = volume.ensure_channel(INSOLUBLE);
+        let kg = match &wall.mesh {
+            Some(mesh) => seed_from_mesh(&mut volume, channel, mesh, &params),
+            None => seed_from_sdf(&mut volume, channel, &*wall.sdf, &params),
+        };
+        ledger.add_initial(kind, kg);
+        commands.entity(e).insert(InsolubleSeeded);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+    use rainstain_mesh::box_mesh;
+
+    #[test]
+    fn seeding_a_box_is_mass_exact_and_favours_the_top() {
+        let cube = box_mesh(Vec3::ZERO, Vec3::ONE);
+        let mut v = DirtVolume::around_mesh(&cube, 0.1, 0.05).unwrap();
+        let ch = v.ensure_channel(INSOLUBLE);
+        let p = InsolubleParams::default();
+        let kg = seed_from_mesh(&mut v, ch, &cube, &p);
+        // Top: base + floor on 1 m²; the five other faces: floor only.
+        let expected = p.base_kg_m2 + 6.0 * p.floor_kg_m2;
+        assert!(
+            (kg - expected).abs() < 1e-12 * expected,
+            "{kg} vs {expected}"
+        );
+        assert!((v.total_kg(ch) - expected).abs() < 1e-12 * expected);
+        let top = v.sample(ch, Vec3::new(0.5, 1.0, 0.5));
+        let side = v.sample(ch, Vec3::new(0.0, 0.5, 0.5));
+        let bottom = v.sample(ch, Vec3::new(0.5, 0.0, 0.5));
+        assert!(top > 5.0 * side, "top {top} side {side}");
+        assert!(
+            (side - bottom).abs() < 0.2 * side,
+            "side {side} bottom {bottom}"
+        );
+    }
+}
