@@ -181,4 +181,62 @@ mod tests {
         assert_eq!(n, 125);
         assert_eq!(w.resource::<ParticleCounters>().emitted, 125);
     }
+
+    #[test]
+    fn appears_at_its_time() {
+        let mut app = crate::test_util::app(crate::test_util::fixed_params(), BlockEmitterPlugin);
+        let w = app.world_mut();
+        w.spawn(BlockEmitter::new(Vec3::ZERO, Vec3::splat(0.1)).with_time(0.01));
+        crate::test_util::run_until(w, 0.0095);
+        assert_eq!(w.resource::<ParticleCounters>().emitted, 0);
+        crate::test_util::run_until(w, 0.0105);
+        assert_eq!(w.resource::<ParticleCounters>().emitted, 125);
+    }
+
+    #[test]
+    fn a_huge_block_is_cut_by_the_ceiling_without_building_it() {
+        let mut app = App::new();
+        app.add_plugins((SphPlugin, BlockEmitterPlugin));
+        app.finish();
+        app.cleanup();
+        let w = app.world_mut();
+        w.resource_mut::<ParticleLimit>().max_particles = 1000;
+        // 1e12 lattice points: building them would not fit in memory.
+        w.spawn(BlockEmitter::new(Vec3::ZERO, Vec3::splat(200.0)));
+        w.spawn(BlockEmitter::new(Vec3::splat(300.0), Vec3::splat(300.1)));
+        rainstain_sph::step(w).unwrap();
+        assert_eq!(w.query::<&FluidParticle>().iter(w).count(), 1000);
+        assert_eq!(w.resource::<ParticleCounters>().emitted, 1000);
+    }
+
+    #[test]
+    fn validation_names_the_field() {
+        let b = BlockEmitter::new(Vec3::ZERO, Vec3::ONE);
+        b.validate().unwrap();
+        let cases = [
+            (
+                BlockEmitter::new(Vec3::ZERO, Vec3::new(1.0, 0.0, 1.0)),
+                "max.y",
+            ),
+            (BlockEmitter::new(Vec3::NAN, Vec3::ONE), "min"),
+            (b.clone().with_velocity(Vec3::INFINITY), "velocity"),
+            (b.clone().with_time(f64::NAN), "at_s"),
+        ];
+        for (e, field) in cases {
+            let err = e.validate().unwrap_err();
+            assert!(err.contains(&format!("`{field}`")), "{field}: {err}");
+        }
+    }
+
+    #[test]
+    fn an_invalid_block_is_skipped() {
+        let mut app = App::new();
+        app.add_plugins((SphPlugin, BlockEmitterPlugin));
+        app.finish();
+        app.cleanup();
+        let w = app.world_mut();
+        w.spawn(BlockEmitter::new(Vec3::ZERO, Vec3::NAN));
+        rainstain_sph::step(w).unwrap();
+        assert_eq!(w.resource::<ParticleCounters>().emitted, 0);
+    }
 }

@@ -130,3 +130,111 @@ impl Plugin for DripLineEmitterPlugin {
             .add_systems(SimStep, emit_drip_lines.in_set(SimSet::Emit));
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_util::*;
+
+    fn gutter(rate: f32) -> DripLineEmitter {
+        DripLineEmitter::new(
+            Vec3::new(-0.4, 1.0, 0.1),
+            Vec3::new(0.4, 1.2, -0.1),
+            rate,
+            3,
+        )
+        .with_velocity(Vec3::new(0.0, -0.5, 0.2))
+    }
+
+    #[test]
+    fn drops_lie_on_the_segment_with_the_velocity() {
+        let mut app = app(fixed_params(), DripLineEmitterPlugin);
+        let w = app.world_mut();
+        let g = gutter(400_000.0);
+        let (a, b) = (g.from, g.to);
+        w.spawn(g);
+        let drops = spawn_once(w, emit_drip_lines);
+        assert_eq!(drops.len(), 200);
+        let d = b - a;
+        let mut ts = Vec::new();
+        for (p, v) in &drops {
+            let t = (*p - a).dot(d) / d.length_squared();
+            assert!((-1e-6..=1.0 + 1e-6).contains(&t), "{t}");
+            assert!((a + d * t - *p).length() < 1e-5, "{p} is off the segment");
+            assert_eq!(*v, Vec3::new(0.0, -0.5, 0.2));
+            ts.push(t);
+        }
+        let mean = ts.iter().sum::<f32>() / ts.len() as f32;
+        assert!(
+            (mean - 0.5).abs() < 0.1,
+            "uniform along the segment: mean {mean}"
+        );
+    }
+
+    #[test]
+    fn rate_over_one_second() {
+        let mut app = app(fixed_params(), DripLineEmitterPlugin);
+        let w = app.world_mut();
+        w.spawn(gutter(250.0));
+        run_until(w, 1.0);
+        assert_close(emitted(w) as f64, 250.0, 0.02);
+    }
+
+    #[test]
+    fn starts_and_stops_on_time() {
+        let mut app = app(fixed_params(), DripLineEmitterPlugin);
+        let w = app.world_mut();
+        w.spawn(gutter(1000.0).with_times(0.02, Some(0.07)));
+        run_until(w, 0.02 - 2.0 * DT_S as f64);
+        assert_eq!(emitted(w), 0);
+        run_until(w, 0.2);
+        assert!((emitted(w) as i64 - 50).abs() <= 1, "{}", emitted(w));
+    }
+
+    #[test]
+    fn same_seed_same_drops() {
+        let run = |seed| {
+            let mut g = gutter(1000.0);
+            g.seed = seed;
+            let mut out = Vec::new();
+            for i in 0..20 {
+                let wdw = g.advance(i as f64 * 1e-3, 1e-3);
+                g.sample_drops(wdw.count, &mut out);
+            }
+            out
+        };
+        assert_eq!(run(1).len(), 20);
+        assert_eq!(run(1), run(1));
+        assert_ne!(run(1), run(2));
+    }
+
+    #[test]
+    fn validation_names_the_field() {
+        let g = gutter(10.0);
+        let cases = [
+            (
+                DripLineEmitter {
+                    to: g.from,
+                    ..g.clone()
+                },
+                "to",
+            ),
+            (
+                DripLineEmitter {
+                    from: Vec3::NAN,
+                    ..g.clone()
+                },
+                "from",
+            ),
+            (gutter(0.0), "rate_drops_per_s"),
+            (gutter(f32::NAN), "rate_drops_per_s"),
+            (g.clone().with_velocity(Vec3::INFINITY), "velocity_m_s"),
+            (g.clone().with_times(2.0, Some(1.0)), "stop_s"),
+        ];
+        for (e, field) in cases {
+            let err = e.validate().unwrap_err();
+            assert!(err.contains(&format!("`{field}`")), "{field}: {err}");
+        }
+        g.validate().unwrap();
+    }
+}

@@ -154,3 +154,112 @@ impl Plugin for PointEmitterPlugin {
             .add_systems(SimStep, emit_points.in_set(SimSet::Emit));
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_util::*;
+
+    fn tap(rate: f32) -> PointEmitter {
+        PointEmitter::new(
+            Vec3::new(0.1, 1.0, -0.2),
+            rate,
+            Vec3::new(0.0, -1.0, 0.0),
+            5,
+        )
+    }
+
+    #[test]
+    fn rate_over_one_second() {
+        let mut app = app(fixed_params(), PointEmitterPlugin);
+        let w = app.world_mut();
+        w.spawn(tap(300.0).with_jitter(0.005));
+        run_until(w, 1.0);
+        assert_close(emitted(w) as f64, 300.0, 0.02);
+    }
+
+    #[test]
+    fn drops_start_at_the_point_within_jitter_and_one_step_of_travel() {
+        let mut app = app(fixed_params(), PointEmitterPlugin);
+        let w = app.world_mut();
+        let t = tap(400_000.0).with_jitter(0.01);
+        let p0 = t.position;
+        w.spawn(t);
+        let drops = spawn_once(w, emit_points);
+        assert_eq!(drops.len(), 200);
+        let reach = 0.01 + 1.0 * DT_S + 1e-6;
+        let mut far = 0;
+        for (p, v) in &drops {
+            assert!((*p - p0).length() <= reach, "{p}");
+            assert_eq!(*v, Vec3::new(0.0, -1.0, 0.0));
+            far += ((*p - p0).length() > 0.005) as usize;
+        }
+        assert!(
+            far > 100,
+            "jitter fills the ball ({far} of 200 beyond half the radius)"
+        );
+    }
+
+    #[test]
+    fn without_jitter_drops_of_one_step_do_not_coincide() {
+        let mut t = tap(100_000.0);
+        let wdw = t.advance(0.0, 1e-3);
+        let mut out = Vec::new();
+        t.sample_drops(&wdw, wdw.count, &mut out);
+        assert_eq!(out.len(), 100);
+        for (p, _) in &out {
+            let d = *p - t.position;
+            assert!(d.x == 0.0 && d.z == 0.0 && d.y >= 0.0 && d.y <= 1e-3 + 1e-6);
+        }
+        let mut ys: Vec<f32> = out.iter().map(|(p, _)| p.y).collect();
+        ys.sort_by(f32::total_cmp);
+        ys.dedup();
+        assert!(ys.len() > 90);
+    }
+
+    #[test]
+    fn same_seed_same_drops() {
+        let run = |seed| {
+            let mut t = tap(1000.0).with_jitter(0.01);
+            t.seed = seed;
+            let mut out = Vec::new();
+            for i in 0..20 {
+                let wdw = t.advance(i as f64 * 1e-3, 1e-3);
+                t.sample_drops(&wdw, wdw.count, &mut out);
+            }
+            out
+        };
+        assert_eq!(run(1).len(), 20);
+        assert_eq!(run(1), run(1));
+        assert_ne!(run(1), run(2));
+    }
+
+    #[test]
+    fn validation_names_the_field() {
+        let cases = [
+            (tap(-1.0), "rate_drops_per_s"),
+            (tap(1.0).with_jitter(-0.1), "jitter_radius_m"),
+            (tap(1.0).with_jitter(f32::NAN), "jitter_radius_m"),
+            (
+                PointEmitter {
+                    position: Vec3::new(0.0, f32::NAN, 0.0),
+                    ..tap(1.0)
+                },
+                "position",
+            ),
+            (
+                PointEmitter {
+                    velocity_m_s: Vec3::NAN,
+                    ..tap(1.0)
+                },
+                "velocity_m_s",
+            ),
+            (tap(1.0).with_times(0.0, Some(f64::INFINITY)), "stop_s"),
+        ];
+        for (e, field) in cases {
+            let err = e.validate().unwrap_err();
+            assert!(err.contains(&format!("`{field}`")), "{field}: {err}");
+        }
+        tap(1.0).validate().unwrap();
+    }
+}
