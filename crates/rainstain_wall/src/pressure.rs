@@ -3,6 +3,12 @@
 //! Reading of METHOD.md: the wall particles get the fluid particle's own pressure and density
 //! (p_j = p_i, ρ_j = ρ_i); the symmetric pressure sum then gives the force density
 //! `f = (p_i/ρ_i) Z_press(d) n`, and the acceleration is `f/ρ_i = p_i Z_press(d) n / ρ_i²`.
+//!
+//! Only positive pressure is used (`max(p_i, 0)`): the wall pushes, it never pulls. With the
+//! fluid's tension switched on (`clamp_negative_pressure = false`), a free-surface particle
+//! has p_i < 0 and the unclamped term would glue it to the wall ten times harder than
+//! k_w = 100 does, hiding the paper's adhesion; pulling towards the wall is the adhesion term's
+//! job alone.
 
 use bevy_ecs::prelude::*;
 use rainstain_sph::FluidArrays;
@@ -11,7 +17,7 @@ use rayon::prelude::*;
 use crate::contacts::WallContacts;
 use crate::tables::WallTables;
 
-/// a_i += p_i Z_press(d_i) n_i / ρ_i² (pushes away from the wall where p_i > 0).
+/// a_i += max(p_i, 0) Z_press(d_i) n_i / ρ_i² (pushes away from the wall).
 pub fn apply_wall_pressure(
     tables: Res<WallTables>,
     contacts: Res<WallContacts>,
@@ -31,7 +37,7 @@ pub fn apply_wall_pressure(
                 return;
             }
             let z = tables.z_press(contacts.distance_m[i]);
-            *acc += contacts.normal[i] * (p[i] * z / (rho[i] * rho[i]));
+            *acc += contacts.normal[i] * (p[i].max(0.0) * z / (rho[i] * rho[i]));
         });
 }
 
@@ -53,5 +59,13 @@ mod tests {
         assert!(want > 0.0);
         assert!((a.acceleration[0].y - want).abs() < 1e-3 * want);
         assert_eq!(a.acceleration[0].x, 0.0);
+    }
+
+    #[test]
+    fn tension_does_not_pull_towards_the_wall() {
+        let mut world = world_on_floor(&[Vec3::new(0.0, 0.004, 0.0)]);
+        world.resource_mut::<FluidArrays>().pressure[0] = -200.0;
+        run_system(&mut world, apply_wall_pressure);
+        assert_eq!(world.resource::<FluidArrays>().acceleration[0].y, 0.0);
     }
 }
