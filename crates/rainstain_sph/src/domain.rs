@@ -1,16 +1,22 @@
 //! The domain box: particles that leave it are removed and counted; faces marked as walls hold
 //! them in instead.
 //!
-//! A wall face here is the simplest possible wall: a particle past it is put back on the face
-//! and its outward velocity removed (an inelastic, frictionless wall). It adds no density or
-//! pressure of its own; the wall-weight boundary of `rainstain_wall` does that for objects.
+//! A wall face here is the simplest wall that holds a fluid at rest: within half a spacing of the
+//! face a particle feels a damped spring pushing it back (a penalty force, frictionless), and
+//! one that still ends a step past the face is put back on it with its outward velocity removed.
+//! The face adds no density of its own, so particles next to it are under-dense and the fluid
+//! settles a little closer to the wall; the wall-weight boundary of `rainstain_wall` adds the
+//! missing density for objects (and can be used for the domain box too).
 
 use bevy_ecs::prelude::*;
 use glam::{Vec3, Vec3A};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::arrays::FluidArrays;
 use crate::clock::ParticleCounters;
+use crate::params::SphParams;
+use crate::wall_table::FlatWallTable;
 
 /// Which faces of the domain box hold particles in. Open faces remove particles that cross them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -77,6 +83,111 @@ pub struct PendingRemovals {
     pub left_domain: Vec<Entity>,
     /// Particles removed for another reason (counted in [`ParticleCounters::removed_other`]).
     pub other: Vec<Entity>,
+}
+
+/// The distance to each wall face within h, with the face's inward normal axis and sign.
+#[inline]
+fn for_each_near_face(walls: &DomainBox, x: Vec3A, h: f32, mut f: impl FnMut(usize, f32, f32)) {
+    for axis in 0..3 {
+        if walls.is_wall(axis, false) {
+            let d = x[axis] - walls.min[axis];
+            if d < h {
+                f(axis, d, 1.0);
+            }
+        }
+        if walls.is_wall(axis, true) {
+            let d = walls.max[axis] - x[axis];
+            if d < h {
+                f(axis, d, -1.0);
+            }
+        }
+    }
+}
+
+/// The domain faces' wall-weight table, rebuilt when the parameters change.
+#[derive(Resource, Debug, Default, Clone)]
+pub struct DomainWallTable {
+    key: Option<(u32, u32, u32)>,
+    table: Option<FlatWallTable>,
+}
+
+impl DomainWallTable {
+    fn get(&mut self, params: &SphParams) -> &FlatWallTable {
+        let key = (
+            params.spacing_m.to_bits(),
+            params.support_radius_m.to_bits(),
+            params.rest_density_kg_m3.to_bits(),
+        );
+        if self.key != Some(key) || self.table.is_none() {
+            self.table = Some(FlatWallTable::new(
+                params.spacing_m,
+                params.particle_mass_kg(),
+                &params.kernels(),
+            ));
+            self.key = Some(key);
+        }
+        self.table.as_ref().expect("table was just built")
+    }
+}
+
+/// Density stage (boundary): the wall faces' density Z_rho(d), so particles next to a face are
+/// not under-dense (which would let the fluid pile into the wall and pump energy).
+pub fn add_domain_wall_density(
+    domain: Option<Res<DomainBox>>,
+    params: Res<SphParams>,
+    mut table: ResMut<DomainWallTable>,
+    mut arrays: ResMut<FluidArrays>,
+) {
+    let Some(domain) = domain else { return };
+    let table = table.get(&params);
+    let h = params.support_radius_m;
+    let walls = *domain;
+    let a = &mut *arrays;
+    a.density
+        .par_iter_mut()
+        .zip(a.position.par_iter())
+        .with_min_len(4096)
+        .for_each(|(rho, x)| {
+            for_each_near_face(&walls, *x, h, |_, d, _| *rho += table.density(d));
+        });
+}
+
+/// Forces stage (boundary): the wall faces' pressure force (p_i/ρ_i²)·Z_press(d) along the
+/// inward normal, and a damped penalty spring within half a spacing as a backstop.
+///
+/// Spring stiffness ω² with ω = 0.6·c/h, so that ω·dt stays near 0.25 at the CFL step (stable
+/// with the explicit integrator); damping at half the critical rate absorbs impacts.
+pub fn apply_domain_wall_force(
+    domain: Option<Res<DomainBox>>,
+    params: Res<SphParams>,
+    mut table: ResMut<DomainWallTable>,
+    mut arrays: ResMut<FluidArrays>,
+) {
+    let Some(domain) = domain else { return };
+    let table = table.get(&params);
+    let h = params.support_radius_m;
+    let rest = 0.5 * params.spacing_m;
+    let omega = 0.6 * params.speed_of_sound_m_s() / h;
+    let (stiffness, damping) = (omega * omega, omega);
+    let walls = *domain;
+    let a = &mut *arrays;
+    a.acceleration
+        .par_iter_mut()
+        .zip(a.position.par_iter())
+        .zip(a.velocity.par_iter())
+        .zip(a.pressure.par_iter().zip(a.density.par_iter()))
+        .with_min_len(4096)
+        .for_each(|(((acc, x), v), (p, rho))| {
+            for_each_near_face(&walls, *x, h, |axis, d, sign| {
+                let mut push = p / (rho * rho) * table.pressure(d);
+                if d < rest {
+                    // The velocity component towards the wall is −sign·v.
+                    let into = (-sign * v[axis]).max(0.0);
+                    push += stiffness * (rest - d) + damping * into;
+                }
+                acc[axis] += sign * push;
+            });
+        });
 }
 
 /// Integrate stage, constrain: applies the box walls and marks particles past open faces.

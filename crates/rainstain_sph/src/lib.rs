@@ -47,6 +47,7 @@ pub mod schedule;
 pub mod stats;
 pub mod testing;
 pub mod viscosity;
+pub mod wall_table;
 
 pub use arrays::FluidArrays;
 pub use clock::{ParticleCounters, ParticleLimit, SimClock};

@@ -7,7 +7,10 @@ use bevy_ecs::schedule::{ApplyDeferred, SingleThreadedExecutor};
 use crate::arrays::{FluidArrays, gather_and_sort, write_back};
 use crate::clock::{ParticleCounters, ParticleLimit, SimClock};
 use crate::density::{apply_equation_of_state, compute_fluid_density};
-use crate::domain::{PendingRemovals, constrain_to_domain, remove_pending_particles};
+use crate::domain::{
+    DomainWallTable, PendingRemovals, add_domain_wall_density, apply_domain_wall_force,
+    constrain_to_domain, remove_pending_particles,
+};
 use crate::gravity::apply_gravity;
 use crate::grid::NeighbourGrid;
 use crate::health::{SimError, SimHealth, check_particles_finite};
@@ -33,6 +36,7 @@ impl Plugin for SphPlugin {
             .init_resource::<ParticleCounters>()
             .init_resource::<ParticleLimit>()
             .init_resource::<PendingRemovals>()
+            .init_resource::<DomainWallTable>()
             .init_resource::<SimHealth>();
         app.init_schedule(SimStep);
         app.edit_schedule(SimStep, |schedule| {
@@ -101,9 +105,11 @@ pub fn add_core_systems(schedule: &mut Schedule) {
         ApplyDeferred.after(SimSet::Emit).before(SimSet::Grid),
         gather_and_sort.in_set(GridSet::Sort),
         compute_fluid_density.in_set(DensitySet::Fluid),
+        add_domain_wall_density.in_set(DensitySet::Boundary),
         apply_equation_of_state.in_set(DensitySet::EquationOfState),
         apply_pressure_force.in_set(ForceSet::Pressure),
         apply_viscosity_force.in_set(ForceSet::Viscosity),
+        apply_domain_wall_force.in_set(ForceSet::Boundary),
         apply_gravity.in_set(ForceSet::External),
         choose_time_step.in_set(IntegrateSet::TimeStep),
         advance_particles.in_set(IntegrateSet::Advance),

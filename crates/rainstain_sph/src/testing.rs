@@ -27,6 +27,7 @@ pub fn world_with_particles(params: SphParams, positions: &[Vec3], velocity: Vec
     world.init_resource::<ParticleLimit>();
     world.init_resource::<PendingRemovals>();
     world.init_resource::<SimHealth>();
+    world.init_resource::<crate::domain::DomainWallTable>();
     for &p in positions {
         world.spawn((FluidParticle, Position(p), Velocity(velocity)));
     }
