@@ -83,4 +83,15 @@ mod tests {
         assert!(reports[1].boundary_particles > 500);
         assert!(reports[1].memory_bytes > reports[0].memory_bytes);
     }
+
+    /// The default scene, for numbers: `cargo test --release -p rainstain_boundary_particles
+    /// -- --ignored --nocapture`.
+    #[test]
+    #[ignore]
+    fn default_scene_numbers() {
+        for r in compare_boundary_methods(&CompareSettings::default()) {
+            eprintln!("{r:?}");
+            assert_eq!(r.particles_inside_at_end, 0);
+        }
+    }
 }
