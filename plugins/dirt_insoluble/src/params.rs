@@ -34,7 +34,7 @@ impl Default for InsolubleParams {
             floor_kg_m2: 0.001,
             exponent: 1.0,
             up: Vec3::Y,
-            wash_per_m: 5.0,
+            wash_per_m: 20.0,
             capacity_kg: 1e-5,
             deposit_speed_m_s: 0.1,
             deposit_rate_per_s: 20.0,

@@ -18,7 +18,7 @@ impl Default for SolubleParams {
     fn default() -> Self {
         Self {
             concentration_kg_per_kg: 1e-4,
-            transfer_rate_per_s: 2.0,
+            transfer_rate_per_s: 1.0,
         }
     }
 }
