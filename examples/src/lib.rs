@@ -1,1 +1,3 @@
 //! See the `examples/` files.
+
+pub mod moss;
