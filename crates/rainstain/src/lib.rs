@@ -19,17 +19,32 @@
 //! ```
 
 pub mod bench;
+pub mod export;
 pub mod memory;
 mod plugins;
+pub mod run;
+pub mod scene_build;
+pub mod subdivide;
 
 pub use plugins::RainstainPlugins;
+pub use rainstain_dirt as dirt;
 pub use rainstain_emit as emit;
+pub use rainstain_mesh as mesh;
+pub use rainstain_output as output;
+pub use rainstain_scene as scene;
 pub use rainstain_sph as sph;
 pub use rainstain_sph::{run_sim_step, step};
+pub use rainstain_wall as wall;
+pub use scene_build::{BuildError, build_app};
 
 /// The names most users need.
 pub mod prelude {
     pub use crate::RainstainPlugins;
-    pub use rainstain_emit::{BlockEmitter, BlockEmitterPlugin};
+    pub use rainstain_dirt::{DirtLedger, DirtPlugin, DirtVolume};
+    pub use rainstain_emit::{
+        BlockEmitter, BlockEmitterPlugin, DripLineEmitter, EmitterPlugins, PointEmitter,
+        RainEmitter, RainEmitterPlugin,
+    };
     pub use rainstain_sph::prelude::*;
+    pub use rainstain_wall::{Wall, WallParams, WallPlugin};
 }

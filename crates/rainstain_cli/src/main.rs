@@ -1,12 +1,16 @@
 //! The `rainstain` command: run scenes, re-render results, benchmark.
 
 mod bench_cmd;
+mod render_cmd;
+mod run_cmd;
 
 use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use clap::{Parser, Subcommand};
 
-/// Rain weathering for 3-D models.
+/// Rain weathering for 3-D models: SPH rain that washes, carries and deposits dirt.
 #[derive(Parser, Debug)]
 #[command(name = "rainstain", version, about)]
 struct Cli {
@@ -19,7 +23,11 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// The dam-break benchmark: prints one JSON line per run and a median line.
+    /// Runs a scene (default: the built-in facade scene) and writes renders, meshes, stats.
+    Run(run_cmd::RunArgs),
+    /// Re-renders the results of a run from its saved dirt volumes.
+    Render(render_cmd::RenderArgs),
+    /// The benchmarks: dam break (JSON lines), SDF build, boundary methods.
     Bench(bench_cmd::BenchArgs),
 }
 
@@ -38,7 +46,15 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     }
+    let interrupt = Arc::new(AtomicBool::new(false));
+    {
+        let flag = interrupt.clone();
+        // Ctrl-C / SIGTERM: finish the step, write the outputs so far, exit cleanly.
+        let _ = ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed));
+    }
     let result = match &cli.command {
+        Command::Run(args) => run_cmd::run(args, interrupt),
+        Command::Render(args) => render_cmd::run(args),
         Command::Bench(args) => bench_cmd::run(args),
     };
     match result {

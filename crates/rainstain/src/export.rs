@@ -1,0 +1,172 @@
+//! Writing a run's results: renders, meshes with dirt, UV textures, volumes.
+
+use std::path::{Path, PathBuf};
+
+use glam::Vec3;
+use rainstain_dirt::DirtVolume;
+use rainstain_mesh::TriMesh;
+use rainstain_output::{
+    BakeOptions, Camera, DirtPalette, GlbObject, OutputError, RgbImage, VertexChannel, render,
+    sample_vertex_dirt, write_dirt_texture_png, write_glb, write_mesh_ply, write_png, write_volume,
+};
+use rainstain_scene::Scene;
+
+use crate::subdivide::subdivide;
+
+/// One object's surface with the dirt on it, ready to render and export.
+pub struct DirtySurface {
+    /// The object's name (file names are made from it).
+    pub name: String,
+    /// The mesh, subdivided finely enough to carry the dirt pattern.
+    pub mesh: TriMesh,
+    /// Dirt amounts per vertex, one entry per channel.
+    pub channels: Vec<VertexChannel>,
+    /// The volume it was sampled from.
+    pub volume: DirtVolume,
+}
+
+/// Most triangles an output mesh may have after subdivision.
+const MAX_OUTPUT_TRIANGLES: usize = 1_500_000;
+
+/// Subdivides `mesh` to the volume's voxel size and samples the volume at every vertex.
+pub fn dirty_surface(mesh: &TriMesh, volume: DirtVolume) -> Result<DirtySurface, OutputError> {
+    let fine = subdivide(mesh, volume.voxel_size_m, MAX_OUTPUT_TRIANGLES);
+    let channels = sample_vertex_dirt(&volume, &fine)?;
+    Ok(DirtySurface {
+        name: mesh.name.clone(),
+        mesh: fine,
+        channels,
+        volume,
+    })
+}
+
+/// The cameras to render: the scene's, or a front and a three-quarter view of `bounds`.
+pub fn cameras(scene: &Scene, bounds: (Vec3, Vec3)) -> Vec<(String, Camera)> {
+    if scene.cameras.is_empty() {
+        return vec![
+            ("front".into(), Camera::front(bounds.0, bounds.1)),
+            (
+                "three_quarter".into(),
+                Camera::three_quarter(bounds.0, bounds.1),
+            ),
+        ];
+    }
+    scene
+        .cameras
+        .iter()
+        .map(|c| {
+            (
+                c.name.clone(),
+                Camera {
+                    eye: Vec3::from(c.eye),
+                    target: Vec3::from(c.target),
+                    up: Vec3::from(c.up),
+                    fov_y_deg: c.fov_y_deg,
+                },
+            )
+        })
+        .collect()
+}
+
+/// A file-name-safe version of an object name.
+pub fn file_stem(name: &str) -> String {
+    let s: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if s.is_empty() { "object".into() } else { s }
+}
+
+/// Renders every camera; returns (camera name, image).
+pub fn render_views(
+    scene: &Scene,
+    surfaces: &[DirtySurface],
+    palette: &DirtPalette,
+) -> Result<Vec<(String, RgbImage)>, OutputError> {
+    let colours: Vec<Vec<Vec3>> = surfaces
+        .iter()
+        .map(|s| palette.vertex_colours(&s.channels, s.mesh.positions.len()))
+        .collect();
+    let mut lo = Vec3::splat(f32::INFINITY);
+    let mut hi = Vec3::splat(f32::NEG_INFINITY);
+    for s in surfaces {
+        let (a, b) = s.mesh.bounds();
+        lo = lo.min(a);
+        hi = hi.max(b);
+    }
+    let objects: Vec<(&TriMesh, &[Vec3])> = surfaces
+        .iter()
+        .zip(&colours)
+        .map(|(s, c)| (&s.mesh, c.as_slice()))
+        .collect();
+    let px = scene.outputs.image_px;
+    let mut out = Vec::new();
+    for (name, camera) in cameras(scene, (lo, hi)) {
+        out.push((name, render(&objects, &camera, px, px)?));
+    }
+    Ok(out)
+}
+
+/// Writes everything the scene's `outputs` ask for into `dir`; returns the files written.
+pub fn write_outputs(
+    scene: &Scene,
+    dir: &Path,
+    surfaces: &[DirtySurface],
+    palette: &DirtPalette,
+) -> Result<Vec<PathBuf>, OutputError> {
+    let mut written = Vec::new();
+    let o = &scene.outputs;
+    if o.png && !surfaces.is_empty() {
+        for (name, img) in render_views(scene, surfaces, palette)? {
+            let path = dir.join(format!("render_{}.png", file_stem(&name)));
+            write_png(&path, &img)?;
+            written.push(path);
+        }
+    }
+    let colours: Vec<Vec<Vec3>> = surfaces
+        .iter()
+        .map(|s| palette.vertex_colours(&s.channels, s.mesh.positions.len()))
+        .collect();
+    for (s, c) in surfaces.iter().zip(&colours) {
+        let stem = file_stem(&s.name);
+        if o.ply {
+            let path = dir.join(format!("{stem}_dirt.ply"));
+            write_mesh_ply(&path, &s.mesh, c, &s.channels)?;
+            written.push(path);
+        }
+        if o.uv_texture && s.mesh.uvs.is_some() {
+            let path = dir.join(format!("{stem}_dirt_texture.png"));
+            let options = BakeOptions {
+                width: 1024,
+                height: 1024,
+                dilate_texels: 4,
+            };
+            write_dirt_texture_png(&path, &s.mesh, &s.volume, palette, &options)?;
+            written.push(path);
+        }
+        if o.volume {
+            written.push(write_volume(dir, &format!("volume_{stem}"), &s.volume)?);
+        }
+    }
+    if o.glb && !surfaces.is_empty() {
+        let objects: Vec<GlbObject> = surfaces
+            .iter()
+            .zip(&colours)
+            .map(|(s, c)| GlbObject {
+                mesh: &s.mesh,
+                colours: c,
+                channels: &s.channels,
+            })
+            .collect();
+        let path = dir.join("dirt.glb");
+        write_glb(&path, &objects)?;
+        written.push(path);
+    }
+    Ok(written)
+}

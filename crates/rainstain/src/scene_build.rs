@@ -1,0 +1,377 @@
+//! Building a ready-to-step [`App`] from a [`Scene`]: meshes, SDFs, walls, emitters, dirt.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use bevy_app::{App, PluginGroup};
+use glam::{Affine3A, Vec2, Vec3};
+use rainstain_dirt::{DirtVolumeSettings, Evaporation};
+use rainstain_dirt_insoluble::{InsolubleDirtPlugin, InsolubleParams};
+use rainstain_dirt_soluble::{SolubleDirtPlugin, SolubleParams};
+use rainstain_emit::{BlockEmitter, DripLineEmitter, PointEmitter, RainEmitter, RainIntensity};
+use rainstain_mesh::{
+    FacadeParams, LoadSettings, MeshTransform, Plane, SdfSettings, TriMesh, box_mesh, facade,
+    incline, load_obj, uv_sphere,
+};
+use rainstain_scene::{BoundaryMethod, DirtModel, Emitter, Eos, Intensity, Scene, Shape, TimeStep};
+use rainstain_sph::{DomainBox, EquationOfState, ParticleLimit, SphParams, TimeStepMode};
+use rainstain_wall::{Wall, WallParams, WallWeightsPlugin};
+
+use crate::RainstainPlugins;
+
+/// Why a scene could not be turned into an app.
+#[derive(Debug, thiserror::Error)]
+pub enum BuildError {
+    /// The scene failed validation (every problem, one per line).
+    #[error("{}", .0.iter().map(|e| e.to_string()).collect::<Vec<_>>().join("\n"))]
+    Invalid(Vec<rainstain_scene::SceneError>),
+    /// A mesh file could not be used.
+    #[error("object `{object}`: {source}")]
+    Mesh {
+        /// The scene object.
+        object: String,
+        /// What the loader said (it names the file).
+        source: rainstain_mesh::MeshError,
+    },
+    /// Something about one field.
+    #[error("{field}: {message}")]
+    Field {
+        /// The scene field, e.g. `objects.0.shape.object`.
+        field: String,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+fn field_err(field: impl Into<String>, message: impl Into<String>) -> BuildError {
+    BuildError::Field {
+        field: field.into(),
+        message: message.into(),
+    }
+}
+
+/// The SPH parameters of a scene.
+pub fn sph_params(scene: &Scene) -> SphParams {
+    let s = &scene.sph;
+    SphParams {
+        spacing_m: s.spacing_m,
+        support_radius_m: s.support_radius_m,
+        rest_density_kg_m3: s.rest_density_kg_m3,
+        stiffness_k: s.stiffness_k,
+        equation_of_state: match s.eos {
+            Eos::Linear => EquationOfState::Linear,
+            Eos::Tait { gamma } => EquationOfState::Tait { gamma },
+        },
+        viscosity_mu: s.viscosity_mu,
+        gravity_m_s2: Vec3::from(s.gravity_m_s2),
+        time_step: match s.time_step {
+            TimeStep::Adaptive { cfl, max_dt_s } => TimeStepMode::Adaptive { cfl, max_dt_s },
+            TimeStep::Fixed { dt_s } => TimeStepMode::Fixed { dt_s },
+        },
+        ..Default::default()
+    }
+}
+
+/// The meshes of the scene's objects, in world coordinates (metres), in scene order.
+pub fn object_meshes(scene: &Scene) -> Result<Vec<TriMesh>, BuildError> {
+    let mut out = Vec::new();
+    for (i, object) in scene.objects.iter().enumerate() {
+        let mut mesh = local_mesh(scene, i)?;
+        apply_affine(&mut mesh, &object.transform.to_affine());
+        if let Some(fit) = &object.fit_into {
+            let (lo, hi) = mesh.bounds();
+            let t = MeshTransform::fit_into_box(lo, hi, Vec3::from(fit.min), Vec3::from(fit.max))
+                .ok_or_else(|| {
+                field_err(
+                    format!("objects.{i}.fit_into"),
+                    "the mesh has no extent to fit into the box",
+                )
+            })?;
+            t.apply(&mut mesh);
+        }
+        if mesh.triangles.is_empty() {
+            return Err(field_err(
+                format!("objects.{i}"),
+                "the object has no triangles",
+            ));
+        }
+        mesh.name = object.name.clone();
+        out.push(mesh);
+    }
+    Ok(out)
+}
+
+fn local_mesh(scene: &Scene, i: usize) -> Result<TriMesh, BuildError> {
+    let object = &scene.objects[i];
+    Ok(match &object.shape {
+        Shape::Mesh(m) => {
+            let path: PathBuf = scene.resolve_path(&m.path);
+            let settings = LoadSettings {
+                merge: m.object.is_none(),
+                ..Default::default()
+            };
+            let (meshes, report) =
+                load_obj(&path, &settings).map_err(|source| BuildError::Mesh {
+                    object: object.name.clone(),
+                    source,
+                })?;
+            for w in &report.warnings {
+                eprintln!("warning: {}: {w}", path.display());
+            }
+            match &m.object {
+                None => meshes.into_iter().next().ok_or_else(|| {
+                    field_err(format!("objects.{i}.shape.path"), "the file has no mesh")
+                })?,
+                Some(name) => meshes
+                    .into_iter()
+                    .find(|x| &x.name == name)
+                    .ok_or_else(|| {
+                        field_err(
+                            format!("objects.{i}.shape.object"),
+                            format!("no object named `{name}` in {}", path.display()),
+                        )
+                    })?,
+            }
+        }
+        Shape::Facade(f) => {
+            let p = FacadeParams {
+                width: f.width_m,
+                height: f.height_m,
+                thickness: f.depth_m,
+                columns: f.windows_per_floor,
+                rows: f.floors,
+                window: Vec2::new(f.window_width_m, f.window_height_m),
+                sill_depth: f.sill_depth_m,
+                sill_height: f.sill_thickness_m,
+                sill_overhang: 0.2 * f.window_width_m,
+                cornice: Vec2::new(f.cornice_height_m, f.cornice_depth_m),
+                ledge: FacadeParams::default().ledge,
+            };
+            TriMesh::merged(&object.name, &facade(&p))
+        }
+        Shape::Box(b) => box_mesh(Vec3::from(b.min), Vec3::from(b.max)),
+        Shape::Sphere(s) => uv_sphere(Vec3::from(s.center), s.radius_m, 48),
+        Shape::Incline(s) => incline(s.angle_deg, s.length_m, s.width_m, s.thickness_m),
+    })
+}
+
+/// Applies an affine map to a mesh, reversing the winding when it mirrors.
+fn apply_affine(mesh: &mut TriMesh, a: &Affine3A) {
+    for p in &mut mesh.positions {
+        *p = a.transform_point3(*p);
+    }
+    if a.matrix3.determinant() < 0.0 {
+        for t in &mut mesh.triangles {
+            t.swap(1, 2);
+        }
+    }
+}
+
+/// A seed per emitter, mixed from the scene seed (splitmix64), so emitters are independent.
+fn emitter_seed(scene_seed: u64, index: usize) -> u64 {
+    let mut z = scene_seed.wrapping_add(0x9E37_79B9_7F4A_7C15u64.wrapping_mul(index as u64 + 1));
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Builds the app for `scene`: validates it, loads meshes, builds SDFs and spawns walls and
+/// emitters. The app is finished and ready for `rainstain::step`.
+pub fn build_app(scene: &Scene) -> Result<App, BuildError> {
+    scene.validate().map_err(BuildError::Invalid)?;
+    if scene.sph.particle_mass_kg.is_some() {
+        return Err(field_err(
+            "sph.particle_mass_kg",
+            "not supported: the mass follows from spacing_m and rest_density_kg_m3 so that a \
+             rest lattice has the rest density; remove the field",
+        ));
+    }
+    let params = sph_params(scene);
+    params
+        .validate()
+        .map_err(|e| field_err(format!("sph.{}", e.field), e.to_string()))?;
+    let h = params.support_radius_m;
+    let wall_params = WallParams {
+        adhesion_k_w: scene.wall.adhesion_k_w,
+        collision_friction: scene.wall.friction,
+        ..Default::default()
+    };
+    wall_params
+        .validate()
+        .map_err(|e| field_err(format!("wall.{}", e.field), e.to_string()))?;
+
+    let domain = DomainBox::open(Vec3::from(scene.domain.min), Vec3::from(scene.domain.max));
+    let meshes = object_meshes(scene)?;
+    for (i, m) in meshes.iter().enumerate() {
+        let (lo, hi) = m.bounds();
+        if !(lo.cmpge(domain.min).all() && hi.cmple(domain.max).all()) {
+            return Err(field_err(
+                format!("objects.{i}"),
+                format!(
+                    "object `{}` spans {lo:?}..{hi:?} m, not inside the domain {:?}..{:?} m",
+                    m.name, domain.min, domain.max
+                ),
+            ));
+        }
+    }
+
+    let mut plugins = RainstainPlugins.build();
+    if scene.wall.boundary == BoundaryMethod::BoundaryParticles {
+        plugins = plugins
+            .disable::<WallWeightsPlugin>()
+            .add(rainstain_boundary_particles::BoundaryParticlesPlugin);
+    }
+    let insoluble = scene.dirt.iter().find_map(|d| match d {
+        DirtModel::Insoluble(x) => Some(x.clone()),
+        _ => None,
+    });
+    let soluble = scene.dirt.iter().find_map(|d| match d {
+        DirtModel::Soluble(x) => Some(x.clone()),
+        _ => None,
+    });
+    if insoluble.is_none() {
+        plugins = plugins.disable::<InsolubleDirtPlugin>();
+    }
+    if soluble.is_none() {
+        plugins = plugins.disable::<SolubleDirtPlugin>();
+    }
+
+    let mut app = App::new();
+    app.insert_resource(params.clone());
+    app.insert_resource(wall_params);
+    app.insert_resource(domain);
+    app.insert_resource(ParticleLimit {
+        max_particles: scene.sph.max_particles,
+        reached: false,
+    });
+    let mut sdf_cell = f32::INFINITY;
+    let settings = SdfSettings {
+        max_nodes: scene.resolution.sdf_nodes,
+        margin_m: 2.0 * h,
+        ..Default::default()
+    };
+    let mut walls = Vec::new();
+    for (i, mesh) in meshes.into_iter().enumerate() {
+        let sdf = rainstain_mesh::SdfGrid::build(&mesh, &settings)
+            .map_err(|e| field_err(format!("objects.{i}"), e.to_string()))?;
+        sdf_cell = sdf_cell.min(sdf.cell_m);
+        walls.push(Wall {
+            name: mesh.name.clone(),
+            sdf: Arc::new(sdf),
+            mesh: Some(Arc::new(mesh)),
+        });
+    }
+    // Dirt voxels at least as fine as the SDF and half the support radius.
+    let voxel = (sdf_cell.min(0.5 * h) * scene.resolution.dirt_voxel_ratio).max(1e-4);
+    app.insert_resource(DirtVolumeSettings {
+        voxel_size_m: Some(voxel),
+        margin_m: Some(h),
+    });
+    if let Some(d) = &insoluble {
+        app.insert_resource(InsolubleParams {
+            base_kg_m2: d.base_kg_m2 as f64,
+            floor_kg_m2: d.floor_kg_m2 as f64,
+            exponent: d.exponent_p as f64,
+            up: Vec3::from(d.up),
+            wash_per_m: d.pickup_per_m as f64,
+            capacity_kg: d.capacity_kg as f64,
+            deposit_speed_m_s: d.deposit_speed_m_s,
+            deposit_rate_per_s: d.deposit_per_s as f64,
+        });
+    }
+    if let Some(d) = &soluble {
+        app.insert_resource(SolubleParams {
+            concentration_kg_per_kg: d.concentration_kg_m3 as f64
+                / params.rest_density_kg_m3 as f64,
+            transfer_rate_per_s: d.transfer_per_s as f64,
+        });
+    }
+    app.insert_resource(match scene.evaporation {
+        rainstain_scene::Evaporation::Off => Evaporation {
+            enabled: false,
+            ..Default::default()
+        },
+        rainstain_scene::Evaporation::LifetimeS(t) => Evaporation {
+            enabled: true,
+            lifetime_s: t as f64,
+            ..Default::default()
+        },
+        rainstain_scene::Evaporation::RatePerS(r) => Evaporation {
+            enabled: true,
+            lifetime_s: 1.0 / r.max(1e-9) as f64,
+            ..Default::default()
+        },
+    });
+    app.add_plugins(plugins);
+    app.finish();
+    app.cleanup();
+
+    let world = app.world_mut();
+    for wall in walls {
+        world.spawn(wall);
+    }
+    if let Some(g) = &scene.ground {
+        world.spawn(Wall::analytic(
+            "ground",
+            Plane::through(Vec3::new(0.0, g.height_m, 0.0), Vec3::Y),
+        ));
+    }
+    for (i, e) in scene.emitters.iter().enumerate() {
+        let seed = emitter_seed(scene.seed, i);
+        let times = |start: f32, stop: Option<f32>| (start as f64, stop.map(|s| s as f64));
+        match e {
+            Emitter::Rain(r) => {
+                let (start, stop) = times(r.start_s, r.stop_s);
+                let intensity = match r.intensity {
+                    Intensity::MmPerHour(x) => RainIntensity::MmPerHour(x),
+                    Intensity::DropsPerSecondPerM2(x) => RainIntensity::DropsPerSecondPerM2(x),
+                };
+                world.spawn(
+                    RainEmitter::new(
+                        Vec2::from(r.area_min),
+                        Vec2::from(r.area_max),
+                        r.height_m,
+                        intensity,
+                        seed,
+                    )
+                    .with_drop_speed(r.drop_speed_m_s)
+                    .with_wind(Vec3::from(r.wind_m_s))
+                    .with_times(start, stop),
+                );
+            }
+            Emitter::DripLine(d) => {
+                let (start, stop) = times(d.start_s, d.stop_s);
+                world.spawn(
+                    DripLineEmitter::new(
+                        Vec3::from(d.from),
+                        Vec3::from(d.to),
+                        d.rate_drops_per_s,
+                        seed,
+                    )
+                    .with_velocity(Vec3::from(d.velocity_m_s))
+                    .with_times(start, stop),
+                );
+            }
+            Emitter::Point(p) => {
+                let (start, stop) = times(p.start_s, p.stop_s);
+                world.spawn(
+                    PointEmitter::new(
+                        Vec3::from(p.position),
+                        p.rate_drops_per_s,
+                        Vec3::from(p.velocity_m_s),
+                        seed,
+                    )
+                    .with_times(start, stop),
+                );
+            }
+            Emitter::Block(b) => {
+                world.spawn(
+                    BlockEmitter::new(Vec3::from(b.min), Vec3::from(b.max))
+                        .with_velocity(Vec3::from(b.velocity_m_s))
+                        .with_time(b.at_s as f64),
+                );
+            }
+        }
+    }
+    Ok(app)
+}

@@ -1,0 +1,181 @@
+//! `rainstain run`: a scene (or the built-in default) into an output folder.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+
+use clap::Args;
+use rainstain::run::{Progress, RunOptions, run_scene};
+use rainstain_output::{RgbImage, SheetStyle, write_comparison_png};
+use rainstain_scene::{Scene, Sweep};
+
+/// Options of `rainstain run`.
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    /// The scene file (RON). Without it the built-in default scene runs (a building facade).
+    pub scene: Option<PathBuf>,
+    /// The output folder.
+    #[arg(long, default_value = "out")]
+    pub out: PathBuf,
+    /// Overrides the scene's seed.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Overrides a scene field, e.g. `--set wall.adhesion_k_w=100` (repeatable).
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub sets: Vec<String>,
+    /// Runs one variant per value, e.g. `--sweep wall.adhesion_k_w=100,10000`, each into
+    /// OUT/<field>=<value>/, and writes OUT/comparison.png side by side.
+    #[arg(long, value_name = "PATH=A,B,...")]
+    pub sweep: Option<String>,
+    /// Prints nothing but errors.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+fn load_scene(args: &RunArgs) -> Result<Scene, String> {
+    let mut scene = match &args.scene {
+        Some(path) => Scene::from_path(path).map_err(|e| e.to_string())?,
+        None => Scene::default_scene(),
+    };
+    scene
+        .apply_overrides(args.sets.iter())
+        .map_err(|e| e.to_string())?;
+    if let Some(seed) = args.seed {
+        scene.seed = seed;
+    }
+    Ok(scene)
+}
+
+fn progress_tty(p: &Progress) {
+    let frac = (p.sim_time_s / p.duration_s).clamp(0.0, 1.0);
+    let eta = if frac > 0.0 {
+        p.wall_s * (1.0 - frac) / frac
+    } else {
+        0.0
+    };
+    let bar = 30;
+    let filled = (frac * bar as f64) as usize;
+    eprint!(
+        "\r[{}{}] {:5.2}/{:.2} s simulated, {:6} particles, ETA {:4.0} s ",
+        "#".repeat(filled),
+        " ".repeat(bar - filled),
+        p.sim_time_s,
+        p.duration_s,
+        p.particles,
+        eta
+    );
+}
+
+fn progress_plain(p: &Progress) {
+    eprintln!(
+        "progress: {:.3}/{:.2} s simulated, {} particles, {:.1} s elapsed",
+        p.sim_time_s, p.duration_s, p.particles, p.wall_s
+    );
+}
+
+/// Runs the scene (or the sweep).
+pub fn run(args: &RunArgs, interrupt: Arc<AtomicBool>) -> Result<(), String> {
+    let scene = load_scene(args)?;
+    let tty = std::io::stderr().is_terminal();
+    let progress: Option<fn(&Progress)> = if args.quiet {
+        None
+    } else if tty {
+        Some(progress_tty)
+    } else {
+        Some(progress_plain)
+    };
+    let variants: Vec<(String, Scene, PathBuf)> = match &args.sweep {
+        None => vec![(String::new(), scene, args.out.clone())],
+        Some(spec) => {
+            let sweep = Sweep::parse(spec).map_err(|e| e.to_string())?;
+            let scenes = sweep.scenes(&scene).map_err(|e| e.to_string())?;
+            sweep
+                .overrides()
+                .zip(scenes)
+                .map(|(o, s)| {
+                    let label = format!("{}={}", o.path, o.value);
+                    let dir = args.out.join(label.replace(['/', '\\', ' '], "_"));
+                    (label, s, dir)
+                })
+                .collect()
+        }
+    };
+    let mut tiles: Vec<(RgbImage, String)> = Vec::new();
+    for (label, scene, dir) in &variants {
+        if !args.quiet && !label.is_empty() {
+            eprintln!("variant {label}");
+        }
+        let options = RunOptions {
+            out_dir: dir.clone(),
+            quiet: args.quiet,
+            interrupt: Some(interrupt.clone()),
+            progress,
+        };
+        let stats = run_scene(scene, &options).map_err(|e| e.to_string())?;
+        if tty && !args.quiet {
+            eprintln!();
+        }
+        if !args.quiet {
+            eprintln!(
+                "{}: {} steps, {:.2} s simulated in {:.1} s, {} particles emitted, {} inside at end; outputs in {}",
+                scene.name,
+                stats.steps,
+                stats.sim_time_s,
+                stats.wall_s,
+                stats.particles_emitted,
+                stats.particles_inside_at_end,
+                dir.display()
+            );
+            for (kind, k) in &stats.dirt {
+                eprintln!(
+                    "  {kind}: initial {:.3e} kg, on surface {:.3e}, carried {:.3e}, left domain {:.3e}, conservation error {:.1e}",
+                    k.initial, k.on_surface, k.carried, k.left_domain, k.conservation_error
+                );
+            }
+        }
+        if stats.interrupted {
+            eprintln!(
+                "interrupted: outputs of the time simulated so far are in {}",
+                dir.display()
+            );
+            break;
+        }
+        if args.sweep.is_some() {
+            let first = dir.join("render_front.png");
+            if let Ok(img) = read_png(&first) {
+                tiles.push((img, label.clone()));
+            }
+        }
+    }
+    if args.sweep.is_some() && !tiles.is_empty() {
+        let refs: Vec<(&RgbImage, &str)> = tiles.iter().map(|(i, l)| (i, l.as_str())).collect();
+        let path = args.out.join("comparison.png");
+        write_comparison_png(&path, &refs, &SheetStyle::default()).map_err(|e| e.to_string())?;
+        if !args.quiet {
+            eprintln!("comparison: {}", path.display());
+        }
+    }
+    Ok(())
+}
+
+/// Reads an RGB8 PNG written by this tool.
+pub fn read_png(path: &std::path::Path) -> Result<RgbImage, String> {
+    let file = std::fs::File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut reader = png::Decoder::new(std::io::BufReader::new(file))
+        .read_info()
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut buf = vec![0; reader.output_buffer_size().unwrap_or(0)];
+    let info = reader
+        .next_frame(&mut buf)
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    if info.color_type != png::ColorType::Rgb || info.bit_depth != png::BitDepth::Eight {
+        return Err(format!("{}: expected an 8-bit RGB PNG", path.display()));
+    }
+    buf.truncate(info.buffer_size());
+    Ok(RgbImage {
+        width: info.width,
+        height: info.height,
+        data: buf,
+    })
+}
