@@ -134,6 +134,9 @@ impl NeighbourGrid {
 
     /// Builds the neighbour list of every sorted slot: the other slots closer than `h`.
     /// `sorted_positions` must be the positions in sorted order (`positions[order[i]]`).
+    ///
+    /// Particles of one cell share their 27-cell candidate set, so it is gathered once per cell
+    /// into a contiguous scratch buffer; the distance test then runs branch-free over it.
     pub fn build_neighbour_lists(&mut self, sorted_positions: &[Vec3A], h: f32) {
         let n = sorted_positions.len();
         let h2 = h * h;
@@ -142,19 +145,32 @@ impl NeighbourGrid {
             .map(|chunk| {
                 let range = chunk * CHUNK..((chunk + 1) * CHUNK).min(n);
                 let mut counts = Vec::with_capacity(range.len());
-                let mut list = Vec::with_capacity(range.len() * 40);
+                let mut list = Vec::with_capacity(range.len() * 32);
+                let mut cand_pos: Vec<Vec3A> = Vec::new();
+                let mut cand_idx: Vec<u32> = Vec::new();
+                let mut hits: Vec<u32> = Vec::new();
+                let mut current_cell = u32::MAX;
                 for i in range {
+                    let cell = self.sorted_cell[i];
+                    if cell != current_cell {
+                        current_cell = cell;
+                        cand_pos.clear();
+                        cand_idx.clear();
+                        self.for_each_row_around(cell, |rows| {
+                            cand_pos.extend_from_slice(&sorted_positions[rows.clone()]);
+                            cand_idx.extend(rows.map(|j| j as u32));
+                        });
+                        hits.resize(cand_idx.len(), 0);
+                    }
                     let pi = sorted_positions[i];
-                    let before = list.len();
-                    self.for_each_row_around(self.sorted_cell[i], |rows| {
-                        for j in rows {
-                            let r2 = (sorted_positions[j] - pi).length_squared();
-                            if r2 < h2 && j != i {
-                                list.push(j as u32);
-                            }
-                        }
-                    });
-                    counts.push((list.len() - before) as u32);
+                    let mut k = 0usize;
+                    for (p, &j) in cand_pos.iter().zip(&cand_idx) {
+                        let r2 = (*p - pi).length_squared();
+                        hits[k] = j;
+                        k += ((r2 < h2) & (j as usize != i)) as usize;
+                    }
+                    list.extend_from_slice(&hits[..k]);
+                    counts.push(k as u32);
                 }
                 (counts, list)
             })
@@ -163,16 +179,17 @@ impl NeighbourGrid {
         self.neighbour_start.reserve(n + 1);
         self.neighbour_start.push(0);
         self.neighbours.clear();
-        let mut total = 0u32;
+        let total: usize = parts.iter().map(|(_, l)| l.len()).sum();
+        self.neighbours.reserve_exact(total);
+        let mut running = 0u32;
         for (counts, list) in parts {
             for c in counts {
-                total += c;
-                self.neighbour_start.push(total);
+                running += c;
+                self.neighbour_start.push(running);
             }
             self.neighbours.extend_from_slice(&list);
         }
-        self.neighbours
-            .shrink_to(self.neighbours.len() * 9 / 8 + 64);
+        self.neighbours.shrink_to(total + total / 8 + 64);
     }
 
     /// The neighbours (sorted slots closer than h, itself excluded) of sorted slot `i`.

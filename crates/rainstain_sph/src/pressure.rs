@@ -16,11 +16,15 @@ pub fn apply_pressure_force(
     params: Res<SphParams>,
     grid: Res<NeighbourGrid>,
     mut arrays: ResMut<FluidArrays>,
+    mut inv_rho: Local<Vec<f32>>,
 ) {
     let kernels = params.kernels();
-    let mass = params.particle_mass_kg();
+    let half_mass = 0.5 * params.particle_mass_kg();
     let a = &mut *arrays;
-    let (pos, rho, p) = (&a.position, &a.density, &a.pressure);
+    // Reciprocals once per particle, not once per pair.
+    inv_rho.clear();
+    inv_rho.extend(a.density.iter().map(|r| 1.0 / r));
+    let (pos, p, inv_rho) = (&a.position, &a.pressure, &*inv_rho);
     a.acceleration
         .par_iter_mut()
         .enumerate()
@@ -31,15 +35,16 @@ pub fn apply_pressure_force(
             for &j in grid.neighbours(i) {
                 let j = j as usize;
                 let d = pi - pos[j];
-                let r = d.length();
-                if r <= 1e-12 {
+                let r2 = d.length_squared();
+                if r2 <= 1e-24 {
                     continue;
                 }
+                let inv_r = r2.sqrt().recip();
                 // ∇W_spiky(d) = −spiky_grad(r) d/r, so the minus signs cancel.
-                let coeff = mass * (p[i] + p[j]) / (2.0 * rho[j]) * kernels.spiky_grad(r) / r;
+                let coeff = (p[i] + p[j]) * inv_rho[j] * kernels.spiky_grad(r2 * inv_r) * inv_r;
                 sum += d * coeff;
             }
-            *acc += sum / rho[i];
+            *acc += sum * (half_mass * inv_rho[i]);
         });
 }
 

@@ -15,6 +15,7 @@ pub fn apply_viscosity_force(
     params: Res<SphParams>,
     grid: Res<NeighbourGrid>,
     mut arrays: ResMut<FluidArrays>,
+    mut inv_rho: Local<Vec<f32>>,
 ) {
     let mu = params.viscosity_mu;
     if mu == 0.0 {
@@ -23,7 +24,9 @@ pub fn apply_viscosity_force(
     let kernels = params.kernels();
     let mass = params.particle_mass_kg();
     let a = &mut *arrays;
-    let (pos, vel, rho) = (&a.position, &a.velocity, &a.density);
+    inv_rho.clear();
+    inv_rho.extend(a.density.iter().map(|r| 1.0 / r));
+    let (pos, vel, inv_rho) = (&a.position, &a.velocity, &*inv_rho);
     a.acceleration
         .par_iter_mut()
         .enumerate()
@@ -34,9 +37,9 @@ pub fn apply_viscosity_force(
             for &j in grid.neighbours(i) {
                 let j = j as usize;
                 let r = (pi - pos[j]).length();
-                sum += (vel[j] - vi) * (mass / rho[j] * kernels.visc_laplacian(r));
+                sum += (vel[j] - vi) * (inv_rho[j] * kernels.visc_laplacian(r));
             }
-            *acc += sum * (mu / rho[i]);
+            *acc += sum * (mu * mass * inv_rho[i]);
         });
 }
 
