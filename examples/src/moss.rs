@@ -173,7 +173,10 @@ mod tests {
         let r = run_moss_scene(0.3);
         assert!(r.steps > 100);
         assert!(r.moss_kg > 0.0, "{r:?}");
-        assert!(r.moss_on_top_kg > 0.9 * r.moss_kg, "moss is on the wet top face: {r:?}");
+        assert!(
+            r.moss_on_top_kg > 0.9 * r.moss_kg,
+            "moss is on the wet top face: {r:?}"
+        );
         assert!(r.conservation_error < 1e-9, "{r:?}");
     }
 }
