@@ -25,10 +25,116 @@ pub struct BenchArgs {
     /// A fixed time step in seconds instead of the adaptive CFL step.
     #[arg(long)]
     pub fixed_dt: Option<f32>,
+    /// Which benchmark: the dam break, the SDF build of a mesh, the two boundary methods, or all.
+    #[arg(long, value_enum, default_value_t = Which::DamBreak)]
+    pub which: Which,
+    /// The mesh for `--which sdf` (default: ../shared/models/stanford-bunny.obj when present).
+    #[arg(long)]
+    pub mesh: Option<std::path::PathBuf>,
+    /// SDF nodes along the longest side for `--which sdf`.
+    #[arg(long, default_value_t = 128)]
+    pub sdf_nodes: u32,
 }
 
-/// Runs the benchmark and prints JSON lines.
+/// The benchmarks of `rainstain bench`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Which {
+    /// Dam break: particle-steps per second, density error, memory.
+    DamBreak,
+    /// Signed distance field of a mesh: build seconds.
+    Sdf,
+    /// Wall weights against boundary particles on the same scene: time, memory, penetrations.
+    Boundary,
+    /// All of the above.
+    All,
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn bench_sdf(args: &BenchArgs) -> Result<(), String> {
+    let default = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/models/stanford-bunny.obj");
+    let path = args.mesh.clone().unwrap_or(default);
+    if !path.exists() {
+        return Err(format!(
+            "bench sdf: {}: missing; give a mesh with --mesh PATH",
+            path.display()
+        ));
+    }
+    let settings = rainstain_mesh::LoadSettings {
+        merge: true,
+        ..Default::default()
+    };
+    let (meshes, _) = rainstain_mesh::load_obj(&path, &settings).map_err(|e| e.to_string())?;
+    let mesh = &meshes[0];
+    let sdf_settings = rainstain_mesh::SdfSettings {
+        max_nodes: args.sdf_nodes,
+        ..Default::default()
+    };
+    let mut times = Vec::new();
+    let mut dims = [0u32; 3];
+    for _ in 0..args.repeat.max(1) {
+        let t = std::time::Instant::now();
+        let sdf = rainstain_mesh::SdfGrid::build(mesh, &sdf_settings).map_err(|e| e.to_string())?;
+        times.push(t.elapsed().as_secs_f64());
+        dims = sdf.dims.to_array();
+    }
+    println!(
+        "{}",
+        serde_json::json!({
+            "bench": "sdf",
+            "mesh": path.display().to_string(),
+            "triangles": mesh.triangles.len(),
+            "dims": dims,
+            "runs": times.len(),
+            "build_s_median": median(times.clone()),
+            "build_s": times,
+            "threads": rayon::current_num_threads(),
+        })
+    );
+    Ok(())
+}
+
+fn bench_boundary() -> Result<(), String> {
+    let settings = rainstain_boundary_particles::CompareSettings::default();
+    for r in rainstain_boundary_particles::compare_boundary_methods(&settings) {
+        println!(
+            "{}",
+            serde_json::json!({
+                "bench": "boundary",
+                "method": r.method,
+                "steps": r.steps,
+                "wall_s_per_step": r.wall_s_per_step,
+                "memory_bytes": r.memory_bytes,
+                "penetrations_corrected": r.penetrations_corrected,
+                "particles_inside_at_end": r.particles_inside_at_end,
+                "boundary_particles": r.boundary_particles,
+                "fluid_particles_at_end": r.fluid_particles_at_end,
+                "threads": rayon::current_num_threads(),
+            })
+        );
+    }
+    Ok(())
+}
+
+/// Runs the chosen benchmarks and prints JSON lines.
 pub fn run(args: &BenchArgs) -> Result<(), String> {
+    if matches!(args.which, Which::Sdf | Which::All) {
+        bench_sdf(args)?;
+    }
+    if matches!(args.which, Which::Boundary | Which::All) {
+        bench_boundary()?;
+    }
+    if matches!(args.which, Which::DamBreak | Which::All) {
+        bench_dam_break(args)?;
+    }
+    Ok(())
+}
+
+fn bench_dam_break(args: &BenchArgs) -> Result<(), String> {
     let mut config = DamBreakConfig::default();
     config.side = match args.particles {
         Some(n) => (n as f64).cbrt().round().max(1.0) as u32,
@@ -55,6 +161,7 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         v[v.len() / 2]
     };
     let summary = serde_json::json!({
+        "bench": "dam_break",
         "summary": "median",
         "runs": reports.len(),
         "particles": reports[0].particles,
