@@ -1,3 +1,6 @@
 //! See the `examples/` files.
 
 pub mod moss;
+
+pub mod embed;
+pub mod sprinkler;
