@@ -76,8 +76,17 @@ fn ceiling_attach_time(k_w: f32, t_max: f64) -> (f64, usize) {
     let mut app = app(k_w);
     let world = app.world_mut();
     // The ceiling y = 0, fluid below.
-    world.spawn(Wall::analytic("ceiling", Plane::through(Vec3::ZERO, -Vec3::Y)));
-    let n = spawn_block(world, Vec3::ZERO, [Vec3::X, -Vec3::Y, Vec3::Z], [6, 2, 6], Vec3::ZERO);
+    world.spawn(Wall::analytic(
+        "ceiling",
+        Plane::through(Vec3::ZERO, -Vec3::Y),
+    ));
+    let n = spawn_block(
+        world,
+        Vec3::ZERO,
+        [Vec3::X, -Vec3::Y, Vec3::Z],
+        [6, 2, 6],
+        Vec3::ZERO,
+    );
     assert_eq!(n, 72);
     let mut in_contact = n;
     while time(world) < t_max {
@@ -102,7 +111,10 @@ fn droplet_hangs_under_a_ceiling_only_with_strong_adhesion() {
         "ceiling: k_w = 10000 attached for {t_strong:.3} s ({touching} of 72 particles within h \
          at the end); k_w = 100 detached after {t_weak:.3} s"
     );
-    assert!(t_strong >= 1.0 && touching > 0, "k_w = 10000 let go at {t_strong} s");
+    assert!(
+        t_strong >= 1.0 && touching > 0,
+        "k_w = 10000 let go at {t_strong} s"
+    );
     assert!(t_weak < 0.3, "k_w = 100 still attached at {t_weak} s");
 }
 
@@ -138,7 +150,10 @@ fn water_runs_slower_down_an_incline_with_strong_adhesion() {
         wet_strong * 100.0
     );
     assert!(fast > 0.0 && slow >= 0.0);
-    assert!(slow < 0.95 * fast, "strong adhesion should slow the water: {slow} vs {fast}");
+    assert!(
+        slow < 0.95 * fast,
+        "strong adhesion should slow the water: {slow} vs {fast}"
+    );
 }
 
 /// Water dropped on the top of a sphere: per particle, the largest polar angle (degrees from

@@ -29,7 +29,12 @@ fn lcg(state: &mut u64) -> f32 {
 
 /// Rains on a bunny `height_h` support radii tall for `steps` steps; returns (particles alive,
 /// wall stats, the most particles found inside at any check).
-fn rain_on_bunny(path: &PathBuf, height_h: f32, stiffness_k: f32, steps: u32) -> (usize, WallStats, usize) {
+fn rain_on_bunny(
+    path: &PathBuf,
+    height_h: f32,
+    stiffness_k: f32,
+    steps: u32,
+) -> (usize, WallStats, usize) {
     let (s, h) = (0.01, 0.02);
     let height = height_h * h;
     let settings = LoadSettings {
@@ -63,13 +68,19 @@ fn rain_on_bunny(path: &PathBuf, height_h: f32, stiffness_k: f32, steps: u32) ->
         ..Default::default()
     });
     let margin = Vec3::new(0.1, 0.0, 0.1);
-    app.insert_resource(DomainBox::open(lo - margin - Vec3::Y * 0.05, hi + margin + Vec3::Y));
+    app.insert_resource(DomainBox::open(
+        lo - margin - Vec3::Y * 0.05,
+        hi + margin + Vec3::Y,
+    ));
     app.add_plugins((SphPlugin, WallPlugin));
     app.finish();
     app.cleanup();
     let world = app.world_mut();
     world.spawn(Wall::from_mesh(mesh, &sdf_settings).expect("bunny SDF"));
-    world.spawn(Wall::analytic("ground", Plane::through(Vec3::new(0.0, lo.y, 0.0), Vec3::Y)));
+    world.spawn(Wall::analytic(
+        "ground",
+        Plane::through(Vec3::new(0.0, lo.y, 0.0), Vec3::Y),
+    ));
     let mut seed = 11u64;
     let footprint = (Vec2::new(lo.x, lo.z), Vec2::new(hi.x, hi.z));
     let mut worst = 0;
@@ -111,7 +122,10 @@ fn fast_rain_never_ends_inside_the_bunny() {
             stats.penetrations_corrected, stats.skin_corrections, stats.unresolved
         );
         assert!(alive > 500, "the rain fell: {alive}");
-        assert!(stats.penetrations_corrected + stats.skin_corrections > 0, "it hit the bunny");
+        assert!(
+            stats.penetrations_corrected + stats.skin_corrections > 0,
+            "it hit the bunny"
+        );
         assert_eq!(worst, 0, "particles inside the bunny");
     }
 }
