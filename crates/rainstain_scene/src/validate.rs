@@ -563,6 +563,9 @@ impl Scene {
         if let Some(t) = o.timelapse_every_s {
             c.positive("outputs.timelapse_every_s", t);
         }
+        if let Some(t) = o.checkpoint_every_s {
+            c.positive("outputs.checkpoint_every_s", t);
+        }
     }
 }
 

@@ -98,6 +98,9 @@ fn reference_scene_documents_every_field() {
         .apply_override("outputs.timelapse_every_s=0.5")
         .unwrap();
     everything
+        .apply_override("outputs.checkpoint_every_s=10")
+        .unwrap();
+    everything
         .apply_override("objects.0.fit_into=(min: [0, 0, 0], max: [1, 1, 1])")
         .unwrap();
     everything

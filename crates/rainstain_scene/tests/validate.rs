@@ -429,4 +429,9 @@ fn cameras_and_outputs() {
         "outputs.timelapse_every_s",
         "> 0",
     );
+    rejects(
+        &["outputs.checkpoint_every_s=0"],
+        "outputs.checkpoint_every_s",
+        "> 0",
+    );
 }

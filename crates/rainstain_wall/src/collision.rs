@@ -16,13 +16,14 @@ use bevy_ecs::prelude::*;
 use glam::{Vec3, Vec3A};
 use rainstain_sph::{FluidArrays, FluidParticle, Position, SphParams};
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 use crate::components::Wall;
 use crate::contacts::{SharedSdf, collect_walls, nearest_wall};
 use crate::params::WallParams;
 
 /// Counts of the collision stage, over the whole run.
-#[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct WallStats {
     /// Particles found inside an object (d < 0) after the motion and put back.
     pub penetrations_corrected: u64,

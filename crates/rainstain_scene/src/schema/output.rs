@@ -58,6 +58,10 @@ pub struct Outputs {
     /// Render a time-lapse frame every this many simulated seconds (> 0); `None` (default) =
     /// never.
     pub timelapse_every_s: Option<f32>,
+    /// Write a checkpoint into `OUT/checkpoint/` every this many simulated seconds (> 0), so a
+    /// long run can be resumed with `rainstain run --resume OUT`; `None` (default) = only when
+    /// interrupted (Ctrl-C, SIGTERM).
+    pub checkpoint_every_s: Option<f32>,
 }
 
 impl Default for Outputs {
@@ -72,6 +76,7 @@ impl Default for Outputs {
             stats: true,
             particles_every_steps: None,
             timelapse_every_s: None,
+            checkpoint_every_s: None,
         }
     }
 }
