@@ -19,6 +19,7 @@
 //! ```
 
 pub mod bench;
+pub mod checkpoint;
 pub mod export;
 pub mod memory;
 mod plugins;

@@ -9,10 +9,11 @@ use bevy_ecs::prelude::*;
 use rainstain_dirt::{DirtLedger, DirtVolume};
 use rainstain_output::DirtPalette;
 use rainstain_scene::Scene;
-use rainstain_sph::{FluidArrays, ParticleCounters, SimClock, SimHealth};
+use rainstain_sph::{FluidArrays, ParticleCounters, ParticleLimit, SimClock, SimHealth};
 use rainstain_wall::{Wall, WallStats, particles_inside};
 use serde::Serialize;
 
+use crate::checkpoint::{Checkpoint, CheckpointError, RunBook};
 use crate::export::{DirtySurface, dirty_surface, file_stem, write_outputs};
 use crate::scene_build::{BuildError, build_app};
 
@@ -27,6 +28,9 @@ pub struct RunOptions {
     pub interrupt: Option<Arc<AtomicBool>>,
     /// Called with progress about every half second of wall time (simulated s, particles, wall s).
     pub progress: Option<fn(&Progress)>,
+    /// Write a checkpoint every this many simulated seconds; overrides the scene's
+    /// `outputs.checkpoint_every_s`. An interrupt always writes one.
+    pub checkpoint_every_s: Option<f32>,
 }
 
 /// Where a run is.
@@ -54,6 +58,9 @@ pub enum RunError {
     /// An output could not be written.
     #[error("{0}")]
     Output(#[from] rainstain_output::OutputError),
+    /// A checkpoint could not be written or read (it names the file).
+    #[error(transparent)]
+    Checkpoint(#[from] CheckpointError),
     /// The output folder could not be made.
     #[error("cannot create the output folder {}: {source}", path.display())]
     OutDir {
@@ -132,6 +139,12 @@ pub struct RunStats {
     pub nan_detected: bool,
     /// The run was interrupted before the scene's duration.
     pub interrupted: bool,
+    /// The particle ceiling (`sph.max_particles`) was reached and limited emission.
+    pub particle_ceiling_reached: bool,
+    /// The step the run was resumed from (`--resume`), if it was.
+    pub resumed_from_step: Option<u64>,
+    /// The last checkpoint written, relative to the output folder (`None`: none written).
+    pub checkpoint: Option<String>,
     /// Kind name → accounting.
     pub dirt: std::collections::BTreeMap<String, KindStats>,
     /// Per object: where dirt moved.
@@ -140,7 +153,7 @@ pub struct RunStats {
     pub files: Vec<String>,
 }
 
-fn volumes(world: &mut World) -> Vec<(String, Option<Arc<rainstain_mesh::TriMesh>>, DirtVolume)> {
+fn volumes(world: &mut World) -> ObjectVolumes {
     let mut q = world.query::<(&Wall, &DirtVolume)>();
     q.iter(world)
         .map(|(w, v)| (w.name.clone(), w.mesh.clone(), v.clone()))
@@ -189,23 +202,107 @@ fn object_dirt(
 }
 
 /// Runs `scene` to its duration (or an interrupt) and writes its outputs into
-/// `options.out_dir`. On a NaN or blow-up nothing but `stats.json` is written.
+/// `options.out_dir`. On a NaN or blow-up nothing but `stats.json` is written. An interrupt
+/// also writes a checkpoint (`OUT/checkpoint/`), as does every `checkpoint_every_s` of
+/// simulated time.
 pub fn run_scene(scene: &Scene, options: &RunOptions) -> Result<RunStats, RunError> {
-    let dir = &options.out_dir;
+    make_dir(&options.out_dir)?;
+    let app = build_app(scene)?;
+    drive(app, scene, options, Resume::default())
+}
+
+/// Continues the run checkpointed in `from` (a run's output folder, or its `checkpoint/`
+/// folder) to the end of its scene, writing outputs (and further checkpoints) into
+/// `options.out_dir`. The result is bit-identical to a run that was never interrupted.
+pub fn resume_run(from: &Path, options: &RunOptions) -> Result<RunStats, RunError> {
+    let checkpoint = Checkpoint::read(from)?;
+    make_dir(&options.out_dir)?;
+    let app = checkpoint.restore()?;
+    let resume = Resume {
+        book: checkpoint.state.run,
+        from_step: Some(checkpoint.state.clock.step),
+        start_volumes: checkpoint.start_volumes,
+        dir: checkpoint.dir,
+    };
+    drive(app, &checkpoint.scene, options, resume)
+}
+
+/// Where a run starts from: nothing, or a checkpoint.
+#[derive(Default)]
+struct Resume {
+    book: RunBook,
+    from_step: Option<u64>,
+    start_volumes: Vec<DirtVolume>,
+    dir: PathBuf,
+}
+
+fn make_dir(dir: &Path) -> Result<(), RunError> {
     std::fs::create_dir_all(dir).map_err(|source| RunError::OutDir {
-        path: dir.clone(),
+        path: dir.to_path_buf(),
         source,
-    })?;
-    let mut app = build_app(scene)?;
+    })
+}
+
+/// The first multiple of `every` after `t`, seconds.
+fn next_multiple(t: f64, every: f64) -> f64 {
+    ((t / every).floor() + 1.0) * every
+}
+
+type ObjectVolumes = Vec<(String, Option<Arc<rainstain_mesh::TriMesh>>, DirtVolume)>;
+
+/// The start volumes of a resumed run, with the names and meshes of the rebuilt app.
+fn saved_start(world: &mut World, resume: &Resume) -> Result<Option<ObjectVolumes>, RunError> {
+    if resume.start_volumes.is_empty() {
+        return Ok(None);
+    }
+    let now = volumes(world);
+    if now.len() != resume.start_volumes.len() {
+        return Err(CheckpointError::Corrupt {
+            path: resume.dir.clone(),
+            reason: format!(
+                "{} start volume(s) saved, but the run has {} dirt volume(s)",
+                resume.start_volumes.len(),
+                now.len()
+            ),
+        }
+        .into());
+    }
+    Ok(Some(
+        now.into_iter()
+            .zip(&resume.start_volumes)
+            .map(|((name, mesh, _), v)| (name, mesh, v.clone()))
+            .collect(),
+    ))
+}
+
+fn drive(
+    mut app: bevy_app::App,
+    scene: &Scene,
+    options: &RunOptions,
+    resume: Resume,
+) -> Result<RunStats, RunError> {
+    let dir = &options.out_dir;
     let world = app.world_mut();
     let start = Instant::now();
     let mut last_report = start;
-    let mut particle_steps = 0f64;
+    let mut particle_steps = resume.book.particle_steps;
     let mut interrupted = false;
-    let mut after_first: Option<Vec<_>> = None;
+    let mut after_first = saved_start(world, &resume)?;
     let duration = scene.duration_s as f64;
     let mut sim_error = None;
     let every = scene.outputs.particles_every_steps.filter(|&n| n > 0);
+    let checkpoint_every = options
+        .checkpoint_every_s
+        .or(scene.outputs.checkpoint_every_s)
+        .map(f64::from)
+        .filter(|&e| e.is_finite() && e > 0.0);
+    let mut next_checkpoint =
+        checkpoint_every.map(|e| next_multiple(world.resource::<SimClock>().time_s, e));
+    let mut checkpoint_dir: Option<PathBuf> = None;
+    let book = |particle_steps: f64| RunBook {
+        wall_s: resume.book.wall_s + start.elapsed().as_secs_f64(),
+        particle_steps,
+    };
     while world.resource::<SimClock>().time_s < duration {
         if let Some(flag) = &options.interrupt
             && flag.load(Ordering::Relaxed)
@@ -227,6 +324,16 @@ pub fn run_scene(scene: &Scene, options: &RunOptions) -> Result<RunStats, RunErr
         {
             write_particles(world, dir, step)?;
         }
+        let now = world.resource::<SimClock>().time_s;
+        if let (Some(e), Some(next)) = (checkpoint_every, next_checkpoint)
+            && now >= next
+            && now < duration
+        {
+            let start_volumes = start_volume_list(after_first.as_deref());
+            let mut cp = Checkpoint::capture(world, scene, book(particle_steps), &start_volumes)?;
+            checkpoint_dir = Some(cp.write(dir)?);
+            next_checkpoint = Some(next_multiple(now, e));
+        }
         if let Some(report) = options.progress
             && last_report.elapsed().as_secs_f64() > 0.5
         {
@@ -235,14 +342,20 @@ pub fn run_scene(scene: &Scene, options: &RunOptions) -> Result<RunStats, RunErr
                 sim_time_s: world.resource::<SimClock>().time_s,
                 duration_s: duration,
                 particles: world.resource::<FluidArrays>().len(),
-                wall_s: start.elapsed().as_secs_f64(),
+                wall_s: resume.book.wall_s + start.elapsed().as_secs_f64(),
             });
         }
     }
-    let wall_s = start.elapsed().as_secs_f64();
+    if interrupted {
+        let start_volumes = start_volume_list(after_first.as_deref());
+        let mut cp = Checkpoint::capture(world, scene, book(particle_steps), &start_volumes)?;
+        checkpoint_dir = Some(cp.write(dir)?);
+    }
+    let wall_s = resume.book.wall_s + start.elapsed().as_secs_f64();
     let end = volumes(world);
     let clock = *world.resource::<SimClock>();
     let counters = *world.resource::<ParticleCounters>();
+    let ceiling_reached = world.resource::<ParticleLimit>().reached;
     let wall_stats = world
         .get_resource::<WallStats>()
         .copied()
@@ -281,6 +394,11 @@ pub fn run_scene(scene: &Scene, options: &RunOptions) -> Result<RunStats, RunErr
         particles_inside_at_end: inside,
         nan_detected: sim_error.is_some() || world.resource::<SimHealth>().error.is_some(),
         interrupted,
+        particle_ceiling_reached: ceiling_reached,
+        resumed_from_step: resume.from_step,
+        checkpoint: checkpoint_dir
+            .as_deref()
+            .map(|d| d.strip_prefix(dir).unwrap_or(d).display().to_string()),
         dirt,
         objects: object_dirt(after_first.as_deref().unwrap_or(&end), &end),
         files: Vec::new(),
@@ -303,18 +421,10 @@ pub fn run_scene(scene: &Scene, options: &RunOptions) -> Result<RunStats, RunErr
     let files = write_outputs(scene, dir, &surfaces, &palette)?;
     // The scene as run, so `rainstain render` can rebuild the meshes.
     let scene_path = dir.join("scene.ron");
-    let mut saved = scene.clone();
-    saved.base_dir = None;
-    for object in &mut saved.objects {
-        if let rainstain_scene::Shape::Mesh(m) = &mut object.shape {
-            let abs = scene.resolve_path(&m.path);
-            m.path = std::fs::canonicalize(&abs)
-                .unwrap_or(abs)
-                .display()
-                .to_string();
-        }
-    }
-    rainstain_output::write_atomically(&scene_path, saved.to_ron_string().as_bytes())?;
+    rainstain_output::write_atomically(
+        &scene_path,
+        scene_as_run(scene).to_ron_string().as_bytes(),
+    )?;
     stats.files = files
         .iter()
         .chain(std::iter::once(&scene_path))
@@ -329,6 +439,30 @@ pub fn run_scene(scene: &Scene, options: &RunOptions) -> Result<RunStats, RunErr
         write_stats(dir, &stats)?;
     }
     Ok(stats)
+}
+
+fn start_volume_list(
+    after_first: Option<&[(String, Option<Arc<rainstain_mesh::TriMesh>>, DirtVolume)]>,
+) -> Vec<DirtVolume> {
+    after_first
+        .map(|v| v.iter().map(|(_, _, v)| v.clone()).collect())
+        .unwrap_or_default()
+}
+
+/// The scene as it was run, self-contained: no base folder, mesh paths absolute.
+pub fn scene_as_run(scene: &Scene) -> Scene {
+    let mut saved = scene.clone();
+    saved.base_dir = None;
+    for object in &mut saved.objects {
+        if let rainstain_scene::Shape::Mesh(m) = &mut object.shape {
+            let abs = scene.resolve_path(&m.path);
+            m.path = std::fs::canonicalize(&abs)
+                .unwrap_or(abs)
+                .display()
+                .to_string();
+        }
+    }
+    saved
 }
 
 fn write_stats(dir: &Path, stats: &RunStats) -> Result<(), rainstain_output::OutputError> {

@@ -6,7 +6,7 @@ use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
 use clap::Args;
-use rainstain::run::{Progress, RunOptions, run_scene};
+use rainstain::run::{Progress, RunOptions, RunStats, resume_run, run_scene};
 use rainstain_output::{RgbImage, SheetStyle, write_comparison_png};
 use rainstain_scene::{Scene, Sweep};
 
@@ -15,9 +15,9 @@ use rainstain_scene::{Scene, Sweep};
 pub struct RunArgs {
     /// The scene file (RON). Without it the built-in default scene runs (a building facade).
     pub scene: Option<PathBuf>,
-    /// The output folder.
-    #[arg(long, default_value = "out")]
-    pub out: PathBuf,
+    /// The output folder [default: `out`, or with --resume the resumed run's folder].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
     /// Overrides the scene's seed.
     #[arg(long)]
     pub seed: Option<u64>,
@@ -31,6 +31,15 @@ pub struct RunArgs {
     /// Prints nothing but errors.
     #[arg(long)]
     pub quiet: bool,
+    /// Writes a checkpoint into OUT/checkpoint/ every this many simulated seconds (overrides
+    /// the scene's `outputs.checkpoint_every_s`). Ctrl-C and SIGTERM always write one.
+    #[arg(long, value_name = "SECONDS")]
+    pub checkpoint_every: Option<f32>,
+    /// Continues the run checkpointed in DIR (its output folder, or DIR/checkpoint) to the end
+    /// of its scene; the result is bit-identical to a run never interrupted. The scene comes
+    /// from the checkpoint, so no scene file, --set, --seed or --sweep.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["scene", "seed", "sets", "sweep"])]
+    pub resume: Option<PathBuf>,
 }
 
 fn load_scene(args: &RunArgs) -> Result<Scene, String> {
@@ -74,9 +83,31 @@ fn progress_plain(p: &Progress) {
     );
 }
 
-/// Runs the scene (or the sweep).
+/// The output folder of a resumed run: `--out`, or the folder holding the checkpoint.
+fn resume_out(args: &RunArgs, from: &std::path::Path) -> PathBuf {
+    if let Some(out) = &args.out {
+        return out.clone();
+    }
+    if from.join(rainstain::checkpoint::MANIFEST_FILE).is_file()
+        && let Some(parent) = from.parent()
+    {
+        return parent.to_path_buf();
+    }
+    from.to_path_buf()
+}
+
+fn check_every(args: &RunArgs) -> Result<(), String> {
+    match args.checkpoint_every {
+        Some(s) if !(s.is_finite() && s > 0.0) => Err(format!(
+            "--checkpoint-every {s}: expected a number of simulated seconds > 0"
+        )),
+        _ => Ok(()),
+    }
+}
+
+/// Runs the scene (or the sweep), or resumes a checkpointed run.
 pub fn run(args: &RunArgs, interrupt: Arc<AtomicBool>) -> Result<(), String> {
-    let scene = load_scene(args)?;
+    check_every(args)?;
     let tty = std::io::stderr().is_terminal();
     let progress: Option<fn(&Progress)> = if args.quiet {
         None
@@ -85,8 +116,26 @@ pub fn run(args: &RunArgs, interrupt: Arc<AtomicBool>) -> Result<(), String> {
     } else {
         Some(progress_plain)
     };
+    if let Some(from) = &args.resume {
+        let dir = resume_out(args, from);
+        let options = RunOptions {
+            out_dir: dir.clone(),
+            quiet: args.quiet,
+            interrupt: Some(interrupt),
+            progress,
+            checkpoint_every_s: args.checkpoint_every,
+        };
+        let stats = resume_run(from, &options).map_err(|e| e.to_string())?;
+        if tty && !args.quiet {
+            eprintln!();
+        }
+        report(args, &stats, &dir);
+        return Ok(());
+    }
+    let scene = load_scene(args)?;
+    let out = args.out.clone().unwrap_or_else(|| PathBuf::from("out"));
     let variants: Vec<(String, Scene, PathBuf)> = match &args.sweep {
-        None => vec![(String::new(), scene, args.out.clone())],
+        None => vec![(String::new(), scene, out.clone())],
         Some(spec) => {
             let sweep = Sweep::parse(spec).map_err(|e| e.to_string())?;
             let scenes = sweep.scenes(&scene).map_err(|e| e.to_string())?;
@@ -95,7 +144,7 @@ pub fn run(args: &RunArgs, interrupt: Arc<AtomicBool>) -> Result<(), String> {
                 .zip(scenes)
                 .map(|(o, s)| {
                     let label = format!("{}={}", o.path, o.value);
-                    let dir = args.out.join(label.replace(['/', '\\', ' '], "_"));
+                    let dir = out.join(label.replace(['/', '\\', ' '], "_"));
                     (label, s, dir)
                 })
                 .collect()
@@ -111,34 +160,14 @@ pub fn run(args: &RunArgs, interrupt: Arc<AtomicBool>) -> Result<(), String> {
             quiet: args.quiet,
             interrupt: Some(interrupt.clone()),
             progress,
+            checkpoint_every_s: args.checkpoint_every,
         };
         let stats = run_scene(scene, &options).map_err(|e| e.to_string())?;
         if tty && !args.quiet {
             eprintln!();
         }
-        if !args.quiet {
-            eprintln!(
-                "{}: {} steps, {:.2} s simulated in {:.1} s, {} particles emitted, {} inside at end; outputs in {}",
-                scene.name,
-                stats.steps,
-                stats.sim_time_s,
-                stats.wall_s,
-                stats.particles_emitted,
-                stats.particles_inside_at_end,
-                dir.display()
-            );
-            for (kind, k) in &stats.dirt {
-                eprintln!(
-                    "  {kind}: initial {:.3e} kg, on surface {:.3e}, carried {:.3e}, left domain {:.3e}, conservation error {:.1e}",
-                    k.initial, k.on_surface, k.carried, k.left_domain, k.conservation_error
-                );
-            }
-        }
+        report(args, &stats, dir);
         if stats.interrupted {
-            eprintln!(
-                "interrupted: outputs of the time simulated so far are in {}",
-                dir.display()
-            );
             break;
         }
         if args.sweep.is_some() {
@@ -150,13 +179,49 @@ pub fn run(args: &RunArgs, interrupt: Arc<AtomicBool>) -> Result<(), String> {
     }
     if args.sweep.is_some() && !tiles.is_empty() {
         let refs: Vec<(&RgbImage, &str)> = tiles.iter().map(|(i, l)| (i, l.as_str())).collect();
-        let path = args.out.join("comparison.png");
+        let path = out.join("comparison.png");
         write_comparison_png(&path, &refs, &SheetStyle::default()).map_err(|e| e.to_string())?;
         if !args.quiet {
             eprintln!("comparison: {}", path.display());
         }
     }
     Ok(())
+}
+
+/// Prints the summary of a finished (or interrupted) run.
+fn report(args: &RunArgs, stats: &RunStats, dir: &std::path::Path) {
+    if !args.quiet {
+        eprintln!(
+            "{}: {} steps, {:.2} s simulated in {:.1} s, {} particles emitted, {} inside at end; outputs in {}",
+            stats.scene,
+            stats.steps,
+            stats.sim_time_s,
+            stats.wall_s,
+            stats.particles_emitted,
+            stats.particles_inside_at_end,
+            dir.display()
+        );
+        for (kind, k) in &stats.dirt {
+            eprintln!(
+                "  {kind}: initial {:.3e} kg, on surface {:.3e}, carried {:.3e}, left domain {:.3e}, conservation error {:.1e}",
+                k.initial, k.on_surface, k.carried, k.left_domain, k.conservation_error
+            );
+        }
+        if stats.particle_ceiling_reached {
+            eprintln!(
+                "  the particle ceiling (sph.max_particles) was reached and limited emission"
+            );
+        }
+    }
+    if stats.interrupted {
+        let cp = stats.checkpoint.as_deref().unwrap_or("checkpoint");
+        eprintln!(
+            "interrupted: outputs of the time simulated so far are in {}; checkpoint {cp}; \
+             continue with `rainstain run --resume {}`",
+            dir.display(),
+            dir.display()
+        );
+    }
 }
 
 /// Reads an RGB8 PNG written by this tool.
