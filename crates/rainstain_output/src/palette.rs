@@ -1,7 +1,9 @@
 //! Dirt amounts to colours.
 //!
 //! The mapping, per point, with `t_i` and `t_s` the insoluble and soluble amounts divided by
-//! their saturation amounts and clamped to `[0, 1]`:
+//! their saturation amounts, clamped to `[0, 1]` and raised to the channel's response exponent
+//! (`insoluble_response`, `soluble_response`; below 1 lifts thin deposits, such as rain streaks,
+//! next to the thick dust of the faces looking up; 1 is linear):
 //!
 //! ```text
 //! c = clean
@@ -51,20 +53,28 @@ pub struct DirtPalette {
     pub insoluble_saturation: Saturation,
     /// Saturation of the soluble channel.
     pub soluble_saturation: Saturation,
+    /// Response exponent of the insoluble channel: `t_i = clamp(amount / saturation)^this`
+    /// (default 0.5: a deposit a quarter of the saturation amount shows half as dark; 1 is
+    /// linear; non-positive or non-finite values count as 1).
+    pub insoluble_response: f32,
+    /// Response exponent of the soluble channel (default 0.7), as `insoluble_response`.
+    pub soluble_response: f32,
 }
 
 impl Default for DirtPalette {
     fn default() -> Self {
         Self {
-            clean: [0.78, 0.76, 0.72],
-            insoluble_colour: [0.20, 0.18, 0.16],
-            soluble_colour: [0.55, 0.30, 0.14],
-            insoluble_opacity: 0.9,
-            soluble_opacity: 0.75,
+            clean: [0.80, 0.78, 0.74],
+            insoluble_colour: [0.13, 0.12, 0.11],
+            soluble_colour: [0.45, 0.33, 0.22],
+            insoluble_opacity: 0.92,
+            soluble_opacity: 0.6,
             insoluble_channel: "insoluble".into(),
             soluble_channel: "soluble".into(),
             insoluble_saturation: Saturation::Percentile(0.99),
             soluble_saturation: Saturation::Percentile(0.99),
+            insoluble_response: 0.5,
+            soluble_response: 0.7,
         }
     }
 }
@@ -78,6 +88,8 @@ pub struct ResolvedPalette {
     soluble: Vec3,
     insoluble_opacity: f32,
     soluble_opacity: f32,
+    insoluble_response: f32,
+    soluble_response: f32,
     /// Saturation amounts, kilograms per voxel (always positive).
     pub insoluble_kg: f64,
     /// Saturation amounts, kilograms per voxel (always positive).
@@ -94,6 +106,8 @@ impl DirtPalette {
             soluble: Vec3::from(self.soluble_colour),
             insoluble_opacity: self.insoluble_opacity.clamp(0.0, 1.0),
             soluble_opacity: self.soluble_opacity.clamp(0.0, 1.0),
+            insoluble_response: response(self.insoluble_response),
+            soluble_response: response(self.soluble_response),
             insoluble_kg: saturation_amount(self.insoluble_saturation, insoluble),
             soluble_kg: saturation_amount(self.soluble_saturation, soluble),
         }
@@ -127,19 +141,24 @@ impl DirtPalette {
 impl ResolvedPalette {
     /// The sRGB colour (0..1) of a point with the given amounts, kilograms per voxel.
     pub fn colour(&self, insoluble_kg: f64, soluble_kg: f64) -> Vec3 {
-        let t = |a: f64, s: f64| {
+        let t = |a: f64, s: f64, e: f32| {
             let t = (a / s) as f32;
             if t.is_finite() {
-                t.clamp(0.0, 1.0)
+                t.clamp(0.0, 1.0).powf(e)
             } else {
                 0.0
             }
         };
-        let ts = t(soluble_kg, self.soluble_kg);
-        let ti = t(insoluble_kg, self.insoluble_kg);
+        let ts = t(soluble_kg, self.soluble_kg, self.soluble_response);
+        let ti = t(insoluble_kg, self.insoluble_kg, self.insoluble_response);
         let c = self.clean.lerp(self.soluble, self.soluble_opacity * ts);
         c.lerp(self.insoluble, self.insoluble_opacity * ti)
     }
+}
+
+/// A usable response exponent: positive and finite, else 1 (linear).
+fn response(e: f32) -> f32 {
+    if e.is_finite() && e > 0.0 { e } else { 1.0 }
 }
 
 /// The amount at which a channel saturates; 1 when there is nothing to scale by, so that the
@@ -208,6 +227,27 @@ mod tests {
         assert_eq!(p.soluble_channel, "soluble");
         let s = ron::to_string(&p).unwrap();
         assert_eq!(ron::from_str::<DirtPalette>(&s).unwrap(), p);
+    }
+
+    #[test]
+    fn response_exponent_lifts_thin_deposits_and_keeps_the_ends() {
+        let linear = DirtPalette {
+            insoluble_response: 1.0,
+            ..Default::default()
+        };
+        let lifted = DirtPalette {
+            insoluble_response: 0.5,
+            ..Default::default()
+        };
+        let (l, s) = (linear.resolve(&[1.0], &[]), lifted.resolve(&[1.0], &[]));
+        assert_eq!(l.colour(0.0, 0.0), s.colour(0.0, 0.0));
+        assert_eq!(l.colour(1.0, 0.0), s.colour(1.0, 0.0));
+        assert!(s.colour(0.25, 0.0).element_sum() < l.colour(0.25, 0.0).element_sum());
+        let bad = DirtPalette {
+            insoluble_response: f32::NAN,
+            ..Default::default()
+        };
+        assert_eq!(bad.resolve(&[1.0], &[]).colour(0.25, 0.0), l.colour(0.25, 0.0));
     }
 
     #[test]
