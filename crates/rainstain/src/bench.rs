@@ -13,8 +13,6 @@ use rainstain_sph::prelude::*;
 use rainstain_sph::stats::density_error;
 use serde::Serialize;
 
-use crate::RainstainPlugins;
-
 /// What to run.
 #[derive(Clone, Debug)]
 pub struct DamBreakConfig {
@@ -79,6 +77,9 @@ pub struct DamBreakReport {
 }
 
 /// Builds the dam-break app: the column, the tank (floor and side walls, open top).
+///
+/// Only the SPH core and the emitters: no object walls and no dirt, so the figures are the
+/// fluid's own (the dirt plugins add two components, about 100 bytes, per particle).
 pub fn dam_break_app(config: &DamBreakConfig) -> App {
     let s = config.params.spacing_m;
     let side = config.side as f32 * s;
@@ -92,7 +93,7 @@ pub fn dam_break_app(config: &DamBreakConfig) -> App {
         Vec3::ZERO,
         Vec3::new(4.0 * side, 3.0 * side, side),
     ));
-    app.add_plugins(RainstainPlugins);
+    app.add_plugins((rainstain_sph::SphPlugin, rainstain_emit::EmitterPlugins));
     app.finish();
     app.cleanup();
     app.world_mut()

@@ -2,10 +2,9 @@
 
 use bevy_ecs::prelude::*;
 use glam::Vec3A;
-use rayon::prelude::*;
 
 use crate::components::{Acceleration, Density, FluidParticle, Position, Pressure, Velocity};
-use crate::grid::NeighbourGrid;
+use crate::grid::{NeighbourGrid, bounds_of};
 use crate::params::SphParams;
 
 /// Particle state in sorted (cell) order, for the density, force and integration stages.
@@ -24,6 +23,8 @@ pub struct FluidArrays {
     pub density: Vec<f32>,
     /// Pressure, Pa (written by the equation of state).
     pub pressure: Vec<f32>,
+    /// 1/density, m³/kg (written by the equation of state, so the force loops multiply).
+    pub inv_density: Vec<f32>,
     /// Acceleration, m/s² (zeroed by the grid stage, summed by the force systems).
     pub acceleration: Vec<Vec3A>,
 }
@@ -44,58 +45,49 @@ impl FluidArrays {
         self.entity.capacity() * std::mem::size_of::<Entity>()
             + (self.position.capacity() + self.velocity.capacity() + self.acceleration.capacity())
                 * std::mem::size_of::<Vec3A>()
-            + (self.density.capacity() + self.pressure.capacity()) * 4
+            + (self.density.capacity() + self.pressure.capacity() + self.inv_density.capacity()) * 4
     }
-}
-
-/// Scratch of the gather system, kept between steps to avoid reallocating.
-#[derive(Default)]
-pub struct GatherScratch {
-    entity: Vec<Entity>,
-    position: Vec<Vec3A>,
-    velocity: Vec<Vec3A>,
 }
 
 /// Grid stage: copies every particle into [`FluidArrays`], sorted by grid cell, and builds the
 /// neighbour lists.
+///
+/// Three passes over the query (bounds, cells, scatter into the sorted slots) rather than a
+/// copy of the particles to sort: the query is already contiguous memory, and no second copy of
+/// every particle is kept (it was 40 bytes per particle).
 pub fn gather_and_sort(
     particles: Query<(Entity, &Position, &Velocity), With<FluidParticle>>,
     params: Res<SphParams>,
     mut grid: ResMut<NeighbourGrid>,
     mut arrays: ResMut<FluidArrays>,
-    mut scratch: Local<GatherScratch>,
 ) {
     let h = params.support_radius_m;
-    let s = &mut *scratch;
-    s.entity.clear();
-    s.position.clear();
-    s.velocity.clear();
-    for (e, p, v) in &particles {
-        s.entity.push(e);
-        s.position.push(p.0.into());
-        s.velocity.push(v.0.into());
-    }
-    grid.sort(&s.position, h);
-    let order = &grid.order;
+    let n = particles.iter().len();
+    let (lo, hi) = bounds_of(particles.iter().map(|(_, p, _)| Vec3A::from(p.0)));
+    grid.lay_out(lo, hi, n, h);
+    // The keys live in the grid's own per-slot buffer until the sort has used them.
+    let mut keys = grid.take_cell_buffer();
+    keys.extend(particles.iter().map(|(_, p, _)| grid.cell_key(p.0.into())));
+    grid.counting_sort(&keys);
+    grid.return_cell_buffer(keys);
+    grid.fill_sorted_cells();
     let a = &mut *arrays;
-    let n = order.len();
     a.entity.clear();
-    a.entity.extend(order.iter().map(|&i| s.entity[i as usize]));
+    a.entity.resize(n, Entity::PLACEHOLDER);
     a.position.resize(n, Vec3A::ZERO);
     a.velocity.resize(n, Vec3A::ZERO);
-    a.position
-        .par_iter_mut()
-        .zip(a.velocity.par_iter_mut())
-        .zip(order.par_iter())
-        .with_min_len(4096)
-        .for_each(|((p, v), &i)| {
-            *p = s.position[i as usize];
-            *v = s.velocity[i as usize];
-        });
+    for ((e, p, v), &slot) in particles.iter().zip(&grid.rank) {
+        let slot = slot as usize;
+        a.entity[slot] = e;
+        a.position[slot] = p.0.into();
+        a.velocity[slot] = v.0.into();
+    }
     a.density.clear();
     a.density.resize(n, 0.0);
     a.pressure.clear();
     a.pressure.resize(n, 0.0);
+    a.inv_density.clear();
+    a.inv_density.resize(n, 0.0);
     a.acceleration.clear();
     a.acceleration.resize(n, Vec3A::ZERO);
     grid.build_neighbour_lists(&a.position, h);
@@ -105,6 +97,7 @@ pub fn gather_and_sort(
 pub fn write_back(
     mut particles: Query<
         (
+            Entity,
             &mut Position,
             &mut Velocity,
             &mut Density,
@@ -114,9 +107,33 @@ pub fn write_back(
         With<FluidParticle>,
     >,
     arrays: Res<FluidArrays>,
+    grid: Res<NeighbourGrid>,
 ) {
+    // Fast path: the query still has the order it had in the grid stage, so `rank` gives each
+    // particle's slot directly. Any structural change since then falls back to lookups.
+    let a = &*arrays;
+    if particles.iter().len() == a.len() && grid.rank.len() == a.len() {
+        let mut same = true;
+        for ((e, mut p, mut v, mut d, mut pr, mut acc), &slot) in
+            particles.iter_mut().zip(&grid.rank)
+        {
+            let slot = slot as usize;
+            if a.entity[slot] != e {
+                same = false;
+                break;
+            }
+            p.0 = a.position[slot].into();
+            v.0 = a.velocity[slot].into();
+            d.0 = a.density[slot];
+            pr.0 = a.pressure[slot];
+            acc.0 = a.acceleration[slot].into();
+        }
+        if same {
+            return;
+        }
+    }
     for (slot, &e) in arrays.entity.iter().enumerate() {
-        if let Ok((mut p, mut v, mut d, mut pr, mut acc)) = particles.get_mut(e) {
+        if let Ok((_, mut p, mut v, mut d, mut pr, mut acc)) = particles.get_mut(e) {
             p.0 = arrays.position[slot].into();
             v.0 = arrays.velocity[slot].into();
             d.0 = arrays.density[slot];

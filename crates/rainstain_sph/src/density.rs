@@ -25,27 +25,31 @@ pub fn compute_fluid_density(
         .for_each(|(i, rho)| {
             let pi = positions[i];
             let mut sum = self_term;
-            for &j in grid.neighbours(i) {
-                sum += kernels.poly6((positions[j as usize] - pi).length_squared());
-            }
+            grid.for_each_neighbour(i, |j| {
+                sum += kernels.poly6((positions[j] - pi).length_squared());
+            });
             *rho = mass * sum;
         });
 }
 
-/// Pressure from density: the paper's linear law or Tait (see [`EquationOfState`]).
+/// Pressure from density: the paper's linear law or Tait (see [`EquationOfState`]); also the
+/// reciprocal density the force loops use.
 pub fn apply_equation_of_state(params: Res<SphParams>, mut arrays: ResMut<FluidArrays>) {
     let rho0 = params.rest_density_kg_m3;
     let k = params.stiffness_k;
     let eos = params.equation_of_state;
     let clamp = params.clamp_negative_pressure;
     let a = &mut *arrays;
+    a.inv_density.resize(a.density.len(), 0.0);
     a.pressure
         .par_iter_mut()
+        .zip(a.inv_density.par_iter_mut())
         .zip(a.density.par_iter())
         .with_min_len(4096)
-        .for_each(|(p, &rho)| {
+        .for_each(|((p, inv), &rho)| {
             let raw = pressure_from_density(eos, k, rho0, rho);
             *p = if clamp { raw.max(0.0) } else { raw };
+            *inv = 1.0 / rho;
         });
 }
 

@@ -16,15 +16,11 @@ pub fn apply_pressure_force(
     params: Res<SphParams>,
     grid: Res<NeighbourGrid>,
     mut arrays: ResMut<FluidArrays>,
-    mut inv_rho: Local<Vec<f32>>,
 ) {
     let kernels = params.kernels();
     let half_mass = 0.5 * params.particle_mass_kg();
     let a = &mut *arrays;
-    // Reciprocals once per particle, not once per pair.
-    inv_rho.clear();
-    inv_rho.extend(a.density.iter().map(|r| 1.0 / r));
-    let (pos, p, inv_rho) = (&a.position, &a.pressure, &*inv_rho);
+    let (pos, p, inv_rho) = (&a.position, &a.pressure, &a.inv_density);
     a.acceleration
         .par_iter_mut()
         .enumerate()
@@ -32,18 +28,17 @@ pub fn apply_pressure_force(
         .for_each(|(i, acc)| {
             let pi = pos[i];
             let mut sum = Vec3A::ZERO;
-            for &j in grid.neighbours(i) {
-                let j = j as usize;
+            grid.for_each_neighbour(i, |j| {
                 let d = pi - pos[j];
                 let r2 = d.length_squared();
                 if r2 <= 1e-24 {
-                    continue;
+                    return;
                 }
                 let inv_r = r2.sqrt().recip();
                 // ∇W_spiky(d) = −spiky_grad(r) d/r, so the minus signs cancel.
                 let coeff = (p[i] + p[j]) * inv_rho[j] * kernels.spiky_grad(r2 * inv_r) * inv_r;
                 sum += d * coeff;
-            }
+            });
             *acc += sum * (half_mass * inv_rho[i]);
         });
 }

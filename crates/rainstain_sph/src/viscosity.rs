@@ -15,7 +15,6 @@ pub fn apply_viscosity_force(
     params: Res<SphParams>,
     grid: Res<NeighbourGrid>,
     mut arrays: ResMut<FluidArrays>,
-    mut inv_rho: Local<Vec<f32>>,
 ) {
     let mu = params.viscosity_mu;
     if mu == 0.0 {
@@ -24,9 +23,7 @@ pub fn apply_viscosity_force(
     let kernels = params.kernels();
     let mass = params.particle_mass_kg();
     let a = &mut *arrays;
-    inv_rho.clear();
-    inv_rho.extend(a.density.iter().map(|r| 1.0 / r));
-    let (pos, vel, inv_rho) = (&a.position, &a.velocity, &*inv_rho);
+    let (pos, vel, inv_rho) = (&a.position, &a.velocity, &a.inv_density);
     a.acceleration
         .par_iter_mut()
         .enumerate()
@@ -34,11 +31,10 @@ pub fn apply_viscosity_force(
         .for_each(|(i, acc)| {
             let (pi, vi) = (pos[i], vel[i]);
             let mut sum = Vec3A::ZERO;
-            for &j in grid.neighbours(i) {
-                let j = j as usize;
+            grid.for_each_neighbour(i, |j| {
                 let r = (pi - pos[j]).length();
                 sum += (vel[j] - vi) * (inv_rho[j] * kernels.visc_laplacian(r));
-            }
+            });
             *acc += sum * (mu * mass * inv_rho[i]);
         });
 }
