@@ -19,7 +19,7 @@ pub struct DirtySurface {
     pub name: String,
     /// The mesh, subdivided finely enough to carry the dirt pattern.
     pub mesh: TriMesh,
-    /// Dirt amounts per vertex, one entry per channel.
+    /// Dirt per vertex in kg/m² (surface density), one entry per channel.
     pub channels: Vec<VertexChannel>,
     /// The volume it was sampled from.
     pub volume: DirtVolume,
@@ -28,10 +28,33 @@ pub struct DirtySurface {
 /// Most triangles an output mesh may have after subdivision.
 const MAX_OUTPUT_TRIANGLES: usize = 1_500_000;
 
-/// Subdivides `mesh` to the volume's voxel size and samples the volume at every vertex.
+/// Subdivides `mesh` to the volume's voxel size and samples the volume at every vertex, as
+/// surface density (kg/m²).
+///
+/// A voxel holds the dirt of whatever surface passes through it, so its raw amount depends on
+/// how much surface that is: sampled as it is, a smooth dust layer shows the voxel grid as
+/// contour rings. Dividing by the surface area splatted into the volume with the same stencil
+/// gives kilograms per square metre, free of that aliasing.
 pub fn dirty_surface(mesh: &TriMesh, volume: DirtVolume) -> Result<DirtySurface, OutputError> {
     let fine = subdivide(mesh, volume.voxel_size_m, MAX_OUTPUT_TRIANGLES);
-    let channels = sample_vertex_dirt(&volume, &fine)?;
+    let mut channels = sample_vertex_dirt(&volume, &fine)?;
+    let mut area = DirtVolume {
+        channels: Vec::new(),
+        ..volume.clone()
+    };
+    let a = area.ensure_channel("area_m2");
+    for t in 0..fine.triangles.len() {
+        let [p, q, r] = fine.triangle(t);
+        area.deposit_at(a, (p + q + r) / 3.0, 0.5 * fine.double_area(t));
+    }
+    let area_at: Vec<f64> = fine.positions.iter().map(|&p| area.sample(a, p)).collect();
+    // Below a hundredth of a voxel face the ratio is noise (the vertex is far from the surface).
+    let min_area = 0.01 * (volume.voxel_size_m as f64).powi(2);
+    for c in &mut channels {
+        for (v, &w) in c.amount_kg.iter_mut().zip(&area_at) {
+            *v = if w > min_area { *v / w } else { 0.0 };
+        }
+    }
     Ok(DirtySurface {
         name: mesh.name.clone(),
         mesh: fine,
