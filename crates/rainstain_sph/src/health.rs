@@ -85,3 +85,55 @@ pub fn check_particles_finite(
         });
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::components::{FluidParticle, Position, Velocity};
+    use crate::testing::{step_world, world_with_particles};
+    use glam::Vec3;
+
+    #[test]
+    fn a_nan_stops_the_run_naming_step_particle_and_quantity() {
+        let mut world = world_with_particles(SphParams::default(), &[Vec3::ZERO], Vec3::ZERO);
+        step_world(&mut world);
+        assert!(world.resource::<SimHealth>().error.is_none());
+        let bad = world
+            .spawn((
+                FluidParticle,
+                Position(Vec3::new(1.0, 0.0, 0.0)),
+                Velocity(Vec3::new(f32::NAN, 0.0, 0.0)),
+            ))
+            .id();
+        step_world(&mut world);
+        let e = world
+            .resource::<SimHealth>()
+            .error
+            .clone()
+            .expect("detected");
+        assert_eq!(e.particle, bad);
+        assert!(e.quantity == "velocity" || e.quantity == "position", "{e}");
+        assert_eq!(e.step, 1);
+        let text = e.to_string();
+        assert!(
+            text.contains("step 1") && text.contains(&format!("{bad}")),
+            "{text}"
+        );
+    }
+
+    #[test]
+    fn a_blow_up_speed_stops_the_run() {
+        let mut world = world_with_particles(
+            SphParams::default(),
+            &[Vec3::ZERO],
+            Vec3::new(0.0, 1000.0, 0.0),
+        );
+        step_world(&mut world);
+        let e = world
+            .resource::<SimHealth>()
+            .error
+            .clone()
+            .expect("detected");
+        assert_eq!(e.quantity, "speed");
+    }
+}
