@@ -74,6 +74,8 @@ pub struct DamBreakReport {
     pub threads: usize,
     /// Resident memory growth from before the particles existed, divided by particles.
     pub bytes_per_particle: Option<f64>,
+    /// Of which the hot arrays (FluidArrays) and the grid with its neighbour lists.
+    pub arrays_and_grid_bytes_per_particle: f64,
 }
 
 /// Builds the dam-break app: the column, the tank (floor and side walls, open top).
@@ -124,7 +126,9 @@ pub fn run_dam_break(config: &DamBreakConfig) -> Result<DamBreakReport, SimError
     let particles = world.resource::<FluidArrays>().len();
     let err = density_error(world.resource::<FluidArrays>(), &config.params);
     let grid = world.resource::<NeighbourGrid>();
+    let own_bytes = grid.heap_bytes() + world.resource::<FluidArrays>().heap_bytes();
     Ok(DamBreakReport {
+        arrays_and_grid_bytes_per_particle: own_bytes as f64 / particles.max(1) as f64,
         particles,
         steps: config.steps,
         sim_time_s,

@@ -76,6 +76,27 @@ impl NeighbourStore {
         }
     }
 
+    /// Reserves room for `extra` more neighbours.
+    fn reserve(&mut self, extra: usize) {
+        match self {
+            NeighbourStore::Narrow(v) => v.reserve(extra),
+            NeighbourStore::Wide(v) => v.reserve(extra),
+        }
+    }
+
+    /// Gives back capacity beyond a quarter more than the length.
+    fn trim(&mut self) {
+        fn trim<T>(v: &mut Vec<T>) {
+            if v.capacity() > v.len() + v.len() / 4 + 1024 {
+                v.shrink_to(v.len() + v.len() / 16);
+            }
+        }
+        match self {
+            NeighbourStore::Narrow(v) => trim(v),
+            NeighbourStore::Wide(v) => trim(v),
+        }
+    }
+
     fn len(&self) -> usize {
         match self {
             NeighbourStore::Narrow(v) => v.len(),
@@ -295,7 +316,10 @@ impl NeighbourGrid {
         self.neighbour_start.reserve_exact(n + 1);
         self.neighbour_start.push(0);
         let mut lists = std::mem::take(&mut self.neighbours);
+        let previous = lists.len();
         lists.clear();
+        // About last step's size, so the lists rarely grow by doubling (up to 2× the memory).
+        lists.reserve(previous + previous / 16);
         let chunks = n.div_ceil(CHUNK);
         let mut running = 0u32;
         for wave in (0..chunks).step_by(WAVE) {
@@ -315,6 +339,7 @@ impl NeighbourGrid {
                 }
             }
         }
+        lists.trim();
         self.neighbours = lists;
     }
 
