@@ -248,7 +248,9 @@ fn next_multiple(t: f64, every: f64) -> f64 {
     ((t / every).floor() + 1.0) * every
 }
 
-type ObjectVolumes = Vec<(String, Option<Arc<rainstain_mesh::TriMesh>>, DirtVolume)>;
+/// An object's name, mesh and dirt volume.
+type ObjectVolume = (String, Option<Arc<rainstain_mesh::TriMesh>>, DirtVolume);
+type ObjectVolumes = Vec<ObjectVolume>;
 
 /// The start volumes of a resumed run, with the names and meshes of the rebuilt app.
 fn saved_start(world: &mut World, resume: &Resume) -> Result<Option<ObjectVolumes>, RunError> {
@@ -320,7 +322,7 @@ fn drive(
         }
         let step = world.resource::<SimClock>().step;
         if let Some(n) = every
-            && step % n as u64 == 0
+            && step.is_multiple_of(n as u64)
         {
             write_particles(world, dir, step)?;
         }
@@ -441,9 +443,7 @@ fn drive(
     Ok(stats)
 }
 
-fn start_volume_list(
-    after_first: Option<&[(String, Option<Arc<rainstain_mesh::TriMesh>>, DirtVolume)]>,
-) -> Vec<DirtVolume> {
+fn start_volume_list(after_first: Option<&[ObjectVolume]>) -> Vec<DirtVolume> {
     after_first
         .map(|v| v.iter().map(|(_, _, v)| v.clone()).collect())
         .unwrap_or_default()

@@ -62,6 +62,9 @@ pub type ParticleBits = (
     [u64; 3],
 );
 
+/// A wall's name and each channel's name and voxels as bits.
+pub type WallVolumeBits = (String, Vec<(String, Vec<u64>)>);
+
 /// Everything that must agree between an uninterrupted and a resumed run, as bits.
 #[derive(Debug, PartialEq)]
 pub struct Snapshot {
@@ -72,7 +75,7 @@ pub struct Snapshot {
     /// Particles in query iteration order.
     pub particles: Vec<ParticleBits>,
     /// (wall name, every voxel of every channel as bits).
-    pub volumes: Vec<(String, Vec<(String, Vec<u64>)>)>,
+    pub volumes: Vec<WallVolumeBits>,
 }
 
 fn bits3(v: glam::Vec3) -> [u32; 3] {
