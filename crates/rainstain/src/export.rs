@@ -63,6 +63,22 @@ pub fn dirty_surface(mesh: &TriMesh, volume: DirtVolume) -> Result<DirtySurface,
     })
 }
 
+/// The palette for a scene. Insoluble dirt saturates at the dust a fully up-facing face starts
+/// with (`base_kg_m2 + floor_kg_m2`), so the colour scale is physical and the same for every
+/// variant of a sweep; soluble stain has no such scale and saturates at its 99th percentile.
+pub fn palette_for(scene: &Scene) -> DirtPalette {
+    let mut palette = DirtPalette::default();
+    for model in &scene.dirt {
+        if let rainstain_scene::DirtModel::Insoluble(d) = model {
+            let full = (d.base_kg_m2 + d.floor_kg_m2) as f64;
+            if full.is_finite() && full > 0.0 {
+                palette.insoluble_saturation = rainstain_output::Saturation::AmountKg(full);
+            }
+        }
+    }
+    palette
+}
+
 /// The cameras to render: the scene's, or a front and a three-quarter view of `bounds`.
 pub fn cameras(scene: &Scene, bounds: (Vec3, Vec3)) -> Vec<(String, Camera)> {
     if scene.cameras.is_empty() {
