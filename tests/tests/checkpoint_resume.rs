@@ -109,3 +109,20 @@ fn soluble_dirt_is_not_given_twice_to_restored_particles() {
         n1 - n0
     );
 }
+
+#[test]
+fn several_objects_resume_bit_identically() {
+    // Two meshes and the ground: the walls' query order (nearest-wall ties, the boundary
+    // particles' order) must survive the restore.
+    for boundary in ["WallWeights", "BoundaryParticles"] {
+        check_resume(
+            &box_rain(&[
+                "duration_s=0.5",
+                &format!("wall.boundary={boundary}"),
+                "objects=[(name: \"box\", shape: Box(min: [-0.1, 0.0, -0.1], max: [0.0, 0.2, 0.1])), \
+                 (name: \"ball\", shape: Sphere(center: [0.08, 0.1, 0.0], radius_m: 0.07))]",
+            ]),
+            &[0.25],
+        );
+    }
+}

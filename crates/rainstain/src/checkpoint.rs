@@ -102,7 +102,8 @@ fn io_at(path: &Path) -> impl Fn(std::io::Error) -> CheckpointError + '_ {
     }
 }
 
-/// One wall of the scene, in wall order (the walls sorted by entity, as `build_app` spawns them).
+/// One wall of the scene, in wall order (the walls sorted by entity: `build_app` spawns them
+/// first, so a rebuilt app gives them the same entities).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SavedWall {
     /// The object's name (checked against the rebuilt app).

@@ -284,6 +284,13 @@ fn drive(
     resume: Resume,
 ) -> Result<RunStats, RunError> {
     let dir = &options.out_dir;
+    // The cadence given for this run is part of the scene saved in its checkpoints, so a
+    // resumed run keeps it.
+    let mut scene = scene.clone();
+    if let Some(e) = options.checkpoint_every_s {
+        scene.outputs.checkpoint_every_s = Some(e);
+    }
+    let scene = &scene;
     let world = app.world_mut();
     let start = Instant::now();
     let mut last_report = start;
@@ -293,9 +300,9 @@ fn drive(
     let duration = scene.duration_s as f64;
     let mut sim_error = None;
     let every = scene.outputs.particles_every_steps.filter(|&n| n > 0);
-    let checkpoint_every = options
+    let checkpoint_every = scene
+        .outputs
         .checkpoint_every_s
-        .or(scene.outputs.checkpoint_every_s)
         .map(f64::from)
         .filter(|&e| e.is_finite() && e > 0.0);
     let mut next_checkpoint =

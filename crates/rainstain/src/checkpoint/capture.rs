@@ -14,7 +14,8 @@ use rainstain_wall::{Wall, WallStats};
 use super::particles::ParticleRecord;
 use super::{CheckpointError, SavedEmitters, SavedWall};
 
-/// The `Wall` entities sorted by entity: the order `build_app` spawns them in, so the same index
+/// The `Wall` entities sorted by entity. `build_app` spawns the walls first, so a rebuilt app
+/// gives them the same entities and the same index
 /// names the same wall in a rebuilt app.
 pub fn walls_in_order(world: &mut World) -> Vec<Entity> {
     let mut q = world.query_filtered::<Entity, With<Wall>>();

@@ -16,8 +16,9 @@
 //! | last surface point, m | 3 × f32 |
 //! | last contact time, contact time, resting time, s | 3 × f64 |
 //!
-//! The wall index is the wall's position among the app's `Wall` entities sorted by entity, which
-//! is the order `build_app` spawns them in, so it names the same wall in a rebuilt app.
+//! The wall index is the wall's position among the app's `Wall` entities sorted by entity;
+//! `build_app` spawns the walls first, so a rebuilt app gives them the same entities and the
+//! index names the same wall.
 
 use std::io::Write;
 use std::path::Path;

@@ -7,7 +7,8 @@
 //!   neighbour sum. The particles are respawned, in one batch, in the saved order, into the same
 //!   archetype, so the table order (and with it every later swap-remove on despawn) is the same.
 //! * **wall order**: walls are matched by their index among the walls sorted by entity
-//!   (`build_app` spawns them first and in scene order). Their dirt volumes and the insoluble
+//!   (`build_app` spawns them first, so a rebuilt app has the same entities; the entity, not
+//!   the spawn order, is also what the dirt systems sort walls by). Their volumes and the insoluble
 //!   seeding marker are inserted wall by wall in that order, which moves them into the same
 //!   archetypes in the same order as the run's first step did, so queries over walls (the
 //!   nearest-wall tie-break) visit them in the same order.
@@ -52,7 +53,10 @@ fn restore_emitters(world: &mut World, cp: &Checkpoint) {
     replace::<BlockEmitter>(world, &em.block);
 }
 
-/// Gives every wall its saved volume (and seeding marker), in wall order.
+/// Gives every wall its saved volume, then its seeding marker, the way the first step did:
+/// volumes in query order (as `attach_volumes` visits the walls), markers in entity order (as
+/// `seed_insoluble` does). The same archetype moves in the same order leave the walls in the
+/// same tables in the same order, so every later query over walls visits them as before.
 fn restore_walls(
     world: &mut World,
     cp: &Checkpoint,
@@ -81,19 +85,18 @@ fn restore_walls(
                 s.name
             )));
         }
-        let volume = cp.volumes.get(i).cloned().flatten();
-        let mut entity = world.entity_mut(e);
-        match (volume, s.insoluble_seeded) {
-            (Some(v), true) => {
-                entity.insert((v, InsolubleSeeded));
-            }
-            (Some(v), false) => {
-                entity.insert(v);
-            }
-            (None, true) => {
-                entity.insert(InsolubleSeeded);
-            }
-            (None, false) => {}
+    }
+    let mut q = world.query_filtered::<Entity, With<Wall>>();
+    let query_order: Vec<Entity> = q.iter(world).collect();
+    for e in query_order {
+        let i = walls.iter().position(|w| *w == e).expect("a wall");
+        if let Some(v) = cp.volumes.get(i).cloned().flatten() {
+            world.entity_mut(e).insert(v);
+        }
+    }
+    for (&e, s) in walls.iter().zip(saved) {
+        if s.insoluble_seeded {
+            world.entity_mut(e).insert(InsolubleSeeded);
         }
     }
     Ok(())
