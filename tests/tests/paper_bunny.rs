@@ -1,0 +1,83 @@
+//! The paper's experiment (§4): rain on the Stanford bunny with k_w = 100 against k_w = 10000,
+//! everything else equal, from `scenes/bunny.ron`. Needs `../shared/models`; skips without it.
+
+use std::path::Path;
+
+use rainstain::dirt::DirtLedger;
+use rainstain::scene::Scene;
+use rainstain_sph::{ParticleCounters, SimClock};
+
+struct Outcome {
+    stain_kg: f64,
+    dust_moved_kg: f64,
+    inside: usize,
+    conservation: f64,
+    removed: u64,
+}
+
+fn run(k_w: &str, model: &Path) -> Outcome {
+    let scenes = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/bunny.ron");
+    let mut scene = Scene::from_path(scenes).expect("bunny.ron parses");
+    scene
+        .apply_overrides([
+            format!("objects.0.shape.path={}", model.display()),
+            format!("wall.adhesion_k_w={k_w}"),
+            "duration_s=1.6".to_string(),
+            "emitters.0.stop_s=1.2".to_string(),
+        ])
+        .unwrap();
+    let mut app = rainstain::build_app(&scene).expect("the scene builds");
+    let world = app.world_mut();
+    let mut seeded = None;
+    while world.resource::<SimClock>().time_s < scene.duration_s as f64 {
+        rainstain::step(world).expect("no blow-up");
+        let ledger = world.resource::<DirtLedger>();
+        assert!(ledger.check(1e-6).is_ok(), "{:?}", ledger.check(1e-6));
+        seeded.get_or_insert(ledger.by_name("insoluble").unwrap().on_surface_kg);
+    }
+    let ledger = world.resource::<DirtLedger>().clone();
+    let dust = ledger.by_name("insoluble").unwrap();
+    Outcome {
+        stain_kg: ledger.by_name("soluble").unwrap().on_surface_kg,
+        dust_moved_kg: seeded.unwrap() - dust.on_surface_kg + dust.carried_kg,
+        inside: rainstain::wall::particles_inside(world),
+        conservation: ledger.max_error(),
+        removed: world.resource::<ParticleCounters>().left_domain,
+    }
+}
+
+#[test]
+fn strong_adhesion_keeps_more_water_on_the_bunny() {
+    let model = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/models"))
+        .join("stanford-bunny-closed.obj");
+    if !model.exists() {
+        eprintln!(
+            "skipping: {} not found (../shared/models is missing)",
+            model.display()
+        );
+        return;
+    }
+    let weak = run("100", &model);
+    let strong = run("10000", &model);
+    println!(
+        "k_w = 100: stain {:.3e} kg, dust moved {:.3e} kg, {} left the domain; \
+         k_w = 10000: stain {:.3e} kg, dust moved {:.3e} kg, {} left the domain",
+        weak.stain_kg,
+        weak.dust_moved_kg,
+        weak.removed,
+        strong.stain_kg,
+        strong.dust_moved_kg,
+        strong.removed
+    );
+    for o in [&weak, &strong] {
+        assert_eq!(o.inside, 0, "no particle ends inside the bunny");
+        assert!(o.conservation < 1e-6);
+    }
+    // Water that clings stays in contact longer and stains more (the paper's Fig. 5 contrast).
+    assert!(
+        strong.stain_kg > 1.3 * weak.stain_kg,
+        "stain {} vs {}",
+        strong.stain_kg,
+        weak.stain_kg
+    );
+}
