@@ -14,7 +14,9 @@ use rainstain_wall::{Wall, WallStats, particles_inside};
 use serde::Serialize;
 
 use crate::checkpoint::{Checkpoint, CheckpointError, RunBook};
-use crate::export::{DirtySurface, dirty_surface, file_stem, write_outputs};
+use crate::export::{
+    DirtySurface, dirty_surface, file_stem, palette_for, render_views, write_outputs,
+};
 use crate::scene_build::{BuildError, build_app};
 
 /// How to run.
@@ -206,8 +208,9 @@ fn object_dirt(
 /// also writes a checkpoint (`OUT/checkpoint/`), as does every `checkpoint_every_s` of
 /// simulated time.
 pub fn run_scene(scene: &Scene, options: &RunOptions) -> Result<RunStats, RunError> {
-    make_dir(&options.out_dir)?;
+    // Build first: a scene that cannot be built leaves no output folder behind.
     let app = build_app(scene)?;
+    make_dir(&options.out_dir)?;
     drive(app, scene, options, Resume::default())
 }
 
@@ -308,6 +311,14 @@ fn drive(
     let mut next_checkpoint =
         checkpoint_every.map(|e| next_multiple(world.resource::<SimClock>().time_s, e));
     let mut checkpoint_dir: Option<PathBuf> = None;
+    let timelapse_every = scene
+        .outputs
+        .timelapse_every_s
+        .map(f64::from)
+        .filter(|&e| e.is_finite() && e > 0.0);
+    let mut next_frame =
+        timelapse_every.map(|e| next_multiple(world.resource::<SimClock>().time_s, e));
+    let palette = palette_for(scene);
     let book = |particle_steps: f64| RunBook {
         wall_s: resume.book.wall_s + start.elapsed().as_secs_f64(),
         particle_steps,
@@ -334,6 +345,12 @@ fn drive(
             write_particles(world, dir, step)?;
         }
         let now = world.resource::<SimClock>().time_s;
+        if let (Some(e), Some(next)) = (timelapse_every, next_frame)
+            && now >= next
+        {
+            write_timelapse_frame(world, scene, dir, now, &palette)?;
+            next_frame = Some(next_multiple(now, e));
+        }
         if let (Some(e), Some(next)) = (checkpoint_every, next_checkpoint)
             && now >= next
             && now < duration
@@ -426,7 +443,6 @@ fn drive(
             surfaces.push(dirty_surface(&m, volume)?);
         }
     }
-    let palette = DirtPalette::default();
     let files = write_outputs(scene, dir, &surfaces, &palette)?;
     // The scene as run, so `rainstain render` can rebuild the meshes.
     let scene_path = dir.join("scene.ron");
@@ -475,6 +491,36 @@ pub fn scene_as_run(scene: &Scene) -> Scene {
 fn write_stats(dir: &Path, stats: &RunStats) -> Result<(), rainstain_output::OutputError> {
     let text = serde_json::to_string_pretty(stats).expect("stats serialise");
     rainstain_output::write_atomically(&dir.join("stats.json"), text.as_bytes())
+}
+
+/// A time-lapse frame: the first camera's view of the dirt now, as
+/// `timelapse/<camera>_<milliseconds>.png`.
+fn write_timelapse_frame(
+    world: &mut World,
+    scene: &Scene,
+    dir: &Path,
+    time_s: f64,
+    palette: &DirtPalette,
+) -> Result<(), RunError> {
+    let mut surfaces = Vec::new();
+    for (name, mesh, volume) in volumes(world) {
+        if let Some(mesh) = mesh {
+            let mut m = (*mesh).clone();
+            m.name = name;
+            surfaces.push(dirty_surface(&m, volume)?);
+        }
+    }
+    if surfaces.is_empty() {
+        return Ok(());
+    }
+    let sub = dir.join("timelapse");
+    make_dir(&sub)?;
+    if let Some((camera, img)) = render_views(scene, &surfaces, palette)?.into_iter().next() {
+        let ms = (time_s * 1000.0).round() as u64;
+        let path = sub.join(format!("{}_{ms:07}.png", file_stem(&camera)));
+        rainstain_output::write_png(&path, &img)?;
+    }
+    Ok(())
 }
 
 fn write_particles(world: &mut World, dir: &Path, step: u64) -> Result<(), RunError> {

@@ -53,6 +53,12 @@ fn load_scene(args: &RunArgs) -> Result<Scene, String> {
     if let Some(seed) = args.seed {
         scene.seed = seed;
     }
+    // The scene's thread count, unless --threads already set up the pool (it wins).
+    if let Some(n) = scene.threads {
+        let _ = rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global();
+    }
     Ok(scene)
 }
 

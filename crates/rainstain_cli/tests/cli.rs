@@ -39,8 +39,11 @@ fn default_scene_writes_every_output_and_can_be_rerendered() {
     let out = dir.path().join("out");
     let mut args = vec!["run", "--out", out.to_str().unwrap()];
     args.extend_from_slice(QUICK);
+    args.extend_from_slice(&["--set", "outputs.timelapse_every_s=0.05"]);
     let o = rainstain(&args);
     assert!(o.status.success(), "{}", stderr(&o));
+    let frames = std::fs::read_dir(out.join("timelapse")).unwrap().count();
+    assert!(frames >= 2, "{frames} time-lapse frames");
     for f in [
         "stats.json",
         "render_front.png",
