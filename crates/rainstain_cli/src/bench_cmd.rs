@@ -25,6 +25,10 @@ pub struct BenchArgs {
     /// A fixed time step in seconds instead of the adaptive CFL step.
     #[arg(long)]
     pub fixed_dt: Option<f32>,
+    /// Stiffness k of the equation of state, m²/s² (speed of sound √k): lower k, larger steps,
+    /// larger density error.
+    #[arg(long, default_value_t = 1000.0)]
+    pub stiffness: f32,
     /// Which benchmark: the dam break, the SDF build of a mesh, the two boundary methods, or all.
     #[arg(long, value_enum, default_value_t = Which::DamBreak)]
     pub which: Which,
@@ -142,6 +146,7 @@ fn bench_dam_break(args: &BenchArgs) -> Result<(), String> {
     };
     config.steps = args.steps.max(1);
     config.warmup_steps = args.warmup;
+    config.params.stiffness_k = args.stiffness;
     if let Some(dt_s) = args.fixed_dt {
         config.params.time_step = TimeStepMode::Fixed { dt_s };
     }
