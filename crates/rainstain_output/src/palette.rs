@@ -247,7 +247,10 @@ mod tests {
             insoluble_response: f32::NAN,
             ..Default::default()
         };
-        assert_eq!(bad.resolve(&[1.0], &[]).colour(0.25, 0.0), l.colour(0.25, 0.0));
+        assert_eq!(
+            bad.resolve(&[1.0], &[]).colour(0.25, 0.0),
+            l.colour(0.25, 0.0)
+        );
     }
 
     #[test]
