@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 use crate::arrays::FluidArrays;
 use crate::clock::ParticleCounters;
 use crate::params::SphParams;
-use crate::wall_table::FlatWallTable;
+use crate::wall_table::WallTables;
 
 /// Which faces of the domain box hold particles in. Open faces remove particles that cross them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -104,27 +104,20 @@ fn for_each_near_face(walls: &DomainBox, x: Vec3A, h: f32, mut f: impl FnMut(usi
     }
 }
 
-/// The domain faces' wall-weight table, rebuilt when the parameters change.
+/// Samples of the domain faces' wall-weight tables over [0, h].
+const DOMAIN_TABLE_SAMPLES: usize = 64;
+
+/// The domain faces' wall-weight tables (the same as the object walls'), rebuilt when the
+/// parameters change.
 #[derive(Resource, Debug, Default, Clone)]
 pub struct DomainWallTable {
-    key: Option<(u32, u32, u32)>,
-    table: Option<FlatWallTable>,
+    table: Option<WallTables>,
 }
 
 impl DomainWallTable {
-    fn get(&mut self, params: &SphParams) -> &FlatWallTable {
-        let key = (
-            params.spacing_m.to_bits(),
-            params.support_radius_m.to_bits(),
-            params.rest_density_kg_m3.to_bits(),
-        );
-        if self.key != Some(key) || self.table.is_none() {
-            self.table = Some(FlatWallTable::new(
-                params.spacing_m,
-                params.particle_mass_kg(),
-                &params.kernels(),
-            ));
-            self.key = Some(key);
+    fn get(&mut self, params: &SphParams) -> &WallTables {
+        if !self.table.as_ref().is_some_and(|t| t.matches(params)) {
+            self.table = Some(WallTables::build(params, DOMAIN_TABLE_SAMPLES));
         }
         self.table.as_ref().expect("table was just built")
     }
@@ -148,7 +141,7 @@ pub fn add_domain_wall_density(
         .zip(a.position.par_iter())
         .with_min_len(4096)
         .for_each(|(rho, x)| {
-            for_each_near_face(&walls, *x, h, |_, d, _| *rho += table.density(d));
+            for_each_near_face(&walls, *x, h, |_, d, _| *rho += table.z_rho(d));
         });
 }
 
@@ -179,7 +172,7 @@ pub fn apply_domain_wall_force(
         .with_min_len(4096)
         .for_each(|(((acc, x), v), (p, rho))| {
             for_each_near_face(&walls, *x, h, |axis, d, sign| {
-                let mut push = p / (rho * rho) * table.pressure(d);
+                let mut push = p / (rho * rho) * table.z_press(d);
                 if d < rest {
                     // The velocity component towards the wall is −sign·v.
                     let into = (-sign * v[axis]).max(0.0);
