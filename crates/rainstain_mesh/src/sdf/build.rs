@@ -22,7 +22,8 @@
 //! outside the repository, `generate_grid_sdf` on the open bunny, 128³ nodes over its bounds,
 //! while another build ran): 15.1 s with `SignMethod::Raycast` and 16.6 s with `Normal`, and
 //! their signs agree with the capped bunny's at 99.951 % and 99.911 % of all nodes. Ours: 0.43 s
-//! on an idle machine (0.7-1.2 s busy), 35× faster, and 99.997 % agreement at the nodes
+//! on an idle machine and 0.7-1.2 s under similar load, so 12× faster or more, and 99.997 %
+//! agreement at the nodes
 //! farther than 2h from the holes (its disagreements all lie in the hole openings). It would
 //! also bring nalgebra, cgmath, bvh and a second glam.
 
