@@ -62,24 +62,34 @@ fn load_scene(args: &RunArgs) -> Result<Scene, String> {
     Ok(scene)
 }
 
+/// The terminal's progress bar (indicatif), shared by the runs of a sweep.
+static BAR: std::sync::Mutex<Option<indicatif::ProgressBar>> = std::sync::Mutex::new(None);
+
 fn progress_tty(p: &Progress) {
+    let mut slot = BAR.lock().unwrap_or_else(|e| e.into_inner());
+    let bar = slot.get_or_insert_with(|| {
+        let bar = indicatif::ProgressBar::new(1000);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("[{bar:30}] {msg} ETA {eta}")
+                .expect("valid template")
+                .progress_chars("#>-"),
+        );
+        bar
+    });
     let frac = (p.sim_time_s / p.duration_s).clamp(0.0, 1.0);
-    let eta = if frac > 0.0 {
-        p.wall_s * (1.0 - frac) / frac
-    } else {
-        0.0
-    };
-    let bar = 30;
-    let filled = (frac * bar as f64) as usize;
-    eprint!(
-        "\r[{}{}] {:5.2}/{:.2} s simulated, {:6} particles, ETA {:4.0} s ",
-        "#".repeat(filled),
-        " ".repeat(bar - filled),
-        p.sim_time_s,
-        p.duration_s,
-        p.particles,
-        eta
-    );
+    bar.set_position((frac * 1000.0) as u64);
+    bar.set_message(format!(
+        "{:5.2}/{:.2} s simulated, {:6} particles,",
+        p.sim_time_s, p.duration_s, p.particles
+    ));
+}
+
+/// Clears the terminal's progress bar after a run (the next run starts a fresh one).
+fn finish_bar() {
+    let mut slot = BAR.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(bar) = slot.take() {
+        bar.finish_and_clear();
+    }
 }
 
 fn progress_plain(p: &Progress) {
@@ -133,7 +143,7 @@ pub fn run(args: &RunArgs, interrupt: Arc<AtomicBool>) -> Result<(), String> {
         };
         let stats = resume_run(from, &options).map_err(|e| e.to_string())?;
         if tty && !args.quiet {
-            eprintln!();
+            finish_bar();
         }
         report(args, &stats, &dir);
         return Ok(());
@@ -170,7 +180,7 @@ pub fn run(args: &RunArgs, interrupt: Arc<AtomicBool>) -> Result<(), String> {
         };
         let stats = run_scene(scene, &options).map_err(|e| e.to_string())?;
         if tty && !args.quiet {
-            eprintln!();
+            finish_bar();
         }
         report(args, &stats, dir);
         if stats.interrupted {
