@@ -1,15 +1,16 @@
-//! The uniform neighbour grid: cell size ≥ h/2, rebuilt every step by a counting sort.
+//! The uniform neighbour grid: cell size ≥ h, rebuilt every step by a counting sort.
 //!
 //! The grid is laid over the axis-aligned bounds of the particles themselves, so no particle is
 //! ever outside it, wherever it has flown. When those bounds would need more than
 //! [`NeighbourGrid::max_cells`] cells (sparse rain over a large domain), the cell size grows
-//! instead: with cells of size ≥ h/2 the 5×5×5 block around a particle still holds every
+//! instead: with cells of size ≥ h the 3×3×3 block around a particle still holds every
 //! neighbour within h, so queries stay exact and only the number of candidates rises.
 //!
-//! Cells are h/2 rather than h because the 5×5×5 block of half cells is 2.5³ h³ against the
-//! 3³ h³ of the 3×3×3 block of whole cells: about 40% fewer candidates to test (measured on the
-//! 64k dam break: see the README). Cells are numbered x fastest, so the five cells of a row in
-//! x are contiguous in the sorted order and a neighbour query scans 25 contiguous ranges. The neighbour lists (compressed
+//! Cells are numbered x fastest, so the three cells of a row in x are contiguous in the sorted
+//! order and a neighbour query scans nine contiguous ranges. Half-h cells (a 5×5×5 block, 40%
+//! less volume to test) were measured slower on the 64k dam break (list build 21.9 ms against
+//! 17.5 ms): the eight particles of a whole cell share one gathered candidate set, the one
+//! particle of a half cell does not. The neighbour lists (compressed
 //! rows) are built once per step in parallel and shared by the density and force stages.
 
 use bevy_ecs::resource::Resource;
@@ -19,14 +20,28 @@ use rayon::prelude::*;
 /// Particles per parallel work item. Fixed, so results do not depend on the thread count.
 const CHUNK: usize = 2048;
 
-/// Cells per support radius: the cell edge is at least h / CELLS_PER_H.
-const CELLS_PER_H: f32 = 2.0;
+/// Cells per support radius: the cell edge is at least h / CELLS_PER_H (see the module docs).
+const CELLS_PER_H: f32 = 1.0;
 
 /// Cells searched on each side of a particle's own cell.
-const REACH: u32 = 2;
+const REACH: u32 = 1;
 
 /// Chunks built in parallel before they are appended to the lists.
 const WAVE: usize = 16;
+
+/// The lists of a chunk starting at slot `first` as 16-bit offsets from each slot, or `None`
+/// when one does not fit.
+fn narrow_offsets(first: usize, counts: &[u32], list: &[u32]) -> Option<Vec<i16>> {
+    let mut out = Vec::with_capacity(list.len());
+    let mut k = 0usize;
+    for (i, &c) in (first..).zip(counts) {
+        for &j in &list[k..k + c as usize] {
+            out.push(i16::try_from(j as i64 - i as i64).ok()?);
+        }
+        k += c as usize;
+    }
+    Some(out)
+}
 
 /// Neighbour lists stored as offsets from the particle's own slot: 16 bits each while every
 /// offset fits (the usual case: neighbours sit within two cell layers in the sorted order),
@@ -54,25 +69,16 @@ impl NeighbourStore {
         });
     }
 
-    /// Appends neighbour `j` of slot `i`; `starts` holds the list starts of slots 0..=i.
-    #[inline]
-    fn push(&mut self, i: usize, j: u32, starts: &[u32]) {
-        match self {
-            NeighbourStore::Narrow(v) => match i16::try_from(j as i64 - i as i64) {
-                Ok(o) => v.push(o),
-                Err(_) => {
-                    // Rare: an offset does not fit, so store absolute slots from now on.
-                    let mut wide = Vec::with_capacity(v.capacity());
-                    for slot in 0..starts.len() {
-                        let a = starts[slot] as usize;
-                        let b = starts.get(slot + 1).map_or(v.len(), |&b| b as usize);
-                        wide.extend(v[a..b].iter().map(|&o| (slot as i64 + o as i64) as u32));
-                    }
-                    wide.push(j);
-                    *self = NeighbourStore::Wide(wide);
-                }
-            },
-            NeighbourStore::Wide(v) => v.push(j),
+    /// Switches to absolute 32-bit slots; `starts` holds the list starts of the slots so far
+    /// (one more entry than slots stored).
+    fn widen(&mut self, starts: &[u32]) {
+        if let NeighbourStore::Narrow(v) = self {
+            let mut wide = Vec::with_capacity(v.capacity());
+            for slot in 0..starts.len().saturating_sub(1) {
+                let (a, b) = (starts[slot] as usize, starts[slot + 1] as usize);
+                wide.extend(v[a..b].iter().map(|&o| (slot as i64 + o as i64) as u32));
+            }
+            *self = NeighbourStore::Wide(wide);
         }
     }
 
@@ -133,7 +139,7 @@ impl NeighbourStore {
 pub struct NeighbourGrid {
     /// The corner of cell (0, 0, 0), metres.
     pub origin: Vec3A,
-    /// The cell edge, metres (≥ half the support radius).
+    /// The cell edge, metres (≥ the support radius).
     pub cell_m: f32,
     /// Cells along x, y and z.
     pub dims: [u32; 3],
@@ -171,7 +177,7 @@ impl NeighbourGrid {
         (8 * n).max(1 << 18)
     }
 
-    /// Sorts `positions` (in any order) into cells of size at least `h/2`. Afterwards
+    /// Sorts `positions` (in any order) into cells of size at least `h`. Afterwards
     /// [`order`](Self::order) maps sorted slots to input indices.
     pub fn sort(&mut self, positions: &[Vec3A], h: f32) {
         let (lo, hi) = positions
@@ -283,7 +289,7 @@ impl NeighbourGrid {
     }
 
     /// Calls `f(range)` for the contiguous slot ranges (one per row in x) that cover the
-    /// 5×5×5 cells around `cell`.
+    /// 3×3×3 cells around `cell`.
     #[inline]
     fn for_each_row_around(&self, cell: u32, mut f: impl FnMut(std::ops::Range<usize>)) {
         let [dx, dy, dz] = self.dims;
@@ -305,7 +311,7 @@ impl NeighbourGrid {
     /// Builds the neighbour list of every sorted slot: the other slots closer than `h`.
     /// `sorted_positions` must be the positions in sorted order (`positions[order[i]]`).
     ///
-    /// Particles of one cell share their 5×5×5-cell candidate set, so it is gathered once per
+    /// Particles of one cell share their 3×3×3-cell candidate set, so it is gathered once per
     /// cell into a contiguous scratch buffer; the distance test then runs branch-free over it.
     /// Chunks are built in parallel a wave at a time and appended in chunk order, so the
     /// transient memory is a few chunks, not a second copy of all the lists.
@@ -323,20 +329,31 @@ impl NeighbourGrid {
         let chunks = n.div_ceil(CHUNK);
         let mut running = 0u32;
         for wave in (0..chunks).step_by(WAVE) {
-            let parts: Vec<(Vec<u32>, Vec<u32>)> = (wave..(wave + WAVE).min(chunks))
+            let parts: Vec<(Vec<u32>, Vec<u32>, Option<Vec<i16>>)> = (wave..(wave + WAVE)
+                .min(chunks))
                 .into_par_iter()
-                .map(|chunk| self.chunk_lists(sorted_positions, h2, chunk))
+                .map(|chunk| {
+                    let (counts, list) = self.chunk_lists(sorted_positions, h2, chunk);
+                    let narrow = narrow_offsets(chunk * CHUNK, &counts, &list);
+                    (counts, list, narrow)
+                })
                 .collect();
-            for (chunk, (counts, list)) in (wave..).zip(parts) {
-                let mut k = 0usize;
-                for (i, c) in (chunk * CHUNK..).zip(counts) {
-                    for &j in &list[k..k + c as usize] {
-                        lists.push(i, j, &self.neighbour_start);
+            for (chunk, (counts, list, narrow)) in (wave..).zip(parts) {
+                match (&mut lists, narrow) {
+                    (NeighbourStore::Narrow(v), Some(offsets)) => v.extend_from_slice(&offsets),
+                    _ => {
+                        // Rare: an offset does not fit in 16 bits; store absolute slots.
+                        lists.widen(&self.neighbour_start);
+                        if let NeighbourStore::Wide(v) = &mut lists {
+                            v.extend_from_slice(&list);
+                        }
                     }
-                    k += c as usize;
+                }
+                for c in counts {
                     running += c;
                     self.neighbour_start.push(running);
                 }
+                let _ = chunk;
             }
         }
         lists.trim();
@@ -419,7 +436,7 @@ impl NeighbourGrid {
         }
     }
 
-    /// Calls `f(slot)` for every sorted slot within `radius` (≤ two cell sizes, so at least the
+    /// Calls `f(slot)` for every sorted slot within `radius` (≤ the cell size, so at least the
     /// support radius) of point `p`, which may be anywhere, inside the grid or not.
     pub fn for_each_within(
         &self,
@@ -510,8 +527,8 @@ mod tests {
 
     #[test]
     fn points_exactly_on_cell_borders_match_brute_force() {
-        // A lattice whose spacing is exactly the cell size (h/2) and h, plus points at half
-        // cells, so many pairs sit exactly on borders and at distance exactly h (excluded).
+        // A lattice whose spacing is exactly the cell size h, plus points at half cells, so
+        // many pairs sit exactly on borders and at distance exactly h (which is excluded).
         let h = 0.25f32;
         let mut points = Vec::new();
         for i in 0..8 {
@@ -545,15 +562,16 @@ mod tests {
 
     #[test]
     fn offsets_too_large_for_16_bits_switch_to_wide_slots() {
-        // Two layers of 190 × 190 points one below the other: a particle's neighbour in the
-        // other layer sits about 36,000 slots away.
+        // Three layers of 190 × 190 points, the first two in the first z row of cells, the
+        // third in the next: a particle's neighbour across that border sits some 70,000 slots
+        // away in the sorted order.
         let h = 0.1f32;
         let s = 0.09f32;
         let mut points = Vec::new();
-        for layer in 0..2 {
+        for z in [0.0, 0.099, 0.19] {
             for i in 0..190 {
                 for j in 0..190 {
-                    points.push(Vec3A::new(i as f32 * s, j as f32 * s, layer as f32 * 0.06));
+                    points.push(Vec3A::new(i as f32 * s, j as f32 * s, z));
                 }
             }
         }
