@@ -3,7 +3,6 @@
 
 mod dirt_common;
 
-use bevy_ecs::prelude::*;
 use dirt_common::*;
 use glam::Vec3;
 use rainstain_dirt::{DirtLedger, Evaporation, SOLUBLE};

@@ -4,7 +4,6 @@
 
 use std::time::Instant;
 
-use bevy_ecs::prelude::*;
 use bevy_ecs::system::RunSystemOnce;
 use glam::Vec3;
 use rainstain_mesh::{Plane, SdfSettings, uv_sphere};

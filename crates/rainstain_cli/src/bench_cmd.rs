@@ -139,13 +139,15 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
 }
 
 fn bench_dam_break(args: &BenchArgs) -> Result<(), String> {
-    let mut config = DamBreakConfig::default();
-    config.side = match args.particles {
-        Some(n) => (n as f64).cbrt().round().max(1.0) as u32,
-        None => args.side.max(1),
+    let mut config = DamBreakConfig {
+        side: match args.particles {
+            Some(n) => (n as f64).cbrt().round().max(1.0) as u32,
+            None => args.side.max(1),
+        },
+        steps: args.steps.max(1),
+        warmup_steps: args.warmup,
+        ..Default::default()
     };
-    config.steps = args.steps.max(1);
-    config.warmup_steps = args.warmup;
     config.params.stiffness_k = args.stiffness;
     if let Some(dt_s) = args.fixed_dt {
         config.params.time_step = TimeStepMode::Fixed { dt_s };

@@ -93,19 +93,19 @@ pub fn gather_and_sort(
     grid.build_neighbour_lists(&a.position, h);
 }
 
+/// The particle state the write-back fills.
+type ParticleState<'a> = (
+    Entity,
+    &'a mut Position,
+    &'a mut Velocity,
+    &'a mut Density,
+    &'a mut Pressure,
+    &'a mut Acceleration,
+);
+
 /// Integrate stage, last: copies the arrays back into the particles' components.
 pub fn write_back(
-    mut particles: Query<
-        (
-            Entity,
-            &mut Position,
-            &mut Velocity,
-            &mut Density,
-            &mut Pressure,
-            &mut Acceleration,
-        ),
-        With<FluidParticle>,
-    >,
+    mut particles: Query<ParticleState, With<FluidParticle>>,
     arrays: Res<FluidArrays>,
     grid: Res<NeighbourGrid>,
 ) {

@@ -110,8 +110,10 @@ mod tests {
 
     #[test]
     fn equation_of_state_clamps_tension_when_asked() {
-        let mut params = SphParams::default();
-        params.clamp_negative_pressure = true;
+        let params = SphParams {
+            clamp_negative_pressure: true,
+            ..Default::default()
+        };
         let mut world = world_with_particles(params, &[Vec3::ZERO], Vec3::ZERO);
         crate::testing::run_until_density(&mut world);
         let a = world.resource::<FluidArrays>();

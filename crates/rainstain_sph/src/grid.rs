@@ -29,6 +29,10 @@ const REACH: u32 = 1;
 /// Chunks built in parallel before they are appended to the lists.
 const WAVE: usize = 16;
 
+/// One chunk's lists: counts per slot, absolute neighbour slots, and the 16-bit offsets when
+/// they all fit.
+type ChunkLists = (Vec<u32>, Vec<u32>, Option<Vec<i16>>);
+
 /// The lists of a chunk starting at slot `first` as 16-bit offsets from each slot, or `None`
 /// when one does not fit.
 fn narrow_offsets(first: usize, counts: &[u32], list: &[u32]) -> Option<Vec<i16>> {
@@ -329,8 +333,7 @@ impl NeighbourGrid {
         let chunks = n.div_ceil(CHUNK);
         let mut running = 0u32;
         for wave in (0..chunks).step_by(WAVE) {
-            let parts: Vec<(Vec<u32>, Vec<u32>, Option<Vec<i16>>)> = (wave..(wave + WAVE)
-                .min(chunks))
+            let parts: Vec<ChunkLists> = (wave..(wave + WAVE).min(chunks))
                 .into_par_iter()
                 .map(|chunk| {
                     let (counts, list) = self.chunk_lists(sorted_positions, h2, chunk);

@@ -51,8 +51,10 @@ mod tests {
 
     #[test]
     fn pressure_forces_cancel_in_sum_and_push_apart() {
-        let mut params = SphParams::default();
-        params.clamp_negative_pressure = false;
+        let params = SphParams {
+            clamp_negative_pressure: false,
+            ..Default::default()
+        };
         // A compressed, slightly jittered block: strong pressure everywhere.
         let mut pts = lattice(Vec3::ZERO, 6, params.spacing_m * 0.8);
         for (n, p) in pts.iter_mut().enumerate() {
