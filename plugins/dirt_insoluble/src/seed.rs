@@ -1,8 +1,9 @@
 //! The initial dust: by face orientation, distributed into the volume mass-exactly.
 
 use bevy_ecs::prelude::*;
+use glam::Vec3;
 use rainstain_dirt::{DirtKinds, DirtLedger, DirtVolume, INSOLUBLE, surface_point};
-use rainstain_mesh::{SignedDistance, TriMesh};
+use rainstain_mesh::{SignedDistance, TriMesh, WindingTree};
 use rainstain_wall::Wall;
 
 use crate::params::InsolubleParams;
@@ -26,6 +27,20 @@ pub fn seed_from_mesh(
 ) -> f64 {
     let voxel = volume.voxel_size_m;
     let mut total = 0.0;
+    // Faces buried inside the solid (a merged mesh of overlapping parts, like the facade's
+    // boxes) get no dust: water never reaches them, and their dust would set the colour scale.
+    // A point just off such a face, on its outer side, is still inside the solid.
+    let soup: Vec<[Vec3; 3]> = (0..mesh.triangles.len())
+        .filter(|&t| {
+            mesh.triangles[t]
+                .iter()
+                .all(|&i| (i as usize) < mesh.positions.len())
+        })
+        .map(|t| mesh.triangle(t))
+        .collect();
+    let winding = WindingTree::new(soup, 2.0);
+    let off = 0.25 * voxel;
+    let buried = |p: Vec3, n: Vec3| winding.winding(p + n * off) > 0.5;
     for t in 0..mesh.triangles.len() {
         let tri = mesh.triangles[t];
         if tri.iter().any(|&i| i as usize >= mesh.positions.len()) {
@@ -49,9 +64,13 @@ pub fn seed_from_mesh(
             for j in 0..(m - i) {
                 let corner = a + u * i as f32 + v * j as f32;
                 // The "up" sub-triangle at (i, j), then the "down" one beside it.
-                total += volume.deposit_at(channel, corner + (u + v) / 3.0, part);
-                if i + j + 1 < m {
-                    total += volume.deposit_at(channel, corner + (u + v) * (2.0 / 3.0), part);
+                let up = corner + (u + v) / 3.0;
+                if !buried(up, n) {
+                    total += volume.deposit_at(channel, up, part);
+                }
+                let down = corner + (u + v) * (2.0 / 3.0);
+                if i + j + 1 < m && !buried(down, n) {
+                    total += volume.deposit_at(channel, down, part);
                 }
             }
         }
@@ -136,6 +155,28 @@ mod tests {
         assert!(
             (side - bottom).abs() < 0.2 * side,
             "side {side} bottom {bottom}"
+        );
+    }
+
+    #[test]
+    fn faces_buried_inside_a_merged_solid_get_no_dust() {
+        use rainstain_mesh::box_mesh;
+        // A block with a chimney through its top: a quarter of the block's top lies inside
+        // the chimney. Up-facing area in the open: 0.75 (block) + 0.25 (chimney) = 1 m².
+        let block = box_mesh(Vec3::ZERO, Vec3::ONE);
+        let chimney = box_mesh(Vec3::new(0.25, 0.5, 0.25), Vec3::new(0.75, 1.5, 0.75));
+        let merged = TriMesh::merged("house", &[block, chimney]);
+        let mut v = DirtVolume::around_mesh(&merged, 0.1, 0.05).unwrap();
+        let ch = v.ensure_channel(INSOLUBLE);
+        let p = InsolubleParams {
+            base_kg_m2: 1.0,
+            floor_kg_m2: 0.0,
+            ..Default::default()
+        };
+        let kg = seed_from_mesh(&mut v, ch, &merged, &p);
+        assert!(
+            (kg - 1.0).abs() < 0.06,
+            "{kg} kg (1.25 if the buried quarter were seeded)"
         );
     }
 }
