@@ -202,3 +202,27 @@ fn bad_input_gives_a_clear_message_and_exit_code_2() {
     // Nothing half-written anywhere for the failed runs.
     assert!(!Path::new(out).join("stats.json").exists());
 }
+
+#[test]
+fn meshes_with_uvs_get_a_baked_dirt_texture() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("ref");
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/reference.ron");
+    let o = rainstain(&[
+        "run",
+        scene,
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "duration_s=0.1",
+        "--set",
+        "outputs.image_px=64",
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // The sphere has UVs, the incline has none.
+    let tex = std::fs::read(out.join("ball_dirt_texture.png")).unwrap();
+    assert_eq!(&tex[1..4], b"PNG");
+    assert!(!out.join("slope_dirt_texture.png").exists());
+    assert!(out.join("slope_dirt.ply").exists());
+}
