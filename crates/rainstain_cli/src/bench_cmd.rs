@@ -86,7 +86,7 @@ fn bench_sdf(args: &BenchArgs) -> Result<(), String> {
         times.push(t.elapsed().as_secs_f64());
         dims = sdf.dims.to_array();
     }
-    println!(
+    print_line(&format!(
         "{}",
         serde_json::json!({
             "bench": "sdf",
@@ -98,14 +98,14 @@ fn bench_sdf(args: &BenchArgs) -> Result<(), String> {
             "build_s": times,
             "threads": rayon::current_num_threads(),
         })
-    );
+    ))?;
     Ok(())
 }
 
 fn bench_boundary() -> Result<(), String> {
     let settings = rainstain_boundary_particles::CompareSettings::default();
     for r in rainstain_boundary_particles::compare_boundary_methods(&settings) {
-        println!(
+        print_line(&format!(
             "{}",
             serde_json::json!({
                 "bench": "boundary",
@@ -119,9 +119,20 @@ fn bench_boundary() -> Result<(), String> {
                 "fluid_particles_at_end": r.fluid_particles_at_end,
                 "threads": rayon::current_num_threads(),
             })
-        );
+        ))?;
     }
     Ok(())
+}
+
+/// Prints one line to stdout; a closed pipe (`rainstain bench | head -1`) ends the output
+/// quietly instead of panicking.
+fn print_line(line: &str) -> Result<(), String> {
+    use std::io::Write;
+    match writeln!(std::io::stdout(), "{line}") {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(0),
+        Err(e) => Err(format!("bench: cannot write the results: {e}")),
+    }
 }
 
 /// Runs the chosen benchmarks and prints JSON lines.
@@ -159,7 +170,10 @@ fn bench_dam_break(args: &BenchArgs) -> Result<(), String> {
     let mut reports: Vec<DamBreakReport> = Vec::new();
     for _ in 0..args.repeat.max(1) {
         let r = run_dam_break(&config).map_err(|e| format!("bench: {e}"))?;
-        println!("{}", serde_json::to_string(&r).expect("report serialises"));
+        print_line(&format!(
+            "{}",
+            serde_json::to_string(&r).expect("report serialises")
+        ))?;
         reports.push(r);
     }
     let median = |f: &dyn Fn(&DamBreakReport) -> f64| {
@@ -182,6 +196,6 @@ fn bench_dam_break(args: &BenchArgs) -> Result<(), String> {
         "max_density_error": median(&|r| r.max_density_error as f64),
         "bytes_per_particle": median(&|r| r.bytes_per_particle.unwrap_or(f64::NAN)),
     });
-    println!("{summary}");
+    print_line(&format!("{summary}"))?;
     Ok(())
 }

@@ -1,5 +1,6 @@
 //! The `rainstain` command: run scenes, re-render results, benchmark.
 
+mod allocator;
 mod bench_cmd;
 mod render_cmd;
 mod run_cmd;
@@ -32,6 +33,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    allocator::return_large_blocks_to_the_system();
     let cli = Cli::parse();
     if let Some(n) = cli.threads {
         if n == 0 {
