@@ -37,8 +37,15 @@ fn run(k_w: &str, model: &Path) -> Outcome {
     }
     let ledger = world.resource::<DirtLedger>().clone();
     let dust = ledger.by_name("insoluble").unwrap();
+    // The stain on the bunny itself (the ground has a volume of its own).
+    let mut q = world.query::<(&rainstain::wall::Wall, &rainstain::dirt::DirtVolume)>();
+    let stain_kg = q
+        .iter(world)
+        .filter(|(w, _)| w.name == "bunny")
+        .map(|(_, v)| v.channel_total_kg("soluble"))
+        .sum();
     Outcome {
-        stain_kg: ledger.by_name("soluble").unwrap().on_surface_kg,
+        stain_kg,
         dust_moved_kg: seeded.unwrap() - dust.on_surface_kg + dust.carried_kg,
         inside: rainstain::wall::particles_inside(world),
         conservation: ledger.max_error(),

@@ -122,12 +122,18 @@ pub fn file_stem(name: &str) -> String {
     if s.is_empty() { "object".into() } else { s }
 }
 
-/// Renders every camera; returns (camera name, image).
+/// Renders every camera; returns (camera name, image). Only the scene's objects are drawn: the
+/// ground slab has a dirt volume (water dries on it) and is exported, but is not in the picture.
 pub fn render_views(
     scene: &Scene,
     surfaces: &[DirtySurface],
     palette: &DirtPalette,
 ) -> Result<Vec<(String, RgbImage)>, OutputError> {
+    let drawn: Vec<&DirtySurface> = surfaces
+        .iter()
+        .filter(|s| scene.objects.iter().any(|o| o.name == s.name))
+        .collect();
+    let surfaces = drawn.as_slice();
     let colours: Vec<Vec<Vec3>> = surfaces
         .iter()
         .map(|s| palette.vertex_colours(&s.channels, s.mesh.positions.len()))
@@ -144,6 +150,9 @@ pub fn render_views(
         .zip(&colours)
         .map(|(s, c)| (&s.mesh, c.as_slice()))
         .collect();
+    if objects.is_empty() {
+        return Ok(Vec::new());
+    }
     let px = scene.outputs.image_px;
     let mut out = Vec::new();
     for (name, camera) in cameras(scene, (lo, hi)) {

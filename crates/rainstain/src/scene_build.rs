@@ -10,7 +10,7 @@ use rainstain_dirt_insoluble::{InsolubleDirtPlugin, InsolubleParams};
 use rainstain_dirt_soluble::{SolubleDirtPlugin, SolubleParams};
 use rainstain_emit::{BlockEmitter, DripLineEmitter, PointEmitter, RainEmitter, RainIntensity};
 use rainstain_mesh::{
-    FacadeParams, LoadSettings, MeshTransform, Plane, SdfSettings, TriMesh, box_mesh, facade,
+    FacadeParams, LoadSettings, MeshTransform, SdfSettings, TriMesh, box_mesh, facade, ground_slab,
     incline, load_obj, uv_sphere,
 };
 use rainstain_scene::{BoundaryMethod, DirtModel, Emitter, Eos, Intensity, Scene, Shape, TimeStep};
@@ -261,6 +261,24 @@ pub fn build_app(scene: &Scene) -> Result<App, BuildError> {
             mesh: Some(Arc::new(mesh)),
         });
     }
+    // The ground is a slab over the domain's footprint rather than an endless plane: as a mesh
+    // it gets a dirt volume, so water resting on it evaporates (and leaves its dirt there, as
+    // the deposit at a wall's foot), and it is rendered and exported like any object.
+    if let Some(g) = &scene.ground {
+        let slab = ground_slab(
+            Vec2::new(domain.min.x, domain.min.z),
+            Vec2::new(domain.max.x, domain.max.z),
+            g.height_m,
+            4.0 * h,
+        );
+        let sdf = rainstain_mesh::SdfGrid::build(&slab, &settings)
+            .map_err(|e| field_err("ground", e.to_string()))?;
+        walls.push(Wall {
+            name: "ground".into(),
+            sdf: Arc::new(sdf),
+            mesh: Some(Arc::new(slab)),
+        });
+    }
     // Dirt voxels at least as fine as the SDF and half the support radius.
     let voxel = (sdf_cell.min(0.5 * h) * scene.resolution.dirt_voxel_ratio).max(1e-4);
     app.insert_resource(DirtVolumeSettings {
@@ -309,12 +327,6 @@ pub fn build_app(scene: &Scene) -> Result<App, BuildError> {
     let world = app.world_mut();
     for wall in walls {
         world.spawn(wall);
-    }
-    if let Some(g) = &scene.ground {
-        world.spawn(Wall::analytic(
-            "ground",
-            Plane::through(Vec3::new(0.0, g.height_m, 0.0), Vec3::Y),
-        ));
     }
     for (i, e) in scene.emitters.iter().enumerate() {
         let seed = emitter_seed(scene.seed, i);
