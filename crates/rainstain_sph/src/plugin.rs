@@ -127,6 +127,10 @@ pub fn add_core_systems(schedule: &mut Schedule) {
 /// Runs one [`SimStep`] on `world` and reports the first error of the run, if any.
 pub fn step(world: &mut World) -> Result<(), SimError> {
     world.run_schedule(SimStep);
+    // What `App::update` does after each frame: without it the removed-component events of
+    // every despawned particle pile up for the whole run (measured: about 5 MiB per 30 s of
+    // the default scene's rain at a steady particle count).
+    world.clear_trackers();
     match &world.resource::<SimHealth>().error {
         Some(e) => Err(e.clone()),
         None => Ok(()),
