@@ -435,14 +435,7 @@ fn drive(
         }
         return Err(RunError::Sim(e));
     }
-    let mut surfaces: Vec<DirtySurface> = Vec::new();
-    for (name, mesh, volume) in end {
-        if let Some(mesh) = mesh {
-            let mut m = (*mesh).clone();
-            m.name = name;
-            surfaces.push(dirty_surface(&m, volume)?);
-        }
-    }
+    let surfaces = dirty_surfaces(end)?;
     let files = write_outputs(scene, dir, &surfaces, &palette)?;
     // The scene as run, so `rainstain render` can rebuild the meshes.
     let scene_path = dir.join("scene.ron");
@@ -493,6 +486,19 @@ fn write_stats(dir: &Path, stats: &RunStats) -> Result<(), rainstain_output::Out
     rainstain_output::write_atomically(&dir.join("stats.json"), text.as_bytes())
 }
 
+/// The mesh objects' dirty surfaces, for rendering and export (walls without a mesh have none).
+fn dirty_surfaces(volumes: ObjectVolumes) -> Result<Vec<DirtySurface>, RunError> {
+    let mut surfaces = Vec::new();
+    for (name, mesh, volume) in volumes {
+        if let Some(mesh) = mesh {
+            let mut m = (*mesh).clone();
+            m.name = name;
+            surfaces.push(dirty_surface(&m, volume)?);
+        }
+    }
+    Ok(surfaces)
+}
+
 /// A time-lapse frame: the first camera's view of the dirt now, as
 /// `timelapse/<camera>_<milliseconds>.png`.
 fn write_timelapse_frame(
@@ -502,14 +508,7 @@ fn write_timelapse_frame(
     time_s: f64,
     palette: &DirtPalette,
 ) -> Result<(), RunError> {
-    let mut surfaces = Vec::new();
-    for (name, mesh, volume) in volumes(world) {
-        if let Some(mesh) = mesh {
-            let mut m = (*mesh).clone();
-            m.name = name;
-            surfaces.push(dirty_surface(&m, volume)?);
-        }
-    }
+    let surfaces = dirty_surfaces(volumes(world))?;
     if surfaces.is_empty() {
         return Ok(());
     }
@@ -533,9 +532,4 @@ fn write_particles(world: &mut World, dir: &Path, step: u64) -> Result<(), RunEr
     })?;
     rainstain_output::write_points_ply(&sub.join(format!("step_{step:07}.ply")), &points, None)?;
     Ok(())
-}
-
-/// The file stem used for an object's outputs.
-pub fn object_file_stem(name: &str) -> String {
-    file_stem(name)
 }
