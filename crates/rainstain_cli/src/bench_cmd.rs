@@ -170,10 +170,7 @@ fn bench_dam_break(args: &BenchArgs) -> Result<(), String> {
     let mut reports: Vec<DamBreakReport> = Vec::new();
     for _ in 0..args.repeat.max(1) {
         let r = run_dam_break(&config).map_err(|e| format!("bench: {e}"))?;
-        print_line(&format!(
-            "{}",
-            serde_json::to_string(&r).expect("report serialises")
-        ))?;
+        print_line(&serde_json::to_string(&r).expect("report serialises"))?;
         reports.push(r);
     }
     let median = |f: &dyn Fn(&DamBreakReport) -> f64| {
