@@ -1,1 +1,2 @@
 //! Cross-crate physics checks live in `tests/*.rs`.
+pub mod streaks;

@@ -14,15 +14,16 @@ use crate::volume::DirtVolume;
 /// How contact with a wall is decided.
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ContactParams {
-    /// A particle closer than this to a wall touches it, metres. `None`: the SPH support
-    /// radius h (where the wall forces act).
+    /// A particle closer than this to a wall touches it, metres. `None`: the particle
+    /// spacing (the water touching the wall; the wall forces reach farther, to h, but a
+    /// particle one spacing out is the second layer of the film, not in contact).
     pub contact_distance_m: Option<f32>,
 }
 
 impl ContactParams {
     /// The contact distance in metres for `sph` (finite and ≥ 0).
     pub fn distance_m(&self, sph: &SphParams) -> f32 {
-        let d = self.contact_distance_m.unwrap_or(sph.support_radius_m);
+        let d = self.contact_distance_m.unwrap_or(sph.spacing_m);
         if d.is_finite() { d.max(0.0) } else { 0.0 }
     }
 }
@@ -71,6 +72,9 @@ pub struct Contact {
     pub normal: Vec3,
     /// Where to deposit and sample: `x − d·n`, metres (for `Left`, the last contact point).
     pub surface_point: Vec3,
+    /// Where the particle touched this wall at the end of the last step (`surface_point` if
+    /// it did not): the step's path on the surface runs from here to `surface_point`, metres.
+    pub from_point: Vec3,
     /// Particle velocity, m/s.
     pub velocity: Vec3,
     /// Speed along the surface `|v − (v·n) n|`, m/s.
@@ -92,6 +96,8 @@ pub struct DirtContacts {
     pub dt_s: f64,
     /// Simulated time at the start of the step, seconds.
     pub time_s: f64,
+    /// Width of one particle's contact patch (the particle spacing), metres.
+    pub footprint_width_m: f32,
 }
 
 /// The nearest dirty wall of one slot: (wall index, distance, normal, surface point).
@@ -120,6 +126,7 @@ pub fn update_contacts(
     out.contacts.clear();
     out.dt_s = dt;
     out.time_s = now - dt;
+    out.footprint_width_m = sph.spacing_m;
 
     // Per-slot SDF queries in parallel: each slot is computed by one thread alone.
     nearest.clear();
@@ -152,6 +159,11 @@ pub fn update_contacts(
                 if c.wall != Some(wall) {
                     c.resting_time_s = 0.0;
                 }
+                let from_point = if c.in_contact && c.wall == Some(wall) {
+                    c.last_surface_point
+                } else {
+                    p
+                };
                 c.in_contact = true;
                 c.wall = Some(wall);
                 c.last_surface_point = p;
@@ -169,6 +181,7 @@ pub fn update_contacts(
                     distance_m: d,
                     normal: n,
                     surface_point: p,
+                    from_point,
                     velocity: v,
                     tangential_speed_m_s: (v - v.dot(n) * n).length(),
                     contact_time_s: c.contact_time_s,
@@ -187,6 +200,7 @@ pub fn update_contacts(
                         distance_m: d,
                         normal: n,
                         surface_point: c.last_surface_point,
+                        from_point: c.last_surface_point,
                         velocity: v,
                         tangential_speed_m_s: (v - v.dot(n) * n).length(),
                         contact_time_s: c.contact_time_s,
@@ -197,5 +211,67 @@ pub fn update_contacts(
                 c.resting_time_s = 0.0;
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use bevy_ecs::system::RunSystemOnce;
+    use glam::Vec3A;
+
+    /// Particles 4 mm, 9 mm and 15 mm above a dusty floor y = 0; spacing 1 cm, h = 2 cm.
+    #[test]
+    fn only_water_within_one_spacing_touches() {
+        let mut w = World::new();
+        w.insert_resource(SphParams {
+            spacing_m: 0.01,
+            support_radius_m: 0.02,
+            ..Default::default()
+        });
+        w.insert_resource(ContactParams::default());
+        w.insert_resource(Evaporation::default());
+        w.insert_resource(DirtContacts::default());
+        w.insert_resource(SimClock {
+            time_s: 0.001,
+            step: 1,
+            dt_s: 0.001,
+        });
+        let floor = rainstain_mesh::Plane::through(Vec3::ZERO, Vec3::Y);
+        let wall = w
+            .spawn((
+                Wall::analytic("floor", floor),
+                DirtVolume::covering(Vec3::splat(-0.1), Vec3::splat(0.1), 0.01),
+            ))
+            .id();
+        let heights = [0.004f32, 0.009, 0.015];
+        let ps: Vec<Entity> = heights.iter().map(|_| w.spawn(SurfaceContact::default()).id()).collect();
+        let mut arrays = FluidArrays::default();
+        for (&e, &y) in ps.iter().zip(&heights) {
+            arrays.entity.push(e);
+            arrays.position.push(Vec3A::new(0.0, y, 0.0));
+            arrays.velocity.push(Vec3A::new(0.3, 0.0, 0.0));
+        }
+        w.insert_resource(arrays);
+        w.run_system_once(update_contacts).unwrap();
+        let out = w.resource::<DirtContacts>();
+        assert_eq!(out.contacts.len(), 2, "{:?}", out.contacts);
+        assert!(out.contacts.iter().all(|c| c.wall == wall && c.event == ContactEvent::Touching));
+        assert_eq!(out.footprint_width_m, 0.01);
+        let c = out.contacts[0];
+        assert!((c.surface_point - Vec3::ZERO).length() < 1e-6);
+        assert!((c.tangential_speed_m_s - 0.3).abs() < 1e-6);
+        // First contact: the path starts where it is.
+        assert_eq!(c.from_point, c.surface_point);
+        assert!(w.get::<SurfaceContact>(ps[0]).unwrap().in_contact);
+        assert!(!w.get::<SurfaceContact>(ps[2]).unwrap().in_contact);
+
+        // Next step the first particle moved 3 mm: its path runs from the last point.
+        w.resource_mut::<FluidArrays>().position[0] = Vec3A::new(0.003, 0.004, 0.0);
+        w.resource_mut::<SimClock>().time_s = 0.002;
+        w.run_system_once(update_contacts).unwrap();
+        let c = w.resource::<DirtContacts>().contacts[0];
+        assert!((c.from_point - Vec3::ZERO).length() < 1e-6);
+        assert!((c.surface_point - Vec3::new(0.003, 0.0, 0.0)).length() < 1e-6);
     }
 }

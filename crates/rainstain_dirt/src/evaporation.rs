@@ -6,13 +6,14 @@ use serde::{Deserialize, Serialize};
 
 use crate::carried::CarriedDirt;
 use crate::contact::{ContactEvent, DirtContacts};
+use crate::footprint::Footprint;
 use crate::kinds::DirtKinds;
 use crate::ledger::DirtLedger;
 use crate::volume::DirtVolume;
 
 /// When resting water evaporates. A particle touching a dirty wall slower than
-/// `resting_speed_m_s` for `lifetime_s` without a break deposits everything it carries at its
-/// surface point and is removed (counted in `ParticleCounters::removed_other`).
+/// `resting_speed_m_s` for `lifetime_s` without a break deposits everything it carries over
+/// its footprint (a patch one spacing wide around its surface point) and is removed (counted in `ParticleCounters::removed_other`).
 #[derive(Resource, Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Evaporation {
     /// Off: particles never evaporate (they still rest and count resting time).
@@ -45,6 +46,7 @@ pub fn evaporate_resting(
     mut volumes: Query<&mut DirtVolume>,
     mut ledger: ResMut<DirtLedger>,
     mut counters: ResMut<ParticleCounters>,
+    mut footprint: Local<Footprint>,
 ) {
     if !params.enabled || !params.lifetime_s.is_finite() {
         return;
@@ -59,13 +61,20 @@ pub fn evaporate_resting(
         let Ok(mut volume) = volumes.get_mut(c.wall) else {
             continue;
         };
+        footprint.fill(
+            c.surface_point,
+            c.surface_point,
+            c.normal,
+            contacts.footprint_width_m,
+            volume.voxel_size_m,
+        );
         for (kind, name) in kinds.iter() {
             let kg = dirt.take_all(kind);
             if kg == 0.0 {
                 continue;
             }
             let channel = volume.ensure_channel(name);
-            let put = volume.deposit_at(channel, c.surface_point, kg);
+            let put = volume.deposit_over(channel, &footprint, kg);
             ledger.entry(kind).evaporated_deposit_kg += put;
             // A deposit can only fail for a non-finite amount: keep the books honest.
             if put != kg {
@@ -74,5 +83,61 @@ pub fn evaporate_resting(
         }
         commands.entity(c.particle).despawn();
         counters.removed_other += 1;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::Contact;
+    use bevy_ecs::system::RunSystemOnce;
+    use glam::Vec3;
+
+    #[test]
+    fn resting_water_dries_over_its_footprint_and_is_booked() {
+        let mut w = World::new();
+        let mut kinds = DirtKinds::default();
+        let dust = kinds.register(crate::INSOLUBLE).unwrap();
+        w.insert_resource(kinds);
+        w.insert_resource(Evaporation::default());
+        w.insert_resource(DirtLedger::default());
+        w.insert_resource(ParticleCounters::default());
+        let mut v = DirtVolume::around_box(Vec3::splat(-0.05), Vec3::splat(0.05), 0.0, 0.0025)
+            .unwrap();
+        v.ensure_channel(crate::INSOLUBLE);
+        let wall = w.spawn(v).id();
+        let mut dirt = CarriedDirt::default();
+        dirt.add(dust, 1e-6);
+        let particle = w.spawn(dirt).id();
+        w.insert_resource(DirtContacts {
+            contacts: vec![Contact {
+                particle,
+                wall,
+                event: ContactEvent::Touching,
+                distance_m: 0.004,
+                normal: Vec3::Y,
+                surface_point: Vec3::ZERO,
+                from_point: Vec3::ZERO,
+                velocity: Vec3::ZERO,
+                tangential_speed_m_s: 0.0,
+                contact_time_s: 2.0,
+                resting_time_s: 2.0,
+            }],
+            dt_s: 1e-3,
+            time_s: 0.0,
+            footprint_width_m: 0.01,
+        });
+        w.run_system_once(evaporate_resting).unwrap();
+        w.flush();
+        assert!(w.get_entity(particle).is_err(), "the particle is gone");
+        assert_eq!(w.resource::<ParticleCounters>().removed_other, 1);
+        let v = w.get::<DirtVolume>(wall).unwrap();
+        let c = v.channel_index(crate::INSOLUBLE).unwrap();
+        assert!((v.total_kg(c) - 1e-6).abs() < 1e-18);
+        assert!((w.resource::<DirtLedger>().kinds[0].evaporated_deposit_kg - 1e-6).abs() < 1e-18);
+        // Spread over a patch about one spacing wide, not dumped in one voxel.
+        let touched = v.channels[c].amount_kg.iter().filter(|&&m| m > 0.0).count();
+        let biggest = v.channels[c].amount_kg.iter().copied().fold(0.0, f64::max);
+        assert!(touched >= 16 && biggest < 0.2e-6, "{touched} voxels, largest {biggest:e}");
     }
 }

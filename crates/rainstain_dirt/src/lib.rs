@@ -43,10 +43,13 @@
 mod carried;
 mod contact;
 mod evaporation;
+mod footprint;
 mod kinds;
 mod ledger;
+mod mesh_samples;
 mod plugin;
 mod removal;
+mod streaks;
 mod surface;
 mod volume;
 
@@ -55,12 +58,15 @@ pub use contact::{
     Contact, ContactEvent, ContactParams, DirtContacts, SurfaceContact, update_contacts,
 };
 pub use evaporation::{Evaporation, evaporate_resting};
+pub use footprint::Footprint;
 pub use kinds::{DirtKind, DirtKinds, INSOLUBLE, MAX_DIRT_KINDS, SOLUBLE};
 pub use ledger::{ConservationError, DirtLedger, KindLedger, update_ledger};
 pub use plugin::{
     DirtPlugin, DirtSet, DirtVolumeSettings, attach_volumes, insert_missing_components,
-    register_kind, sync_channels,
+    register_kind, splat_surface_areas, sync_channels, SurfaceAreaSplatted,
 };
+pub use mesh_samples::{SurfaceSample, surface_samples};
 pub use removal::book_removed_particles;
+pub use streaks::{FaceWindow, StreakFigure, streak_figure};
 pub use surface::surface_point;
-pub use volume::{DirtChannel, DirtVolume, VolumeError};
+pub use volume::{AREA_CHANNEL, DirtChannel, DirtVolume, VolumeError};

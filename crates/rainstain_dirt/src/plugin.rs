@@ -14,6 +14,8 @@ use crate::evaporation::{Evaporation, evaporate_resting};
 use crate::kinds::{DirtKind, DirtKinds};
 use crate::ledger::{DirtLedger, update_ledger};
 use crate::removal::book_removed_particles;
+use crate::mesh_samples::surface_samples;
+use crate::surface::surface_point;
 use crate::volume::DirtVolume;
 
 /// Order inside [`SimSet::Dirt`].
@@ -80,7 +82,12 @@ impl Plugin for DirtPlugin {
                     .in_set(IntegrateSet::WriteBack)
                     .after(rainstain_sph::arrays::write_back)
                     .before(remove_pending_particles),
-                (attach_volumes, insert_missing_components, ApplyDeferred)
+                (
+                    attach_volumes,
+                    insert_missing_components,
+                    ApplyDeferred,
+                    splat_surface_areas,
+                )
                     .chain()
                     .before(sync_channels)
                     .in_set(DirtSet::Prepare),
@@ -150,5 +157,44 @@ pub fn sync_channels(kinds: Res<DirtKinds>, mut volumes: Query<&mut DirtVolume>)
                 v.ensure_channel(name);
             }
         }
+    }
+}
+
+/// Marks a volume whose [`AREA_CHANNEL`](crate::AREA_CHANNEL) has been filled.
+#[derive(Component, Clone, Copy, Debug, Default)]
+pub struct SurfaceAreaSplatted;
+
+/// Dirt stage, prepare: fills the area channel of every new volume from its wall (the exposed
+/// mesh surface, or for a wall without a mesh every voxel within half a voxel of its SDF's
+/// zero level, one voxel face each). Recomputed the same way after a resume.
+pub fn splat_surface_areas(
+    mut commands: Commands,
+    mut volumes: Query<(Entity, &Wall, &mut DirtVolume), Without<SurfaceAreaSplatted>>,
+) {
+    for (e, wall, mut volume) in &mut volumes {
+        match &wall.mesh {
+            Some(mesh) => {
+                let samples = surface_samples(mesh, volume.voxel_size_m);
+                volume.splat_surface_area(samples.into_iter().map(|s| (s.point, s.area_m2)));
+            }
+            None => {
+                let s = volume.voxel_size_m;
+                let face = f64::from(s) * f64::from(s);
+                let dims = volume.dims;
+                let mut points = Vec::new();
+                for k in 0..dims.z {
+                    for j in 0..dims.y {
+                        for i in 0..dims.x {
+                            let (p, d, _) = surface_point(&*wall.sdf, volume.voxel_centre(i, j, k));
+                            if d.abs() <= 0.5 * s {
+                                points.push((p, face));
+                            }
+                        }
+                    }
+                }
+                volume.splat_surface_area(points);
+            }
+        }
+        commands.entity(e).insert(SurfaceAreaSplatted);
     }
 }

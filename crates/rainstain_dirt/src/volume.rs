@@ -253,6 +253,55 @@ impl DirtVolume {
     }
 }
 
+
+/// The name of the channel holding the surface area splatted into each voxel, m² (see
+/// [`DirtVolume::splat_surface_area`]). Not a dirt kind: the ledger never counts it.
+pub const AREA_CHANNEL: &str = "area_m2";
+
+impl DirtVolume {
+    /// Fills the [`AREA_CHANNEL`] with the area of `samples` (`(point, area m²)` pairs, as from
+    /// [`surface_samples`](crate::surface_samples)), splatted with the same stencil as the dirt,
+    /// so that dirt over area sampled at a surface point is kilograms per square metre whatever
+    /// the surface's offset inside a voxel. Returns the total area, m².
+    pub fn splat_surface_area(&mut self, samples: impl IntoIterator<Item = (Vec3, f64)>) -> f64 {
+        let a = self.ensure_channel(AREA_CHANNEL);
+        self.channels[a].amount_kg.iter_mut().for_each(|x| *x = 0.0);
+        samples
+            .into_iter()
+            .map(|(p, area)| self.deposit_at(a, p, area))
+            .sum()
+    }
+
+    /// Surface density of `channel` at the surface point `point`, kg/m²: the stencil's dirt
+    /// over the stencil's surface area ([`AREA_CHANNEL`]). Without an area channel, the
+    /// voxel's kilograms over a voxel face. `normal` (the surface's outward unit normal) is
+    /// part of the interface for stores that keep the two sides of a thin part apart.
+    pub fn surface_density_kg_m2(&self, channel: usize, point: Vec3, normal: Vec3) -> f64 {
+        let _ = normal;
+        if channel >= self.channels.len() || !point.is_finite() {
+            return 0.0;
+        }
+        let face = f64::from(self.voxel_size_m).powi(2);
+        let Some(a) = self.channel_index(AREA_CHANNEL) else {
+            return self.sample(channel, point) / face;
+        };
+        let (dirt, area) = (&self.channels[channel].amount_kg, &self.channels[a].amount_kg);
+        let (mut m, mut s) = (0.0, 0.0);
+        for (i, w) in self.trilinear_stencil(point) {
+            m += w * dirt[i];
+            s += w * area[i];
+        }
+        // Below a hundredth of a voxel face the ratio is noise (far from any surface).
+        if s > 0.01 * face { m / s } else { 0.0 }
+    }
+
+    /// The surface area the stencil at `p` sees, m² (0 without an area channel).
+    pub fn area_at(&self, p: Vec3) -> f64 {
+        self.channel_index(AREA_CHANNEL)
+            .map_or(0.0, |a| self.sample(a, p))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -291,8 +340,10 @@ mod tests {
         let got = v.take_at(c, q, 1e-4);
         assert!((got - 1e-4).abs() < 1e-15, "{got}");
         assert!((before - v.total_kg(c) - got).abs() < 1e-18);
+        let sampled = v.sample(c, q);
         let rest = v.take_at(c, q, 1.0);
-        assert!(rest > 0.0 && rest <= v.sample(c, q) + rest);
+        // One take gets at most what was sampled there (the stencil's weighted content).
+        assert!(rest > 0.0 && rest <= sampled * (1.0 + 1e-12), "{rest} > {sampled}");
         assert!(v.channels[c].amount_kg.iter().all(|&m| m >= 0.0));
         assert!((before - v.total_kg(c) - got - rest).abs() < 1e-18);
         assert_eq!(v.take_at(c, Vec3::splat(f32::NAN), 1.0), 0.0);

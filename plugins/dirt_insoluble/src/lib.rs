@@ -2,10 +2,18 @@
 //!
 //! * Seeding: every face gets `base_kg_m2 · max(0, n·up)^p + floor_kg_m2` kg/m² (more where
 //!   dust settles), distributed per triangle area into the volume: mass-exact.
-//! * Washing: a particle touching the surface picks up dust at a rate that grows with its speed
-//!   along the surface, up to a carrying capacity.
-//! * Deposit: where the water slows below a threshold speed, where it leaves the surface and
-//!   (through the core's evaporation) where it dries.
+//! * Exchange per unit area, every step along the path: only water touching the surface (within
+//!   one particle spacing) exchanges. A touching particle sliding at `v_t` over dust of surface
+//!   density σ (kg/m², read from the volume's dirt over its surface area) picks up
+//!   `k · v_t · σ · w² · dt` (w the spacing, its contact width; k = `wash_per_m`), up to its
+//!   capacity, and lets `held · (1 − exp(−r dt / (1 + (v_t/v_d)²)))` of its load settle
+//!   (r = `deposit_rate_per_s`, v_d = `deposit_speed_m_s`): fast water scours and carries,
+//!   slow water drops. Both are spread over the strip swept this step, one spacing wide with
+//!   a smooth (cos²) profile across ([`rainstain_dirt::Footprint`]), so a trail is continuous
+//!   whatever the time step.
+//! * A particle leaving the surface keeps its load and brings it where it lands: a lower
+//!   surface, the ground (both exchange again), or out of the domain (booked). Water that
+//!   dries (the core's evaporation) leaves its load over its footprint.
 //!
 //! Everything happens at the surface point under the particle, so faces looking down are
 //! treated like any other. Dust is conserved; the core's `DirtLedger` checks it.
@@ -42,4 +50,4 @@ mod wash;
 pub use params::InsolubleParams;
 pub use plugin::InsolubleDirtPlugin;
 pub use seed::{InsolubleSeeded, seed_from_mesh, seed_from_sdf, seed_insoluble};
-pub use wash::wash_and_deposit;
+pub use wash::{Exchange, wash_and_deposit};

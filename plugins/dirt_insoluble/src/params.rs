@@ -15,29 +15,32 @@ pub struct InsolubleParams {
     pub exponent: f64,
     /// The direction dust settles from (normalised when used; `+Y` if zero).
     pub up: Vec3,
-    /// Washing strength: a touching particle sliding a distance `s` along the surface picks up
-    /// the fraction `1 − exp(−wash_per_m · s)` of the dust sampled under it, per metre.
+    /// Pickup coefficient k, 1/m: a touching particle sliding at `v_t` over dust of σ kg/m²
+    /// picks up `k · v_t · σ · w²` kg/s (w its contact width, the spacing); each pass takes
+    /// about the fraction `k · w` of the dust it slides over.
     pub wash_per_m: f64,
     /// Most dust one particle carries, kg.
     pub capacity_kg: f64,
-    /// Below this speed a touching particle drops dust instead of picking it up, m/s.
+    /// Speed along the surface at which the settling rate has halved, m/s.
     pub deposit_speed_m_s: f32,
-    /// A slow touching particle drops the fraction `1 − exp(−deposit_rate_per_s · dt)` of its
-    /// dust per step, per second.
+    /// Settling rate of the carried load on a still surface, 1/s: a touching particle drops
+    /// `1 − exp(−r dt / (1 + (v_t/v_d)²))` of its load per step.
     pub deposit_rate_per_s: f64,
 }
 
 impl Default for InsolubleParams {
     fn default() -> Self {
         Self {
-            base_kg_m2: 0.01,
-            floor_kg_m2: 0.001,
-            exponent: 1.0,
+            // The scene defaults (`rainstain_scene::InsolubleDirt`), so that what ships is
+            // what the tests run.
+            base_kg_m2: 0.05,
+            floor_kg_m2: 0.005,
+            exponent: 2.0,
             up: Vec3::Y,
-            wash_per_m: 20.0,
+            wash_per_m: 100.0,
             capacity_kg: 1e-5,
             deposit_speed_m_s: 0.1,
-            deposit_rate_per_s: 20.0,
+            deposit_rate_per_s: 3.0,
         }
     }
 }

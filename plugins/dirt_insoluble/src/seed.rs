@@ -1,9 +1,10 @@
 //! The initial dust: by face orientation, distributed into the volume mass-exactly.
 
 use bevy_ecs::prelude::*;
-use glam::Vec3;
-use rainstain_dirt::{DirtKinds, DirtLedger, DirtVolume, INSOLUBLE, surface_point};
-use rainstain_mesh::{SignedDistance, TriMesh, WindingTree};
+use rainstain_dirt::{
+    DirtKinds, DirtLedger, DirtVolume, INSOLUBLE, surface_point, surface_samples,
+};
+use rainstain_mesh::{SignedDistance, TriMesh};
 use rainstain_wall::Wall;
 
 use crate::params::InsolubleParams;
@@ -12,67 +13,21 @@ use crate::params::InsolubleParams;
 #[derive(Component, Clone, Copy, Debug, Default)]
 pub struct InsolubleSeeded;
 
-/// Most sub-triangles per triangle edge, so a huge triangle cannot stall the start.
-const MAX_SUBDIVISIONS: u32 = 2048;
-
-/// Seeds `channel` of `volume` with the dust of every triangle of `mesh`: density
+/// Seeds `channel` of `volume` with the dust of the exposed surface of `mesh`: density
 /// [`InsolubleParams::density_kg_m2`] times area, split over sub-triangles no larger than a
-/// voxel and deposited at their centroids through the trilinear stencil. Returns the kg added
-/// (exactly the sum of density × area, up to rounding).
+/// voxel ([`surface_samples`]) and deposited at their centroids through the trilinear stencil.
+/// Returns the kg added (exactly the sum of density × area, up to rounding).
 pub fn seed_from_mesh(
     volume: &mut DirtVolume,
     channel: usize,
     mesh: &TriMesh,
     params: &InsolubleParams,
 ) -> f64 {
-    let voxel = volume.voxel_size_m;
     let mut total = 0.0;
-    // Faces buried inside the solid (a merged mesh of overlapping parts, like the facade's
-    // boxes) get no dust: water never reaches them, and their dust would set the colour scale.
-    // A point just off such a face, on its outer side, is still inside the solid.
-    let soup: Vec<[Vec3; 3]> = (0..mesh.triangles.len())
-        .filter(|&t| {
-            mesh.triangles[t]
-                .iter()
-                .all(|&i| (i as usize) < mesh.positions.len())
-        })
-        .map(|t| mesh.triangle(t))
-        .collect();
-    let winding = WindingTree::new(soup, 2.0);
-    let off = 0.25 * voxel;
-    let buried = |p: Vec3, n: Vec3| winding.winding(p + n * off) > 0.5;
-    for t in 0..mesh.triangles.len() {
-        let tri = mesh.triangles[t];
-        if tri.iter().any(|&i| i as usize >= mesh.positions.len()) {
-            continue;
-        }
-        let [a, b, c] = mesh.triangle(t);
-        let cross = (b - a).cross(c - a);
-        let area = 0.5 * f64::from(cross.length());
-        let Some(n) = cross.try_normalize() else {
-            continue;
-        };
-        let kg = params.density_kg_m2(n) * area;
-        if !(kg > 0.0 && kg.is_finite()) {
-            continue;
-        }
-        let edge = (b - a).length().max((c - b).length()).max((a - c).length());
-        let m = ((edge / voxel).ceil() as u32).clamp(1, MAX_SUBDIVISIONS);
-        let part = kg / f64::from(m * m);
-        let (u, v) = ((b - a) / m as f32, (c - a) / m as f32);
-        for i in 0..m {
-            for j in 0..(m - i) {
-                let corner = a + u * i as f32 + v * j as f32;
-                // The "up" sub-triangle at (i, j), then the "down" one beside it.
-                let up = corner + (u + v) / 3.0;
-                if !buried(up, n) {
-                    total += volume.deposit_at(channel, up, part);
-                }
-                let down = corner + (u + v) * (2.0 / 3.0);
-                if i + j + 1 < m && !buried(down, n) {
-                    total += volume.deposit_at(channel, down, part);
-                }
-            }
+    for s in surface_samples(mesh, volume.voxel_size_m) {
+        let kg = params.density_kg_m2(s.normal) * s.area_m2;
+        if kg > 0.0 && kg.is_finite() {
+            total += volume.deposit_at(channel, s.point, kg);
         }
     }
     total

@@ -1,32 +1,73 @@
-//! Wash, carry, deposit: what touching water does to the dust.
+//! Wash, carry, deposit: what touching water does to the dust, every step along its path.
 
 use bevy_ecs::prelude::*;
-use rainstain_dirt::{CarriedDirt, ContactEvent, DirtContacts, DirtKinds, DirtVolume, INSOLUBLE};
+use rainstain_dirt::{
+    CarriedDirt, ContactEvent, DirtContacts, DirtKinds, DirtVolume, Footprint, INSOLUBLE,
+};
 
 use crate::params::InsolubleParams;
 
-/// Dirt stage, transfer, in contact (slot) order:
-/// * a touching particle faster than `deposit_speed_m_s` picks up the fraction
-///   `1 − exp(−wash_per_m · v_t · dt)` of the dust sampled at its surface point (`v_t` its
-///   speed along the surface), up to its capacity;
-/// * a touching particle slower than that drops `1 − exp(−deposit_rate_per_s · dt)` of its dust;
-/// * a particle that left the surface drops all its dust at its last contact point.
-///
-/// Only the insoluble channel is touched.
+/// What one touching particle exchanges with the surface in one step, kg.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Exchange {
+    /// Dust to pick up (before the footprint's content caps it).
+    pub pickup_kg: f64,
+    /// Dust to deposit.
+    pub deposit_kg: f64,
+}
+
+impl InsolubleParams {
+    /// The exchange of a particle carrying `held_kg`, sliding at `tangential_speed_m_s` for
+    /// `dt_s` over a surface with `density_kg_m2` under its contact patch of `width_m`:
+    /// * pickup `k · v_t · σ · w² · dt` (k = `wash_per_m`), at most the room left below
+    ///   `capacity_kg`;
+    /// * deposit `held · (1 − exp(−r · dt / (1 + (v_t / v_d)²)))` (r = `deposit_rate_per_s`,
+    ///   v_d = `deposit_speed_m_s`): the carried load settles, quickly where the water is slow.
+    pub fn exchange(
+        &self,
+        held_kg: f64,
+        tangential_speed_m_s: f32,
+        density_kg_m2: f64,
+        width_m: f32,
+        dt_s: f64,
+    ) -> Exchange {
+        let v = f64::from(tangential_speed_m_s.max(0.0));
+        let w = f64::from(width_m.max(0.0));
+        let room = (self.capacity_kg.max(0.0) - held_kg).max(0.0);
+        let pickup = (self.wash_per_m.max(0.0) * v * density_kg_m2.max(0.0) * w * w * dt_s)
+            .min(room);
+        let vd = f64::from(self.deposit_speed_m_s).max(1e-9);
+        let rate = self.deposit_rate_per_s.max(0.0) / (1.0 + (v / vd).powi(2));
+        let deposit = held_kg.max(0.0) * (1.0 - (-rate * dt_s).exp());
+        Exchange {
+            pickup_kg: if pickup.is_finite() { pickup } else { 0.0 },
+            deposit_kg: if deposit.is_finite() { deposit } else { 0.0 },
+        }
+    }
+}
+
+/// Dirt stage, transfer, in contact (slot) order: every touching particle picks up and
+/// deposits dust ([`InsolubleParams::exchange`]) over the strip it swept this step
+/// ([`Footprint::swept`], one spacing wide). A particle leaving the surface keeps its load:
+/// it settles wherever the particle touches next (a lower surface, the ground), dries with it
+/// or leaves the domain with it. Only the insoluble channel is touched.
 pub fn wash_and_deposit(
     params: Res<InsolubleParams>,
     kinds: Res<DirtKinds>,
     contacts: Res<DirtContacts>,
     mut carried: Query<&mut CarriedDirt>,
     mut volumes: Query<&mut DirtVolume>,
+    mut footprint: Local<Footprint>,
 ) {
     let Some(kind) = kinds.get(INSOLUBLE) else {
         return;
     };
     let dt = contacts.dt_s;
-    let drop_fraction = 1.0 - (-params.deposit_rate_per_s.max(0.0) * dt).exp();
-    let capacity = params.capacity_kg.max(0.0);
+    let width = contacts.footprint_width_m;
     for c in &contacts.contacts {
+        if c.event != ContactEvent::Touching {
+            continue;
+        }
         let (Ok(mut dirt), Ok(mut volume)) = (carried.get_mut(c.particle), volumes.get_mut(c.wall))
         else {
             continue;
@@ -34,26 +75,120 @@ pub fn wash_and_deposit(
         let Some(channel) = volume.channel_index(INSOLUBLE) else {
             continue;
         };
-        let held = dirt.get(kind);
-        let slow = c.velocity.length() < params.deposit_speed_m_s;
-        let drop = match c.event {
-            ContactEvent::Left => held,
-            ContactEvent::Touching if slow => held * drop_fraction,
-            ContactEvent::Touching => {
-                let room = capacity - held;
-                if room > 0.0 {
-                    let slid_m = f64::from(c.tangential_speed_m_s) * dt;
-                    let fraction = 1.0 - (-params.wash_per_m.max(0.0) * slid_m).exp();
-                    let want = (volume.sample(channel, c.surface_point) * fraction).min(room);
-                    let got = volume.take_at(channel, c.surface_point, want);
-                    dirt.add(kind, got);
-                }
-                0.0
-            }
-        };
-        if drop > 0.0 {
-            let out = dirt.take(kind, drop);
-            volume.deposit_at(channel, c.surface_point, out);
+        footprint.fill(
+            c.from_point,
+            c.surface_point,
+            c.normal,
+            width,
+            volume.voxel_size_m,
+        );
+        let density = volume.footprint_density_kg_m2(channel, &footprint);
+        let x = params.exchange(dirt.get(kind), c.tangential_speed_m_s, density, width, dt);
+        let settling = dirt.take(kind, x.deposit_kg);
+        if x.pickup_kg > 0.0 {
+            let got = volume.take_over(channel, &footprint, x.pickup_kg);
+            dirt.add(kind, got);
         }
+        if settling > 0.0 {
+            let put = volume.deposit_over(channel, &footprint, settling);
+            // A deposit only falls short by rounding: keep the books honest.
+            dirt.add(kind, settling - put);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use bevy_ecs::system::RunSystemOnce;
+    use glam::Vec3;
+    use rainstain_dirt::{AREA_CHANNEL, Contact, DirtKind};
+
+    /// A flat floor y = 0 in a volume of 2.5 mm voxels, evenly dusted (0.05 kg/m²), its area
+    /// splatted; one particle sliding along it at 0.5 m/s.
+    fn world(held_kg: f64, speed: f32, event: ContactEvent) -> (World, Entity, Entity) {
+        let mut w = World::new();
+        let mut kinds = DirtKinds::default();
+        kinds.register(INSOLUBLE);
+        w.insert_resource(kinds);
+        w.insert_resource(InsolubleParams::default());
+        let mut v = DirtVolume::around_box(Vec3::splat(-0.05), Vec3::splat(0.05), 0.0, 0.0025)
+            .unwrap();
+        let ch = v.ensure_channel(INSOLUBLE);
+        let mut area = Vec::new();
+        for i in 0..80 {
+            for k in 0..80 {
+                let p = Vec3::new(-0.05 + (i as f32 + 0.5) * 0.00125, 0.0, -0.05 + (k as f32 + 0.5) * 0.00125);
+                area.push((p, 0.00125f64 * 0.00125));
+                v.deposit_at(ch, p, 0.05 * 0.00125 * 0.00125);
+            }
+        }
+        v.splat_surface_area(area);
+        assert!(v.channel_index(AREA_CHANNEL).is_some());
+        let wall = w.spawn(v).id();
+        let mut dirt = CarriedDirt::default();
+        dirt.add(DirtKind(0), held_kg);
+        let particle = w.spawn(dirt).id();
+        let dt = 1e-3;
+        let to = Vec3::new(speed * dt as f32, 0.0, 0.0);
+        w.insert_resource(DirtContacts {
+            contacts: vec![Contact {
+                particle,
+                wall,
+                event,
+                distance_m: 0.004,
+                normal: Vec3::Y,
+                surface_point: to,
+                from_point: Vec3::ZERO,
+                velocity: Vec3::X * speed,
+                tangential_speed_m_s: speed,
+                contact_time_s: 0.1,
+                resting_time_s: 0.0,
+            }],
+            dt_s: dt,
+            time_s: 0.0,
+            footprint_width_m: 0.01,
+        });
+        (w, particle, wall)
+    }
+
+    fn totals(w: &World, p: Entity, wall: Entity) -> (f64, f64) {
+        let v = w.get::<DirtVolume>(wall).unwrap();
+        (w.get::<CarriedDirt>(p).unwrap().get(DirtKind(0)), v.channel_total_kg(INSOLUBLE))
+    }
+
+    #[test]
+    fn sliding_water_picks_up_what_the_law_says_and_conserves() {
+        let (mut w, p, wall) = world(0.0, 0.5, ContactEvent::Touching);
+        let (_, before) = totals(&w, p, wall);
+        w.run_system_once(wash_and_deposit).unwrap();
+        let (held, after) = totals(&w, p, wall);
+        let want = InsolubleParams::default().exchange(0.0, 0.5, 0.05, 0.01, 1e-3).pickup_kg;
+        assert!((held - want).abs() < 0.05 * want, "picked {held:e}, law {want:e}");
+        assert!((before - after - held).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_loaded_particle_settles_more_when_slow() {
+        let settle = |speed: f32| {
+            let (mut w, p, wall) = world(1e-6, speed, ContactEvent::Touching);
+            let (_, before) = totals(&w, p, wall);
+            // No pickup, so only settling changes the surface.
+            w.resource_mut::<InsolubleParams>().wash_per_m = 0.0;
+            w.run_system_once(wash_and_deposit).unwrap();
+            let (held, after) = totals(&w, p, wall);
+            assert!((after - before - (1e-6 - held)).abs() < 1e-18);
+            1e-6 - held
+        };
+        let (slow, fast) = (settle(0.01), settle(1.0));
+        assert!(slow > 5.0 * fast && fast > 0.0, "slow {slow:e} fast {fast:e}");
+    }
+
+    #[test]
+    fn a_particle_leaving_the_surface_keeps_its_load() {
+        let (mut w, p, wall) = world(1e-6, 0.5, ContactEvent::Left);
+        let (_, before) = totals(&w, p, wall);
+        w.run_system_once(wash_and_deposit).unwrap();
+        assert_eq!(totals(&w, p, wall), (1e-6, before));
     }
 }

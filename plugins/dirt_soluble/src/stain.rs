@@ -2,7 +2,8 @@
 
 use bevy_ecs::prelude::*;
 use rainstain_dirt::{
-    CarriedDirt, ContactEvent, DirtContacts, DirtKinds, DirtLedger, DirtVolume, SOLUBLE,
+    CarriedDirt, ContactEvent, DirtContacts, DirtKinds, DirtLedger, DirtVolume, Footprint,
+    SOLUBLE,
 };
 use rainstain_sph::{FluidParticle, SphParams};
 
@@ -32,14 +33,16 @@ pub fn give_newborn_particles(
     ledger.add_initial(kind, total);
 }
 
-/// Dirt stage, transfer: touching particles hand part of their dissolved dirt to the surface
-/// point, in contact (slot) order. Deposited stain is never taken again by anything here.
+/// Dirt stage, transfer: touching particles hand part of their dissolved dirt to the strip they
+/// swept this step ([`Footprint::swept`]), in contact (slot) order. Deposited stain is never
+/// taken again by anything here.
 pub fn stain_on_contact(
     params: Res<SolubleParams>,
     kinds: Res<DirtKinds>,
     contacts: Res<DirtContacts>,
     mut carried: Query<&mut CarriedDirt>,
     mut volumes: Query<&mut DirtVolume>,
+    mut footprint: Local<Footprint>,
 ) {
     let Some(kind) = kinds.get(SOLUBLE) else {
         return;
@@ -61,6 +64,15 @@ pub fn stain_on_contact(
         };
         let held = dirt.get(kind);
         let give = dirt.take(kind, held * fraction);
-        volume.deposit_at(channel, c.surface_point, give);
+        footprint.fill(
+            c.from_point,
+            c.surface_point,
+            c.normal,
+            contacts.footprint_width_m,
+            volume.voxel_size_m,
+        );
+        let put = volume.deposit_over(channel, &footprint, give);
+        // A deposit only falls short by rounding: keep the books honest.
+        dirt.add(kind, give - put);
     }
 }

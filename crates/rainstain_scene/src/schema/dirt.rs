@@ -33,16 +33,17 @@ pub struct InsolubleDirt {
     /// The direction dust settles from (normalised when used; non-zero). Default `[0, 1, 0]`.
     #[serde(with = "vec3")]
     pub up: [f32; 3],
-    /// Wash-off: the fraction of the dust under a particle's footprint (spacing²) that it picks
-    /// up per metre it slides along the surface, 1/m, >= 0 (so the rate grows with speed).
-    /// Default `2.0`.
+    /// Pickup coefficient k, 1/m, >= 0: a particle touching the surface (within one spacing)
+    /// and sliding at v_t over dust of σ kg/m² picks up `k · v_t · σ · spacing²` kg/s, so one
+    /// pass takes about the fraction `k · spacing` of the dust it slides over (all of it, at the
+    /// default and 1 cm spacing). Default `100.0`.
     pub pickup_per_m: f32,
     /// Most dust one particle can carry, kg, > 0. Default `1e-5` (1 % of a 1 g particle).
     pub capacity_kg: f32,
-    /// Below this speed along the surface a particle deposits what it carries, m/s, >= 0.
-    /// Default `0.05`.
+    /// Speed along the surface at which the settling rate has halved, m/s, > 0: the carried
+    /// load settles at `deposit_per_s / (1 + (v_t / deposit_speed_m_s)²)`. Default `0.1`.
     pub deposit_speed_m_s: f32,
-    /// Fraction of its load a slow particle deposits per second, 1/s, >= 0. Default `2.0`.
+    /// Settling rate of the carried load where the water is still, 1/s, >= 0. Default `3.0`.
     pub deposit_per_s: f32,
 }
 
@@ -53,10 +54,10 @@ impl Default for InsolubleDirt {
             exponent_p: 2.0,
             floor_kg_m2: 0.005,
             up: [0.0, 1.0, 0.0],
-            pickup_per_m: 2.0,
+            pickup_per_m: 100.0,
             capacity_kg: 1e-5,
-            deposit_speed_m_s: 0.05,
-            deposit_per_s: 2.0,
+            deposit_speed_m_s: 0.1,
+            deposit_per_s: 3.0,
         }
     }
 }

@@ -1,0 +1,265 @@
+//! The streak figure of `STREAKS.md`: how much longer than wide the dirt pattern on a vertical
+//! face is.
+//!
+//! The dirt of a face (kg/m²) is resampled onto a regular grid (2 mm by default), each row's
+//! mean is subtracted (so the overall darkening from top to bottom does not count), and the
+//! normalised autocorrelation of the rest is computed along the fall line (between rows) and
+//! across it (between columns). The lag at which it first falls to 1/e is the correlation
+//! length in that direction; their ratio is the streak anisotropy. Spots and noise give about
+//! 1, streaks many times longer than wide give 8 or more. The coefficient of variation
+//! (standard deviation over mean of the raw samples) tells a patterned face from an even one,
+//! whose anisotropy is only that of noise.
+//!
+//! ```
+//! use glam::Vec3;
+//! use rainstain_dirt::{FaceWindow, streak_figure};
+//! // Vertical stripes 1 cm wide, 2 cm apart, on the face z = 0 (x across, y up).
+//! let face = FaceWindow::vertical(Vec3::new(-0.1, 0.3, 0.0), Vec3::X, 0.2, 0.3);
+//! let fig = streak_figure(&face, |p| if (p.x * 50.0).rem_euclid(1.0) < 0.5 { 0.02 } else { 0.0 });
+//! assert!(fig.anisotropy() > 8.0 && fig.cv > 0.2);
+//! // Blotches: a checkerboard of 1 cm squares is as long as it is wide.
+//! let fig = streak_figure(&face, |p| {
+//!     let (i, j) = ((p.x * 100.0).floor() as i64, (p.y * 100.0).floor() as i64);
+//!     if (i + j) % 2 == 0 { 0.02 } else { 0.0 }
+//! });
+//! assert!(fig.anisotropy() < 1.5);
+//! ```
+
+use glam::Vec3;
+use serde::{Deserialize, Serialize};
+
+/// A rectangle on a face where the streak figure is taken: it starts at its top-left corner
+/// and extends `width_m` along `across` and `height_m` along `down` (the fall line).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FaceWindow {
+    /// The top-left corner, on the surface, metres.
+    pub top_left: Vec3,
+    /// Unit vector across the fall line (horizontal, in the face).
+    pub across: Vec3,
+    /// Unit vector down the fall line (in the face).
+    pub down: Vec3,
+    /// Extent across, metres.
+    pub width_m: f32,
+    /// Extent down, metres.
+    pub height_m: f32,
+    /// Grid cell of the resampling, metres (STREAKS.md: 2 mm).
+    pub cell_m: f32,
+    /// The face's outward unit normal (for stores that need it to read the right side).
+    pub normal: Vec3,
+}
+
+impl FaceWindow {
+    /// The grid cell of `STREAKS.md`, metres.
+    pub const CELL_M: f32 = 0.002;
+
+    /// A window on a vertical face: `top_left` on the surface, `across` horizontal in the face,
+    /// the fall line straight down (−Y), a 2 mm grid. The normal is `across × down` flipped to
+    /// point out of a face whose `across` runs left to right seen from outside.
+    pub fn vertical(top_left: Vec3, across: Vec3, width_m: f32, height_m: f32) -> Self {
+        let across = across.normalize_or(Vec3::X);
+        let down = -Vec3::Y;
+        Self {
+            top_left,
+            across,
+            down,
+            width_m,
+            height_m,
+            cell_m: Self::CELL_M,
+            normal: down.cross(across).normalize_or(Vec3::Z),
+        }
+    }
+
+    /// The same window on another grid cell, metres.
+    pub fn with_cell(mut self, cell_m: f32) -> Self {
+        self.cell_m = cell_m;
+        self
+    }
+
+    /// Columns and rows of the resampling grid (at least 2 each).
+    pub fn grid(&self) -> (usize, usize) {
+        let n = |extent: f32| ((extent / self.cell_m.max(1e-6)).floor() as usize).max(2);
+        (n(self.width_m), n(self.height_m))
+    }
+
+    /// The centre of grid cell (column `c`, row `r`), metres.
+    pub fn point(&self, c: usize, r: usize) -> Vec3 {
+        self.top_left
+            + self.across * ((c as f32 + 0.5) * self.cell_m)
+            + self.down * ((r as f32 + 0.5) * self.cell_m)
+    }
+}
+
+/// The streak figure of one face window.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct StreakFigure {
+    /// The 1/e autocorrelation length along the fall line, metres (capped at half the window).
+    pub along_m: f64,
+    /// The 1/e autocorrelation length across the fall line, metres (capped at half the window).
+    pub across_m: f64,
+    /// Standard deviation over mean of the raw samples (0 when the mean is 0).
+    pub cv: f64,
+    /// Mean surface density over the window, kg/m².
+    pub mean_kg_m2: f64,
+    /// Grid columns × rows sampled.
+    pub samples: (usize, usize),
+}
+
+impl StreakFigure {
+    /// `along_m / across_m`: about 1 for spots and noise, 8 or more for streaks (0 for an
+    /// even face, whose residual has no variance).
+    pub fn anisotropy(&self) -> f64 {
+        if self.across_m > 0.0 {
+            self.along_m / self.across_m
+        } else {
+            0.0
+        }
+    }
+}
+
+impl std::fmt::Display for StreakFigure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "along {:.1} mm / across {:.1} mm = {:.2}, CV {:.2} (mean {:.3e} kg/m², {}×{} samples)",
+            self.along_m * 1e3,
+            self.across_m * 1e3,
+            self.anisotropy(),
+            self.cv,
+            self.mean_kg_m2,
+            self.samples.0,
+            self.samples.1
+        )
+    }
+}
+
+/// The streak figure of `window`, reading the surface density (kg/m²) with `density_kg_m2` at
+/// each grid point. See the module docs.
+pub fn streak_figure(window: &FaceWindow, density_kg_m2: impl Fn(Vec3) -> f64) -> StreakFigure {
+    let (cols, rows) = window.grid();
+    let mut raw = vec![0.0f64; cols * rows];
+    for r in 0..rows {
+        for c in 0..cols {
+            let v = density_kg_m2(window.point(c, r));
+            raw[r * cols + c] = if v.is_finite() { v } else { 0.0 };
+        }
+    }
+    let n = raw.len() as f64;
+    let mean = raw.iter().sum::<f64>() / n;
+    let var_raw = raw.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n;
+    let cv = if mean.abs() > 0.0 {
+        var_raw.sqrt() / mean.abs()
+    } else {
+        0.0
+    };
+    // Residual: each row minus its mean.
+    let mut res = raw;
+    for row in res.chunks_mut(cols) {
+        let m = row.iter().sum::<f64>() / cols as f64;
+        row.iter_mut().for_each(|v| *v -= m);
+    }
+    let at = |c: usize, r: usize| res[r * cols + c];
+    let cell = f64::from(window.cell_m);
+    // Normalised autocorrelation at lag k (mean product over the overlap / variance).
+    let correlation_length = |steps: usize, lagged: &dyn Fn(usize) -> (f64, usize)| -> f64 {
+        let (c0, n0) = lagged(0);
+        // A residual at the rounding level of the raw values is no pattern.
+        if n0 == 0 || c0 / n0 as f64 <= 1e-20 * (mean * mean + var_raw) {
+            return 0.0;
+        }
+        let var = c0 / n0 as f64;
+        let target = (-1.0f64).exp();
+        let max_lag = (steps / 2).max(1);
+        let mut prev = 1.0;
+        for k in 1..=max_lag {
+            let (s, m) = lagged(k);
+            let rho = if m > 0 { s / m as f64 / var } else { 0.0 };
+            if rho <= target {
+                // Linear interpolation between lags k−1 and k.
+                let t = (prev - target) / (prev - rho).max(1e-300);
+                return ((k - 1) as f64 + t) * cell;
+            }
+            prev = rho;
+        }
+        max_lag as f64 * cell
+    };
+    let along = correlation_length(rows, &|k| {
+        let mut s = 0.0;
+        for r in 0..rows.saturating_sub(k) {
+            for c in 0..cols {
+                s += at(c, r) * at(c, r + k);
+            }
+        }
+        (s, rows.saturating_sub(k) * cols)
+    });
+    let across = correlation_length(cols, &|k| {
+        let mut s = 0.0;
+        for r in 0..rows {
+            for c in 0..cols.saturating_sub(k) {
+                s += at(c, r) * at(c + k, r);
+            }
+        }
+        (s, cols.saturating_sub(k) * rows)
+    });
+    StreakFigure {
+        along_m: along,
+        across_m: across,
+        cv,
+        mean_kg_m2: mean,
+        samples: (cols, rows),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn window() -> FaceWindow {
+        FaceWindow::vertical(Vec3::new(0.0, 0.3, 0.0), Vec3::X, 0.2, 0.3)
+    }
+
+    #[test]
+    fn an_even_face_has_no_figure() {
+        let f = streak_figure(&window(), |_| 0.01);
+        assert_eq!(f.anisotropy(), 0.0);
+        assert!(f.cv < 1e-12);
+        assert!((f.mean_kg_m2 - 0.01).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_vertical_gradient_does_not_count() {
+        // Darker towards the bottom, but the same in every column: no streaks.
+        let f = streak_figure(&window(), |p| 0.3 - f64::from(p.y));
+        assert!(f.cv > 0.2);
+        assert_eq!(f.anisotropy(), 0.0, "{f}");
+    }
+
+    #[test]
+    fn lengths_match_an_analytic_pattern() {
+        // Gaussian bumps on a lattice, 1/e half-width wx across and wy along: the
+        // autocorrelation of a Gaussian of σ is a Gaussian of σ√2.
+        let (sx, sy) = (0.003f64, 0.03f64);
+        let bump = |p: Vec3| {
+            let (x, y) = (f64::from(p.x), f64::from(p.y));
+            let dx = (x / 0.02).fract() * 0.02 - 0.01;
+            let dy = (y / 0.2).fract() * 0.2 - 0.1;
+            (-(dx * dx) / (2.0 * sx * sx) - (dy * dy) / (2.0 * sy * sy)).exp()
+        };
+        let f = streak_figure(&window().with_cell(0.0005), bump);
+        // 1/e of exp(−l²/(4σ²)) is at l = 2σ; removing the row mean (the bumps' average over a
+        // row) makes the residual fall faster, so somewhat less than that.
+        assert!(f.across_m > 0.5 * sx && f.across_m < 2.0 * sx, "{f}");
+        assert!(f.along_m > 0.5 * sy && f.along_m < 2.0 * sy, "{f}");
+        assert!(f.anisotropy() > 5.0, "{f}");
+    }
+
+    #[test]
+    fn dashes_are_not_streaks() {
+        // Dashes 2 cm long, 1.6 cm apart across: what main made below the facade sills.
+        let dash = |p: Vec3| {
+            let (i, j) = ((p.x / 0.016).floor() as i64, (p.y / 0.02).floor() as i64);
+            if (i * 7 + j * 3).rem_euclid(5) < 2 { 1.0 } else { 0.0 }
+        };
+        let f = streak_figure(&window(), dash);
+        assert!(f.anisotropy() < 2.0, "{f}");
+    }
+}

@@ -1,0 +1,66 @@
+//! `streak_figure OUT_DIR`: the streak figure (STREAKS.md) below every sill of a finished run,
+//! read from `OUT_DIR/scene.ron` and `OUT_DIR/volume_<object>.ron`. With `--png`, each window's
+//! insoluble surface density is also written as `OUT_DIR/streaks_<sill>.png` (grey, white =
+//! twice the window's mean; one pixel per 2 mm sample).
+
+use std::path::PathBuf;
+
+use rainstain_tests::streaks::{ensure_area, figure, sill_windows};
+
+fn main() {
+    let Some(dir) = std::env::args().nth(1).map(PathBuf::from) else {
+        eprintln!("usage: streak_figure OUT_DIR");
+        std::process::exit(2);
+    };
+    let scene = match rainstain::scene::Scene::from_path(dir.join("scene.ron")) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("{e}");
+            std::process::exit(2);
+        }
+    };
+    let meshes = match rainstain::scene_build::object_meshes(&scene) {
+        Ok(m) => m,
+        Err(e) => {
+            eprintln!("{e}");
+            std::process::exit(2);
+        }
+    };
+    let mut ratios = Vec::new();
+    for w in sill_windows(&scene, &meshes) {
+        let name = &scene.objects[w.object].name;
+        let stem = rainstain::export::file_stem(name);
+        let path = dir.join(format!("volume_{stem}.ron"));
+        let mut volume = match rainstain::output::read_volume(&path) {
+            Ok(v) => v,
+            Err(e) => {
+                eprintln!("{}: {e}", path.display());
+                std::process::exit(2);
+            }
+        };
+        ensure_area(&mut volume, &meshes[w.object]);
+        let f = figure(&volume, &w.window);
+        if std::env::args().any(|a| a == "--png") {
+            let ch = volume.channel_index(rainstain::dirt::INSOLUBLE).unwrap_or(0);
+            let (cols, rows) = w.window.grid();
+            let mut img = rainstain::output::RgbImage::filled(cols as u32, rows as u32, [0, 0, 0]);
+            for r in 0..rows {
+                for c in 0..cols {
+                    let v = volume.surface_density_kg_m2(ch, w.window.point(c, r), w.window.normal);
+                    let g = (255.0 * v / (2.0 * f.mean_kg_m2).max(1e-30)).clamp(0.0, 255.0) as u8;
+                    img.put(c as u32, r as u32, [g, g, g]);
+                }
+            }
+            let out = dir.join(format!("streaks_{}.png", w.name));
+            if let Err(e) = rainstain::output::write_png(&out, &img) {
+                eprintln!("{}: {e}", out.display());
+            }
+        }
+        println!("{:<14} {f}", w.name);
+        ratios.push(f.anisotropy());
+    }
+    if !ratios.is_empty() {
+        ratios.sort_by(f64::total_cmp);
+        println!("median anisotropy {:.2}", ratios[ratios.len() / 2]);
+    }
+}
