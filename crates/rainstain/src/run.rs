@@ -137,6 +137,8 @@ pub struct RunStats {
     pub penetrations_corrected: u64,
     /// Particles inside any object at the end (should be 0).
     pub particles_inside_at_end: usize,
+    /// Particles whose step went through a wall, caught and put back (should be 0).
+    pub particles_through_walls: u64,
     /// A NaN, infinity or blow-up stopped the run.
     pub nan_detected: bool,
     /// The run was interrupted before the scene's duration.
@@ -418,6 +420,7 @@ fn drive(
         particles_left_domain: counters.left_domain,
         penetrations_corrected: wall_stats.penetrations_corrected,
         particles_inside_at_end: inside,
+        particles_through_walls: wall_stats.particles_through_walls,
         nan_detected: sim_error.is_some() || world.resource::<SimHealth>().error.is_some(),
         interrupted,
         particle_ceiling_reached: ceiling_reached,

@@ -71,12 +71,14 @@ fn default_scene_writes_every_output_and_can_be_rerendered() {
         "particles_removed",
         "penetrations_corrected",
         "particles_inside_at_end",
+        "particles_through_walls",
         "nan_detected",
     ] {
         assert!(stats.get(key).is_some(), "stats.json lacks {key}");
     }
     assert!(stats["particles_emitted"].as_u64().unwrap() > 0);
     assert_eq!(stats["particles_inside_at_end"].as_u64(), Some(0));
+    assert_eq!(stats["particles_through_walls"].as_u64(), Some(0));
     assert_eq!(stats["nan_detected"].as_bool(), Some(false));
     for kind in ["insoluble", "soluble"] {
         let k = &stats["dirt"][kind];

@@ -8,18 +8,19 @@
 //! first move can land inside the neighbouring face or another wall. Then the velocity loses its
 //! component into the wall (and, optionally, a fraction of its tangential part).
 //!
-//! The test is on the end position only: a particle faster than the thinnest part of an object
-//! per step could cross it whole (the CFL time step makes that unlikely for objects thicker than
-//! a few spacings).
+//! Before that, the path of the step is checked ([`crate::leaks`]): a particle whose step went
+//! through a wall (crossed it whole, or ended past its middle, where the push out would exit on the
+//! far side) is counted in [`WallStats::particles_through_walls`] and put back before the wall.
 
 use bevy_ecs::prelude::*;
 use glam::{Vec3, Vec3A};
-use rainstain_sph::{FluidArrays, FluidParticle, Position, SphParams};
+use rainstain_sph::{FluidArrays, FluidParticle, Position, SimClock, SphParams};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::components::Wall;
-use crate::contacts::{SharedSdf, collect_walls, nearest_wall};
+use crate::contacts::{SharedSdf, WallContacts, collect_walls, nearest_wall};
+use crate::leaks::{PathCheck, leak_back_point};
 use crate::params::WallParams;
 
 /// Counts of the collision stage, over the whole run.
@@ -32,6 +33,11 @@ pub struct WallStats {
     /// Particles still closer than the skin after all iterations (a crevice narrower than the
     /// skin); never inside: those are the ones [`particles_inside`] would count.
     pub unresolved: u64,
+    /// Particles whose step went through a wall (see [`crate::leaks`]), put back on the side
+    /// they came from. Should stay 0: it counts the leaks the SDF resolution and time step let
+    /// happen, each one caught.
+    #[serde(default)]
+    pub particles_through_walls: u64,
 }
 
 /// What one particle's collision did.
@@ -43,17 +49,18 @@ enum Outcome {
 }
 
 /// Moves `x` out of the walls and removes the inward velocity; returns what happened and whether
-/// it is resolved.
+/// it is resolved. `first` is the nearest wall's `(distance, normal)` at `x`.
 #[inline]
 fn collide(
     sdfs: &[SharedSdf],
     skin: f32,
     iterations: u32,
     friction: f32,
+    first: (f32, Vec3),
     x: &mut Vec3A,
     v: &mut Vec3A,
 ) -> (Outcome, bool) {
-    let (_, d0, mut n) = nearest_wall(sdfs, Vec3::from(*x));
+    let (d0, mut n) = first;
     if d0 >= skin || d0.is_nan() {
         return (Outcome::Free, true);
     }
@@ -87,11 +94,14 @@ fn collide(
     (outcome, d >= 0.0 || !d.is_finite())
 }
 
-/// Puts every particle that ended the motion inside (or within the skin of) a wall back out.
+/// Puts every particle whose step went through a wall back before it, and every particle that
+/// ended the motion inside (or within the skin of) a wall back out.
 pub fn resolve_wall_collisions(
     walls: Query<(Entity, &Wall)>,
     params: Res<SphParams>,
     wall_params: Res<WallParams>,
+    clock: Res<SimClock>,
+    contacts: Option<Res<WallContacts>>,
     mut arrays: ResMut<FluidArrays>,
     mut stats: ResMut<WallStats>,
 ) {
@@ -102,25 +112,55 @@ pub fn resolve_wall_collisions(
     let skin = params.spacing_m * wall_params.collision_skin_spacing.clamp(0.0, 1.0);
     let iterations = wall_params.collision_iterations.clamp(1, 64);
     let friction = wall_params.collision_friction.clamp(0.0, 1.0);
+    let dt = clock.dt_s;
+    let check = PathCheck {
+        min_step_m: 0.25 * params.spacing_m,
+        depth_tol_m: skin.max(0.1 * params.spacing_m),
+    };
     let a = &mut *arrays;
+    // The start-of-step distances, when the contacts were computed for these slots.
+    let start_d = contacts
+        .as_deref()
+        .map(|c| c.distance_m.as_slice())
+        .filter(|d| d.len() == a.position.len());
     // Integer counts: order-independent sums, so the result does not depend on threads.
-    let (inside, skinned, unresolved) = a
+    let (inside, skinned, unresolved, through) = a
         .position
         .par_iter_mut()
         .zip(a.velocity.par_iter_mut())
+        .enumerate()
         .with_min_len(1024)
-        .map(|(x, v)| {
-            let (o, ok) = collide(&sdfs, skin, iterations, friction, x, v);
+        .map(|(i, (x, v))| {
+            let (_, d1, n1) = nearest_wall(&sdfs, Vec3::from(*x));
+            let x0 = *x - *v * dt;
+            let d0 = match start_d {
+                Some(d) => d[i],
+                None => nearest_wall(&sdfs, Vec3::from(x0)).1,
+            };
+            let mut first = (d1, n1);
+            let mut leaked = false;
+            if let Some(back) = leak_back_point(&sdfs, check, x0, *x, d0, d1, n1) {
+                *x = back;
+                let (_, d, n) = nearest_wall(&sdfs, Vec3::from(back));
+                first = (d, n);
+                leaked = true;
+            }
+            let (o, ok) = collide(&sdfs, skin, iterations, friction, first, x, v);
             (
                 (o == Outcome::Inside) as u64,
                 (o == Outcome::Skin) as u64,
                 (!ok) as u64,
+                leaked as u64,
             )
         })
-        .reduce(|| (0, 0, 0), |p, q| (p.0 + q.0, p.1 + q.1, p.2 + q.2));
+        .reduce(
+            || (0, 0, 0, 0),
+            |p, q| (p.0 + q.0, p.1 + q.1, p.2 + q.2, p.3 + q.3),
+        );
     stats.penetrations_corrected += inside;
     stats.skin_corrections += skinned;
     stats.unresolved += unresolved;
+    stats.particles_through_walls += through;
 }
 
 /// Number of fluid particles (by their [`Position`] components) inside any [`Wall`] (d < 0).

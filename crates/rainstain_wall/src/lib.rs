@@ -53,6 +53,7 @@ pub mod components;
 pub mod contacts;
 pub mod density;
 pub mod friction;
+pub mod leaks;
 pub mod params;
 pub mod plugin;
 pub mod pressure;

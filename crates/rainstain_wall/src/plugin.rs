@@ -28,7 +28,10 @@ impl Plugin for WallCollisionPlugin {
             SimStep,
             (
                 compute_wall_contacts.in_set(GridSet::Boundary),
-                resolve_wall_collisions.in_set(IntegrateSet::Constrain),
+                // Before the domain clamp: the leak check reads the step's path as v dt.
+                resolve_wall_collisions
+                    .in_set(IntegrateSet::Constrain)
+                    .before(rainstain_sph::domain::constrain_to_domain),
             ),
         );
     }
