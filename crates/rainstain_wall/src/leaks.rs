@@ -56,7 +56,9 @@ pub fn leak_back_point(
     let len = seg.length();
     // A start inside (an unresolved crevice, a particle emitted in a solid) has no side to go
     // back to; the collision handles it as before.
-    if !(len > 0.0 && len.is_finite()) || !(d0 >= 0.0) || d0 > 1.02 * len {
+    let moved = len > 0.0 && len.is_finite();
+    let started_outside = d0 >= 0.0; // false for NaN too
+    if !moved || !started_outside || d0 > 1.02 * len {
         return None;
     }
     let dir = seg / len;
