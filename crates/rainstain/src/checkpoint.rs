@@ -205,7 +205,7 @@ impl Checkpoint {
         let (clock, counters, limit, ledger, wall_stats) = capture::capture_resources(world);
         Ok(Self {
             dir: PathBuf::new(),
-            scene: crate::run::scene_as_run(scene),
+            scene: crate::saved_scene::scene_as_run(scene),
             state: SavedState {
                 format: FORMAT.into(),
                 format_version: FORMAT_VERSION,

@@ -24,6 +24,7 @@ pub mod export;
 pub mod memory;
 mod plugins;
 pub mod run;
+pub mod saved_scene;
 pub mod scene_build;
 pub mod subdivide;
 

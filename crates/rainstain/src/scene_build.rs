@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use bevy_app::{App, PluginGroup};
+use bevy_app::{App, PluginGroup, PluginGroupBuilder};
 use glam::{Affine3A, Vec2, Vec3};
 use rainstain_dirt::{DirtVolumeSettings, Evaporation};
 use rainstain_dirt_insoluble::{InsolubleDirtPlugin, InsolubleParams};
@@ -178,6 +178,38 @@ fn emitter_seed(scene_seed: u64, index: usize) -> u64 {
 /// Builds the app for `scene`: validates it, loads meshes, builds SDFs and spawns walls and
 /// emitters. The app is finished and ready for `rainstain::step`.
 pub fn build_app(scene: &Scene) -> Result<App, BuildError> {
+    let (params, wall_params) = checked_params(scene)?;
+    let domain = DomainBox::open(Vec3::from(scene.domain.min), Vec3::from(scene.domain.max));
+    let meshes = object_meshes(scene)?;
+    check_inside_domain(&meshes, &domain)?;
+    let (walls, sdf_cell) = build_walls(scene, meshes, &domain, params.support_radius_m)?;
+
+    let mut app = App::new();
+    app.insert_resource(params.clone());
+    app.insert_resource(wall_params);
+    app.insert_resource(domain);
+    app.insert_resource(ParticleLimit {
+        max_particles: scene.sph.max_particles,
+        reached: false,
+    });
+    app.insert_resource(dirt_volume_settings(scene, sdf_cell, params.support_radius_m));
+    insert_dirt_model_params(&mut app, scene, &params);
+    app.insert_resource(evaporation(scene));
+    app.add_plugins(plugins_for(scene));
+    app.finish();
+    app.cleanup();
+
+    let world = app.world_mut();
+    // Walls first: checkpoints match walls by entity (see `checkpoint::restore`).
+    for wall in walls {
+        world.spawn(wall);
+    }
+    spawn_emitters(world, scene);
+    Ok(app)
+}
+
+/// The SPH and wall parameters of `scene`, validated (the error names the scene field).
+fn checked_params(scene: &Scene) -> Result<(SphParams, WallParams), BuildError> {
     scene.validate().map_err(BuildError::Invalid)?;
     if scene.sph.particle_mass_kg.is_some() {
         return Err(field_err(
@@ -190,7 +222,6 @@ pub fn build_app(scene: &Scene) -> Result<App, BuildError> {
     params
         .validate()
         .map_err(|e| field_err(format!("sph.{}", e.field), e.to_string()))?;
-    let h = params.support_radius_m;
     let wall_params = WallParams {
         adhesion_k_w: scene.wall.adhesion_k_w,
         collision_friction: scene.wall.friction,
@@ -199,9 +230,10 @@ pub fn build_app(scene: &Scene) -> Result<App, BuildError> {
     wall_params
         .validate()
         .map_err(|e| field_err(format!("wall.{}", e.field), e.to_string()))?;
+    Ok((params, wall_params))
+}
 
-    let domain = DomainBox::open(Vec3::from(scene.domain.min), Vec3::from(scene.domain.max));
-    let meshes = object_meshes(scene)?;
+fn check_inside_domain(meshes: &[TriMesh], domain: &DomainBox) -> Result<(), BuildError> {
     for (i, m) in meshes.iter().enumerate() {
         let (lo, hi) = m.bounds();
         if !(lo.cmpge(domain.min).all() && hi.cmple(domain.max).all()) {
@@ -214,36 +246,49 @@ pub fn build_app(scene: &Scene) -> Result<App, BuildError> {
             ));
         }
     }
+    Ok(())
+}
 
+/// The plugins of a scene: the standard group with the scene's boundary method, without the
+/// dirt models it does not name.
+fn plugins_for(scene: &Scene) -> PluginGroupBuilder {
     let mut plugins = RainstainPlugins.build();
     if scene.wall.boundary == BoundaryMethod::BoundaryParticles {
         plugins = plugins
             .disable::<WallWeightsPlugin>()
             .add(rainstain_boundary_particles::BoundaryParticlesPlugin);
     }
-    let insoluble = scene.dirt.iter().find_map(|d| match d {
-        DirtModel::Insoluble(x) => Some(x.clone()),
-        _ => None,
-    });
-    let soluble = scene.dirt.iter().find_map(|d| match d {
-        DirtModel::Soluble(x) => Some(x.clone()),
-        _ => None,
-    });
-    if insoluble.is_none() {
+    if insoluble_section(scene).is_none() {
         plugins = plugins.disable::<InsolubleDirtPlugin>();
     }
-    if soluble.is_none() {
+    if soluble_section(scene).is_none() {
         plugins = plugins.disable::<SolubleDirtPlugin>();
     }
+    plugins
+}
 
-    let mut app = App::new();
-    app.insert_resource(params.clone());
-    app.insert_resource(wall_params);
-    app.insert_resource(domain);
-    app.insert_resource(ParticleLimit {
-        max_particles: scene.sph.max_particles,
-        reached: false,
-    });
+fn insoluble_section(scene: &Scene) -> Option<&rainstain_scene::InsolubleDirt> {
+    scene.dirt.iter().find_map(|d| match d {
+        DirtModel::Insoluble(x) => Some(x),
+        _ => None,
+    })
+}
+
+fn soluble_section(scene: &Scene) -> Option<&rainstain_scene::SolubleDirt> {
+    scene.dirt.iter().find_map(|d| match d {
+        DirtModel::Soluble(x) => Some(x),
+        _ => None,
+    })
+}
+
+/// One wall per object (its SDF at the scene's resolution) and the ground slab, with the
+/// finest SDF cell, metres.
+fn build_walls(
+    scene: &Scene,
+    meshes: Vec<TriMesh>,
+    domain: &DomainBox,
+    h: f32,
+) -> Result<(Vec<Wall>, f32), BuildError> {
     let mut sdf_cell = f32::INFINITY;
     let settings = SdfSettings {
         max_nodes: scene.resolution.sdf_nodes,
@@ -279,13 +324,21 @@ pub fn build_app(scene: &Scene) -> Result<App, BuildError> {
             mesh: Some(Arc::new(slab)),
         });
     }
-    // Dirt voxels at least as fine as the SDF and half the support radius.
+    Ok((walls, sdf_cell))
+}
+
+/// Dirt voxels at least as fine as the SDF and half the support radius `h`.
+fn dirt_volume_settings(scene: &Scene, sdf_cell: f32, h: f32) -> DirtVolumeSettings {
     let voxel = (sdf_cell.min(0.5 * h) * scene.resolution.dirt_voxel_ratio).max(1e-4);
-    app.insert_resource(DirtVolumeSettings {
+    DirtVolumeSettings {
         voxel_size_m: Some(voxel),
         margin_m: Some(h),
-    });
-    if let Some(d) = &insoluble {
+    }
+}
+
+/// The parameters of the dirt models the scene names.
+fn insert_dirt_model_params(app: &mut App, scene: &Scene, params: &SphParams) {
+    if let Some(d) = insoluble_section(scene) {
         app.insert_resource(InsolubleParams {
             base_kg_m2: d.base_kg_m2 as f64,
             floor_kg_m2: d.floor_kg_m2 as f64,
@@ -297,14 +350,17 @@ pub fn build_app(scene: &Scene) -> Result<App, BuildError> {
             deposit_rate_per_s: d.deposit_per_s as f64,
         });
     }
-    if let Some(d) = &soluble {
+    if let Some(d) = soluble_section(scene) {
         app.insert_resource(SolubleParams {
             concentration_kg_per_kg: d.concentration_kg_m3 as f64
                 / params.rest_density_kg_m3 as f64,
             transfer_rate_per_s: d.transfer_per_s as f64,
         });
     }
-    app.insert_resource(match scene.evaporation {
+}
+
+fn evaporation(scene: &Scene) -> Evaporation {
+    match scene.evaporation {
         rainstain_scene::Evaporation::Off => Evaporation {
             enabled: false,
             ..Default::default()
@@ -312,22 +368,16 @@ pub fn build_app(scene: &Scene) -> Result<App, BuildError> {
         rainstain_scene::Evaporation::LifetimeS(t) => Evaporation {
             enabled: true,
             lifetime_s: t as f64,
-            ..Default::default()
         },
         rainstain_scene::Evaporation::RatePerS(r) => Evaporation {
             enabled: true,
             lifetime_s: 1.0 / r.max(1e-9) as f64,
-            ..Default::default()
         },
-    });
-    app.add_plugins(plugins);
-    app.finish();
-    app.cleanup();
-
-    let world = app.world_mut();
-    for wall in walls {
-        world.spawn(wall);
     }
+}
+
+/// Spawns one emitter entity per scene emitter, each with its own seed.
+fn spawn_emitters(world: &mut bevy_ecs::world::World, scene: &Scene) {
     for (i, e) in scene.emitters.iter().enumerate() {
         let seed = emitter_seed(scene.seed, i);
         let times = |start: f32, stop: Option<f32>| (start as f64, stop.map(|s| s as f64));
@@ -385,5 +435,4 @@ pub fn build_app(scene: &Scene) -> Result<App, BuildError> {
             }
         }
     }
-    Ok(app)
 }

@@ -7,16 +7,26 @@ use rainstain_wall::Wall;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::evaporation::Evaporation;
 use crate::surface::surface_point;
 use crate::volume::DirtVolume;
 
-/// How contact with a wall is decided.
-#[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+/// How contact with a wall is decided, and when a touching particle rests.
+#[derive(Resource, Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ContactParams {
     /// A particle closer than this to a wall touches it, metres. `None`: the SPH support
     /// radius h (where the wall forces act).
     pub contact_distance_m: Option<f32>,
+    /// Below this speed a touching particle is resting (its `resting_time_s` grows), m/s.
+    pub resting_speed_m_s: f32,
+}
+
+impl Default for ContactParams {
+    fn default() -> Self {
+        Self {
+            contact_distance_m: None,
+            resting_speed_m_s: 0.05,
+        }
+    }
 }
 
 impl ContactParams {
@@ -107,7 +117,6 @@ pub fn update_contacts(
     clock: Res<SimClock>,
     sph: Res<SphParams>,
     params: Res<ContactParams>,
-    evaporation: Res<Evaporation>,
     mut out: ResMut<DirtContacts>,
     mut nearest: Local<Vec<Nearest>>,
 ) {
@@ -115,11 +124,11 @@ pub fn update_contacts(
     walls.sort_by_key(|(e, _)| *e);
     let reach = params.distance_m(&sph);
     let dt = f64::from(clock.dt_s);
-    // The clock was advanced after the write-back; this step started at time − dt.
-    let now = clock.time_s;
+    // The clock advances after the dirt stage: it still reads this step's start.
+    let now = clock.time_s + dt;
     out.contacts.clear();
     out.dt_s = dt;
-    out.time_s = now - dt;
+    out.time_s = clock.time_s;
 
     // Per-slot SDF queries in parallel: each slot is computed by one thread alone.
     nearest.clear();
@@ -157,7 +166,7 @@ pub fn update_contacts(
                 c.last_surface_point = p;
                 c.last_contact_time_s = now;
                 c.contact_time_s += dt;
-                if v.length() < evaporation.resting_speed_m_s {
+                if v.length() < params.resting_speed_m_s {
                     c.resting_time_s += dt;
                 } else {
                     c.resting_time_s = 0.0;

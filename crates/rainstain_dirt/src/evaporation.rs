@@ -1,7 +1,7 @@
 //! Evaporation: water resting on a surface dries up and leaves its dirt there.
 
 use bevy_ecs::prelude::*;
-use rainstain_sph::ParticleCounters;
+use rainstain_sph::PendingRemovals;
 use serde::{Deserialize, Serialize};
 
 use crate::carried::CarriedDirt;
@@ -10,15 +10,14 @@ use crate::kinds::DirtKinds;
 use crate::ledger::DirtLedger;
 use crate::volume::DirtVolume;
 
-/// When resting water evaporates. A particle touching a dirty wall slower than
-/// `resting_speed_m_s` for `lifetime_s` without a break deposits everything it carries at its
-/// surface point and is removed (counted in `ParticleCounters::removed_other`).
+/// When resting water evaporates. A particle resting on a dirty wall (slower than
+/// [`ContactParams::resting_speed_m_s`](crate::ContactParams)) for `lifetime_s` without a break
+/// deposits everything it carries at its surface point and is removed (counted in
+/// `ParticleCounters::removed_other`).
 #[derive(Resource, Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Evaporation {
     /// Off: particles never evaporate (they still rest and count resting time).
     pub enabled: bool,
-    /// Below this speed a touching particle is resting, m/s.
-    pub resting_speed_m_s: f32,
     /// Unbroken resting time after which it evaporates, seconds.
     pub lifetime_s: f64,
 }
@@ -27,24 +26,22 @@ impl Default for Evaporation {
     fn default() -> Self {
         Self {
             enabled: true,
-            resting_speed_m_s: 0.05,
             lifetime_s: 1.0,
         }
     }
 }
 
-/// Dirt stage, evaporate: deposits and removes the particles that rested long enough, in slot
-/// order.
-#[allow(clippy::too_many_arguments)]
+/// Dirt stage, evaporate: deposits what the particles that rested long enough carry, in slot
+/// order, and queues them on [`PendingRemovals`] (the plugin then books and despawns them the
+/// way the core removes particles).
 pub fn evaporate_resting(
-    mut commands: Commands,
     params: Res<Evaporation>,
     kinds: Res<DirtKinds>,
     contacts: Res<DirtContacts>,
     mut carried: Query<&mut CarriedDirt>,
     mut volumes: Query<&mut DirtVolume>,
     mut ledger: ResMut<DirtLedger>,
-    mut counters: ResMut<ParticleCounters>,
+    mut pending: ResMut<PendingRemovals>,
 ) {
     if !params.enabled || !params.lifetime_s.is_finite() {
         return;
@@ -72,7 +69,6 @@ pub fn evaporate_resting(
                 dirt.add(kind, kg - put);
             }
         }
-        commands.entity(c.particle).despawn();
-        counters.removed_other += 1;
+        pending.other.push(c.particle);
     }
 }

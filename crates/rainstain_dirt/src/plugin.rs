@@ -76,17 +76,20 @@ impl Plugin for DirtPlugin {
                     .in_set(SimSet::Dirt),
             );
             s.add_systems((
-                book_removed_particles
-                    .in_set(IntegrateSet::WriteBack)
-                    .after(rainstain_sph::arrays::write_back)
-                    .before(remove_pending_particles),
+                book_removed_particles.in_set(IntegrateSet::BookRemovals),
                 (attach_volumes, insert_missing_components, ApplyDeferred)
                     .chain()
                     .before(sync_channels)
                     .in_set(DirtSet::Prepare),
                 sync_channels.in_set(DirtSet::Prepare),
                 update_contacts.in_set(DirtSet::Contact),
-                (evaporate_resting, ApplyDeferred)
+                // Evaporated particles leave the way the core removes particles.
+                (
+                    evaporate_resting,
+                    book_removed_particles,
+                    remove_pending_particles,
+                    ApplyDeferred,
+                )
                     .chain()
                     .in_set(DirtSet::Evaporate),
                 update_ledger.in_set(DirtSet::Account),

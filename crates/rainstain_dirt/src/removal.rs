@@ -1,9 +1,10 @@
-//! Dirt of particles removed by the core: what leaves the domain is booked before the despawn.
+//! Dirt of removed particles: what they carry is booked before the despawn.
 //!
-//! The core despawns the particles in `PendingRemovals` at the end of the integrate stage,
-//! before the dirt stage runs, so this runs in `IntegrateSet::WriteBack` just before
-//! `remove_pending_particles` (reading the lists rather than observing despawns keeps the
-//! reason: left the domain, or removed by some other system).
+//! Particles leave through `PendingRemovals` only: the core despawns them at the end of the
+//! integrate stage (`IntegrateSet::Remove`), before the dirt stage runs, so this runs in
+//! `IntegrateSet::BookRemovals`; the dirt stage runs it again after evaporation. Reading the
+//! lists rather than observing despawns keeps the reason: left the domain, or removed by some
+//! other system.
 
 use bevy_ecs::prelude::*;
 use rainstain_sph::PendingRemovals;

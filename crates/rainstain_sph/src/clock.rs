@@ -3,7 +3,8 @@
 use bevy_ecs::resource::Resource;
 use serde::{Deserialize, Serialize};
 
-/// Simulated time. Advanced once per step, after the write-back.
+/// Simulated time. Advanced once per step, as the step's last act ([`SimSet::Clock`](crate::SimSet::Clock)),
+/// so every stage of a step, the dirt stage included, sees the time the step started at.
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct SimClock {
     /// Simulated time at the start of the current step, seconds.

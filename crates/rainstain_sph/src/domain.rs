@@ -76,7 +76,11 @@ impl DomainBox {
     }
 }
 
-/// The particles to remove at the end of this step.
+/// The particles to remove: the one path by which particles leave the world. Push an entity
+/// here; [`remove_pending_particles`] despawns and counts it (at the end of the integrate stage,
+/// and wherever a later stage runs it again, as the dirt stage does after evaporation), after
+/// the systems in [`IntegrateSet::BookRemovals`](crate::IntegrateSet::BookRemovals) booked
+/// what it carried.
 #[derive(Resource, Debug, Default, Clone)]
 pub struct PendingRemovals {
     /// Particles that left the domain (counted in [`ParticleCounters::left_domain`]).
@@ -223,7 +227,8 @@ pub fn constrain_to_domain(
     }
 }
 
-/// End of the integrate stage: despawns the pending removals and counts them.
+/// [`IntegrateSet::Remove`](crate::IntegrateSet::Remove): despawns the pending removals and
+/// counts them (the despawns take effect at the next `ApplyDeferred`).
 pub fn remove_pending_particles(
     mut commands: Commands,
     mut pending: ResMut<PendingRemovals>,

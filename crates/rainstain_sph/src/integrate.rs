@@ -58,7 +58,7 @@ pub fn advance_particles(clock: Res<SimClock>, mut arrays: ResMut<FluidArrays>) 
         });
 }
 
-/// Last system of a step: advances the clock.
+/// [`SimSet::Clock`](crate::SimSet::Clock), the last system of a step: advances the clock.
 pub fn advance_clock(mut clock: ResMut<SimClock>) {
     clock.time_s += clock.dt_s as f64;
     clock.step += 1;

@@ -2,7 +2,7 @@
 //!
 //! Particles are entities with [`FluidParticle`], [`Position`], [`Velocity`] and the other
 //! state components. Each [`SimStep`] runs the stages of [`SimSet`] in order:
-//! Emit → Grid → Density → Forces → Integrate → Dirt. The grid stage copies the particles into
+//! Emit → Grid → Density → Forces → Integrate → Dirt → Clock. The grid stage copies the particles into
 //! [`FluidArrays`] sorted by cell, so that the neighbour loops of the density and force stages
 //! run over contiguous memory with rayon; the integrate stage writes the results back.
 //!

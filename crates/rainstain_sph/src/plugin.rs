@@ -58,6 +58,7 @@ pub fn configure_step_schedule(schedule: &mut Schedule) {
             SimSet::Forces,
             SimSet::Integrate,
             SimSet::Dirt,
+            SimSet::Clock,
         )
             .chain(),
     );
@@ -92,7 +93,8 @@ pub fn configure_step_schedule(schedule: &mut Schedule) {
             IntegrateSet::Constrain,
             IntegrateSet::Check,
             IntegrateSet::WriteBack,
-            IntegrateSet::Clock,
+            IntegrateSet::BookRemovals,
+            IntegrateSet::Remove,
         )
             .chain()
             .in_set(SimSet::Integrate),
@@ -115,12 +117,11 @@ pub fn add_core_systems(schedule: &mut Schedule) {
         advance_particles.in_set(IntegrateSet::Advance),
         constrain_to_domain.in_set(IntegrateSet::Constrain),
         check_particles_finite.in_set(IntegrateSet::Check),
-        (write_back, remove_pending_particles)
+        write_back.in_set(IntegrateSet::WriteBack),
+        (remove_pending_particles, ApplyDeferred)
             .chain()
-            .in_set(IntegrateSet::WriteBack),
-        (advance_clock, ApplyDeferred)
-            .chain()
-            .in_set(IntegrateSet::Clock),
+            .in_set(IntegrateSet::Remove),
+        advance_clock.in_set(SimSet::Clock),
     ));
 }
 

@@ -22,6 +22,9 @@ pub enum SimSet {
     Integrate,
     /// Dirt models wash, carry and deposit dirt.
     Dirt,
+    /// The clock advances to the end of the step: every stage before sees the step's start
+    /// time in [`SimClock::time_s`](crate::SimClock) and its length in `dt_s`.
+    Clock,
 }
 
 /// Order inside [`SimSet::Grid`].
@@ -68,8 +71,13 @@ pub enum IntegrateSet {
     Constrain,
     /// NaN, infinity and blow-up checks.
     Check,
-    /// Copy the arrays back to the components and remove marked particles.
+    /// Copy the arrays back to the components.
     WriteBack,
-    /// Advance the clock.
-    Clock,
+    /// Plugins book what the particles in `PendingRemovals` take with them (the dirt they
+    /// carry), before they are despawned.
+    BookRemovals,
+    /// The particles in `PendingRemovals` are despawned and counted: the one way particles
+    /// leave the world (a later stage that removes particles pushes them onto
+    /// `PendingRemovals` and runs `remove_pending_particles` after its own booking).
+    Remove,
 }

@@ -1,0 +1,110 @@
+//! What a run writes, planned once from the scene: the end outputs, time-lapse frames and
+//! particle frames, into one output folder.
+
+use std::path::{Path, PathBuf};
+
+use bevy_ecs::prelude::*;
+use rainstain_output::DirtPalette;
+use rainstain_scene::Scene;
+use rainstain_sph::FluidArrays;
+
+use super::RunError;
+use super::stats::{ObjectVolume, object_volumes};
+use crate::export::{DirtySurface, dirty_surface, file_stem, palette_for, render_views, write_outputs};
+use crate::saved_scene::scene_as_run;
+
+/// The outputs of one run: where they go, the scene they describe (with the run's cadence
+/// overrides, as saved in its checkpoints) and the palette, fixed once before the first step.
+pub struct OutputPlan {
+    /// The output folder.
+    pub dir: PathBuf,
+    /// The scene as run.
+    pub scene: Scene,
+    /// The dirt colours of renders and exports.
+    pub palette: DirtPalette,
+}
+
+impl OutputPlan {
+    /// The plan for `scene` into `dir`; `checkpoint_every_s` overrides the scene's cadence
+    /// (it is then part of the scene saved in checkpoints, so a resumed run keeps it).
+    pub fn new(scene: &Scene, dir: &Path, checkpoint_every_s: Option<f32>) -> Self {
+        let mut scene = scene.clone();
+        if let Some(e) = checkpoint_every_s {
+            scene.outputs.checkpoint_every_s = Some(e);
+        }
+        Self {
+            dir: dir.to_path_buf(),
+            palette: palette_for(&scene),
+            scene,
+        }
+    }
+
+    /// Writes the end outputs of the run (renders, meshes, volumes, `scene.ron`) and returns
+    /// the names of the files written.
+    pub fn write_end(&self, end: Vec<ObjectVolume>) -> Result<Vec<String>, RunError> {
+        let surfaces = dirty_surfaces(end)?;
+        let files = write_outputs(&self.scene, &self.dir, &surfaces, &self.palette)?;
+        // The scene as run, so `rainstain render` can rebuild the meshes.
+        let scene_path = self.dir.join("scene.ron");
+        rainstain_output::write_atomically(
+            &scene_path,
+            scene_as_run(&self.scene).to_ron_string().as_bytes(),
+        )?;
+        Ok(files
+            .iter()
+            .chain(std::iter::once(&scene_path))
+            .map(|p| {
+                p.file_name()
+                    .map(|f| f.to_string_lossy().into_owned())
+                    .unwrap_or_default()
+            })
+            .collect())
+    }
+
+    /// A time-lapse frame: the first camera's view of the dirt now, as
+    /// `timelapse/<camera>_<milliseconds>.png`.
+    pub fn write_timelapse_frame(&self, world: &mut World, time_s: f64) -> Result<(), RunError> {
+        let surfaces = dirty_surfaces(object_volumes(world))?;
+        if surfaces.is_empty() {
+            return Ok(());
+        }
+        let sub = self.dir.join("timelapse");
+        super::make_dir(&sub)?;
+        if let Some((camera, img)) = render_views(&self.scene, &surfaces, &self.palette)?
+            .into_iter()
+            .next()
+        {
+            let ms = (time_s * 1000.0).round() as u64;
+            let path = sub.join(format!("{}_{ms:07}.png", file_stem(&camera)));
+            rainstain_output::write_png(&path, &img)?;
+        }
+        Ok(())
+    }
+
+    /// The particles now, as `particles/step_<n>.ply`.
+    pub fn write_particles(&self, world: &World, step: u64) -> Result<(), RunError> {
+        let a = world.resource::<FluidArrays>();
+        let points: Vec<glam::Vec3> = a.position.iter().map(|p| glam::Vec3::from(*p)).collect();
+        let sub = self.dir.join("particles");
+        super::make_dir(&sub)?;
+        rainstain_output::write_points_ply(
+            &sub.join(format!("step_{step:07}.ply")),
+            &points,
+            None,
+        )?;
+        Ok(())
+    }
+}
+
+/// The mesh objects' dirty surfaces, for rendering and export (walls without a mesh have none).
+fn dirty_surfaces(volumes: Vec<ObjectVolume>) -> Result<Vec<DirtySurface>, RunError> {
+    let mut surfaces = Vec::new();
+    for (name, mesh, volume) in volumes {
+        if let Some(mesh) = mesh {
+            let mut m = (*mesh).clone();
+            m.name = name;
+            surfaces.push(dirty_surface(&m, volume)?);
+        }
+    }
+    Ok(surfaces)
+}
