@@ -1,7 +1,7 @@
 //! Evaporation: water resting on a surface dries up and leaves its dirt there.
 
 use bevy_ecs::prelude::*;
-use rainstain_sph::ParticleCounters;
+use rainstain_sph::PendingRemovals;
 use serde::{Deserialize, Serialize};
 
 use crate::carried::CarriedDirt;
@@ -11,15 +11,14 @@ use crate::kinds::DirtKinds;
 use crate::ledger::DirtLedger;
 use crate::volume::DirtVolume;
 
-/// When resting water evaporates. A particle touching a dirty wall slower than
-/// `resting_speed_m_s` for `lifetime_s` without a break deposits everything it carries over
-/// its footprint (a patch one spacing wide around its surface point) and is removed (counted in `ParticleCounters::removed_other`).
+/// When resting water evaporates. A particle resting on a dirty wall (slower than
+/// [`ContactParams::resting_speed_m_s`](crate::ContactParams)) for `lifetime_s` without a break
+/// deposits everything it carries over its footprint (a patch one spacing wide around its
+/// surface point) and is removed (counted in `ParticleCounters::removed_other`).
 #[derive(Resource, Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Evaporation {
     /// Off: particles never evaporate (they still rest and count resting time).
     pub enabled: bool,
-    /// Below this speed a touching particle is resting, m/s.
-    pub resting_speed_m_s: f32,
     /// Unbroken resting time after which it evaporates, seconds.
     pub lifetime_s: f64,
 }
@@ -28,24 +27,22 @@ impl Default for Evaporation {
     fn default() -> Self {
         Self {
             enabled: true,
-            resting_speed_m_s: 0.05,
             lifetime_s: 1.0,
         }
     }
 }
 
-/// Dirt stage, evaporate: deposits and removes the particles that rested long enough, in slot
-/// order.
-#[allow(clippy::too_many_arguments)]
+/// Dirt stage, evaporate: deposits what the particles that rested long enough carry, in slot
+/// order, and queues them on [`PendingRemovals`] (the plugin then books and despawns them the
+/// way the core removes particles).
 pub fn evaporate_resting(
-    mut commands: Commands,
     params: Res<Evaporation>,
     kinds: Res<DirtKinds>,
     contacts: Res<DirtContacts>,
     mut carried: Query<&mut CarriedDirt>,
     mut volumes: Query<&mut DirtVolume>,
     mut ledger: ResMut<DirtLedger>,
-    mut counters: ResMut<ParticleCounters>,
+    mut pending: ResMut<PendingRemovals>,
     mut footprint: Local<Footprint>,
 ) {
     if !params.enabled || !params.lifetime_s.is_finite() {
@@ -81,8 +78,7 @@ pub fn evaporate_resting(
                 dirt.add(kind, kg - put);
             }
         }
-        commands.entity(c.particle).despawn();
-        counters.removed_other += 1;
+        pending.other.push(c.particle);
     }
 }
 
@@ -101,7 +97,7 @@ mod tests {
         w.insert_resource(kinds);
         w.insert_resource(Evaporation::default());
         w.insert_resource(DirtLedger::default());
-        w.insert_resource(ParticleCounters::default());
+        w.insert_resource(PendingRemovals::default());
         let mut v = DirtVolume::around_box(Vec3::splat(-0.05), Vec3::splat(0.05), 0.0, 0.0025)
             .unwrap();
         v.ensure_channel(crate::INSOLUBLE);
@@ -128,9 +124,8 @@ mod tests {
             footprint_width_m: 0.01,
         });
         w.run_system_once(evaporate_resting).unwrap();
-        w.flush();
-        assert!(w.get_entity(particle).is_err(), "the particle is gone");
-        assert_eq!(w.resource::<ParticleCounters>().removed_other, 1);
+        assert_eq!(w.resource::<PendingRemovals>().other, vec![particle], "queued for removal");
+        assert_eq!(w.get::<CarriedDirt>(particle).unwrap().total_kg(), 0.0);
         let v = w.get::<DirtVolume>(wall).unwrap();
         let c = v.channel_index(crate::INSOLUBLE).unwrap();
         assert!((v.total_kg(c) - 1e-6).abs() < 1e-18);
