@@ -1,5 +1,7 @@
-//! A vertical wall under a drip line: a washed stripe along the path and a deposit at its foot,
-//! conservation within 1e-6 every step, and soluble stain that never decreases.
+//! A vertical wall under a drip line: a washed stripe along the path, the washed dust carried
+//! off by the water (water leaving a wall keeps its load; the ground here is a plane with no
+//! dirt volume, so it stays in the water), conservation within 1e-6 every step, and soluble
+//! stain that never decreases.
 
 mod dirt_common;
 
@@ -9,7 +11,7 @@ use rainstain_dirt::{DirtLedger, INSOLUBLE, SOLUBLE};
 use rainstain_mesh::box_mesh;
 
 #[test]
-fn drip_line_washes_a_stripe_and_deposits_at_the_foot() {
+fn drip_line_washes_a_stripe_and_carries_the_dust_off() {
     let mut app = app(1000.0, 0.005);
     let world = app.world_mut();
     world.insert_resource(rainstain_sph::DomainBox::open(
@@ -100,7 +102,13 @@ fn drip_line_washes_a_stripe_and_deposits_at_the_foot() {
         (beside.1 - beside.0).abs() < 0.05 * beside.0,
         "beside the path nothing changes"
     );
-    assert!(foot > 1.2 * foot_initial, "dust gathers at the foot");
+    let washed = stripe.0 - stripe.1;
+    let dust = ledger.by_name(INSOLUBLE).unwrap();
+    assert!(
+        dust.carried_kg + dust.left_domain_kg > 0.5 * washed,
+        "the water carries off what it washed: {:.3e} kg carried, {washed:.3e} kg washed",
+        dust.carried_kg
+    );
     assert_eq!(report.soluble_decreases, 0);
     assert!(soluble_path > 0.0);
     assert!(report.max_error.iter().all(|&e| e < CONSERVATION_TOL));

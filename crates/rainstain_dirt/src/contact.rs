@@ -239,7 +239,6 @@ mod tests {
             ..Default::default()
         });
         w.insert_resource(ContactParams::default());
-        w.insert_resource(Evaporation::default());
         w.insert_resource(DirtContacts::default());
         w.insert_resource(SimClock {
             time_s: 0.001,

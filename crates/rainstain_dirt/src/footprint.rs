@@ -98,26 +98,32 @@ impl DirtVolume {
         }
     }
 
-    /// Takes up to `want_kg` of `channel` from `footprint`: every point gives the same fraction
-    /// (at most all) of its weighted content, so the pickup is smooth and never takes more than
-    /// is there. Returns exactly what left the voxels, kg.
+    /// Takes up to `want_kg` of `channel` from `footprint`: each point gives in proportion to
+    /// its weight times the surface density there, so the same fraction of the dust goes
+    /// everywhere under the footprint (smooth, and never more than a point's stencil holds).
+    /// Returns exactly what left the voxels, kg.
     pub fn take_over(&mut self, channel: usize, footprint: &Footprint, want_kg: f64) -> f64 {
         if !(want_kg.is_finite() && want_kg > 0.0) || channel >= self.channels.len() {
             return 0.0;
         }
-        let available: f64 = footprint
+        let face = f64::from(self.voxel_size_m).powi(2);
+        let has_area = self.channel_index(crate::AREA_CHANNEL).is_some();
+        let shares: Vec<f64> = footprint
             .points
             .iter()
-            .map(|&(p, g)| g * self.sample(channel, p).max(0.0))
-            .sum();
-        if available <= 0.0 {
+            .map(|&(p, g)| {
+                let m = self.sample(channel, p).max(0.0);
+                let a = if has_area { self.area_at(p) } else { face };
+                if a > 0.01 * face { g * m / a } else { 0.0 }
+            })
+            .collect();
+        let sum: f64 = shares.iter().sum();
+        if !(sum > 0.0 && sum.is_finite()) {
             return 0.0;
         }
-        let f = (want_kg / available).min(1.0);
         let mut taken = 0.0;
-        for &(p, g) in &footprint.points {
-            let here = self.sample(channel, p).max(0.0);
-            taken += self.take_at(channel, p, f * g * here);
+        for (&(p, _), share) in footprint.points.iter().zip(&shares) {
+            taken += self.take_at(channel, p, want_kg * share / sum);
         }
         taken
     }
