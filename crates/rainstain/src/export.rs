@@ -6,60 +6,61 @@ use glam::Vec3;
 use rainstain_dirt::DirtVolume;
 use rainstain_mesh::TriMesh;
 use rainstain_output::{
-    BakeOptions, Camera, DirtPalette, GlbObject, OutputError, RgbImage, VertexChannel, render,
-    sample_vertex_dirt, write_dirt_texture_png, write_glb, write_mesh_ply, write_png, write_volume,
+    BakeOptions, Camera, DEFAULT_CREASE_DEG, DirtField, DirtPalette, GlbImage, GlbObject,
+    OutputError, RgbImage, VertexChannel, bake_uv, encode_png, render, sample_vertex_dirt,
+    weld_for_export, write_glb, write_mesh_ply, write_volume,
 };
 use rainstain_scene::Scene;
 
-use crate::subdivide::subdivide;
+use crate::subdivide::refine;
 
 /// One object's surface with the dirt on it, ready to render and export.
 pub struct DirtySurface {
     /// The object's name (file names are made from it).
     pub name: String,
-    /// The mesh, subdivided finely enough to carry the dirt pattern.
+    /// The mesh as exported: the input's own triangles with welded vertices (shared where
+    /// position, UV and smoothing group agree), or the dense remesh when the scene asks.
     pub mesh: TriMesh,
-    /// Dirt per vertex in kg/m² (surface density), one entry per channel.
+    /// Dirt per vertex of `mesh` in kg/m², one entry per channel.
     pub channels: Vec<VertexChannel>,
-    /// The volume it was sampled from.
-    pub volume: DirtVolume,
+    /// A fine, crack-free refinement of `mesh` (edges at most one dirt voxel) that the built-in
+    /// renderer draws, so per-vertex colours resolve the dirt pattern.
+    pub render_mesh: TriMesh,
+    /// Dirt per vertex of `render_mesh`, kg/m².
+    pub render_channels: Vec<VertexChannel>,
+    /// The dirt, readable at any surface point.
+    pub field: DirtField,
 }
 
-/// Most triangles an output mesh may have after subdivision.
-const MAX_OUTPUT_TRIANGLES: usize = 1_500_000;
+/// Most triangles a refined mesh may have.
+const MAX_REFINED_TRIANGLES: usize = 1_500_000;
 
-/// Subdivides `mesh` to the volume's voxel size and samples the volume at every vertex, as
-/// surface density (kg/m²).
-///
-/// A voxel holds the dirt of whatever surface passes through it, so its raw amount depends on
-/// how much surface that is: sampled as it is, a smooth dust layer shows the voxel grid as
-/// contour rings. Dividing by the surface area splatted into the volume with the same stencil
-/// gives kilograms per square metre, free of that aliasing.
-pub fn dirty_surface(mesh: &TriMesh, volume: DirtVolume) -> Result<DirtySurface, OutputError> {
-    let fine = subdivide(mesh, volume.voxel_size_m, MAX_OUTPUT_TRIANGLES);
-    let mut channels = sample_vertex_dirt(&volume, &fine)?;
-    let mut area = DirtVolume {
-        channels: Vec::new(),
-        ..volume.clone()
+/// The dirty surface of `mesh` (the object's own surface) from its dirt `volume`: the mesh
+/// welded for export (or densely remeshed when `dense`), and dirt sampled at its vertices as
+/// surface density (kg/m², see [`DirtField`]).
+pub fn dirty_surface(
+    mesh: &TriMesh,
+    volume: DirtVolume,
+    dense: bool,
+) -> Result<DirtySurface, OutputError> {
+    let voxel = volume.voxel_size_m;
+    let field = DirtField::new(volume, mesh)?;
+    let welded = weld_for_export(mesh, DEFAULT_CREASE_DEG);
+    let render_mesh = refine(&welded, voxel, MAX_REFINED_TRIANGLES);
+    let render_channels = sample_vertex_dirt(&field, &render_mesh);
+    let (mesh, channels) = if dense {
+        (render_mesh.clone(), render_channels.clone())
+    } else {
+        let c = sample_vertex_dirt(&field, &welded);
+        (welded, c)
     };
-    let a = area.ensure_channel("area_m2");
-    for t in 0..fine.triangles.len() {
-        let [p, q, r] = fine.triangle(t);
-        area.deposit_at(a, (p + q + r) / 3.0, 0.5 * fine.double_area(t));
-    }
-    let area_at: Vec<f64> = fine.positions.iter().map(|&p| area.sample(a, p)).collect();
-    // Below a hundredth of a voxel face the ratio is noise (the vertex is far from the surface).
-    let min_area = 0.01 * (volume.voxel_size_m as f64).powi(2);
-    for c in &mut channels {
-        for (v, &w) in c.amount_kg.iter_mut().zip(&area_at) {
-            *v = if w > min_area { *v / w } else { 0.0 };
-        }
-    }
     Ok(DirtySurface {
         name: mesh.name.clone(),
-        mesh: fine,
+        mesh,
         channels,
-        volume,
+        render_mesh,
+        render_channels,
+        field,
     })
 }
 
@@ -136,19 +137,19 @@ pub fn render_views(
     let surfaces = drawn.as_slice();
     let colours: Vec<Vec<Vec3>> = surfaces
         .iter()
-        .map(|s| palette.vertex_colours(&s.channels, s.mesh.positions.len()))
+        .map(|s| palette.vertex_colours(&s.render_channels, s.render_mesh.positions.len()))
         .collect();
     let mut lo = Vec3::splat(f32::INFINITY);
     let mut hi = Vec3::splat(f32::NEG_INFINITY);
     for s in surfaces {
-        let (a, b) = s.mesh.bounds();
+        let (a, b) = s.render_mesh.bounds();
         lo = lo.min(a);
         hi = hi.max(b);
     }
     let objects: Vec<(&TriMesh, &[Vec3])> = surfaces
         .iter()
         .zip(&colours)
-        .map(|(s, c)| (&s.mesh, c.as_slice()))
+        .map(|(s, c)| (&s.render_mesh, c.as_slice()))
         .collect();
     if objects.is_empty() {
         return Ok(Vec::new());
@@ -173,7 +174,7 @@ pub fn write_outputs(
     if o.png && !surfaces.is_empty() {
         for (name, img) in render_views(scene, surfaces, palette)? {
             let path = dir.join(format!("render_{}.png", file_stem(&name)));
-            write_png(&path, &img)?;
+            rainstain_output::write_png(&path, &img)?;
             written.push(path);
         }
     }
@@ -181,6 +182,8 @@ pub fn write_outputs(
         .iter()
         .map(|s| palette.vertex_colours(&s.channels, s.mesh.positions.len()))
         .collect();
+    // The colour preview per surface, PNG-encoded, when it has UVs.
+    let mut previews: Vec<Option<Vec<u8>>> = Vec::new();
     for (s, c) in surfaces.iter().zip(&colours) {
         let stem = file_stem(&s.name);
         if o.ply {
@@ -188,28 +191,40 @@ pub fn write_outputs(
             write_mesh_ply(&path, &s.mesh, c, &s.channels)?;
             written.push(path);
         }
+        let mut preview = None;
         if o.uv_texture && s.mesh.uvs.is_some() {
             let path = dir.join(format!("{stem}_dirt_texture.png"));
             let options = BakeOptions {
-                width: 1024,
-                height: 1024,
-                dilate_texels: 4,
+                width: o.texture_px,
+                height: o.texture_px,
+                dilate_texels: 8,
             };
-            write_dirt_texture_png(&path, &s.mesh, &s.volume, palette, &options)?;
+            let bake = bake_uv(&s.mesh, &s.field, &options).map_err(|e| e.at(&path))?;
+            let png = encode_png(&bake.preview(palette)).map_err(|e| e.at(&path))?;
+            rainstain_output::write_atomically(&path, &png)?;
             written.push(path);
+            preview = Some(png);
         }
+        previews.push(preview);
         if o.volume {
-            written.push(write_volume(dir, &format!("volume_{stem}"), &s.volume)?);
+            written.push(write_volume(dir, &format!("volume_{stem}"), &s.field.volume)?);
         }
     }
     if o.glb && !surfaces.is_empty() {
+        let names: Vec<String> = surfaces
+            .iter()
+            .map(|s| format!("{} dirt preview", s.name))
+            .collect();
         let objects: Vec<GlbObject> = surfaces
             .iter()
             .zip(&colours)
-            .map(|(s, c)| GlbObject {
+            .zip(previews.iter().zip(&names))
+            .map(|((s, c), (p, name))| GlbObject {
                 mesh: &s.mesh,
                 colours: c,
                 channels: &s.channels,
+                preview: p.as_deref().map(|png| GlbImage { name, png }),
+                masks: &[],
             })
             .collect();
         let path = dir.join("dirt.glb");

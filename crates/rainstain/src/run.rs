@@ -435,7 +435,7 @@ fn drive(
         }
         return Err(RunError::Sim(e));
     }
-    let surfaces = dirty_surfaces(end)?;
+    let surfaces = dirty_surfaces(end, scene.outputs.dense_mesh)?;
     let files = write_outputs(scene, dir, &surfaces, &palette)?;
     // The scene as run, so `rainstain render` can rebuild the meshes.
     let scene_path = dir.join("scene.ron");
@@ -487,13 +487,13 @@ fn write_stats(dir: &Path, stats: &RunStats) -> Result<(), rainstain_output::Out
 }
 
 /// The mesh objects' dirty surfaces, for rendering and export (walls without a mesh have none).
-fn dirty_surfaces(volumes: ObjectVolumes) -> Result<Vec<DirtySurface>, RunError> {
+fn dirty_surfaces(volumes: ObjectVolumes, dense: bool) -> Result<Vec<DirtySurface>, RunError> {
     let mut surfaces = Vec::new();
     for (name, mesh, volume) in volumes {
         if let Some(mesh) = mesh {
             let mut m = (*mesh).clone();
             m.name = name;
-            surfaces.push(dirty_surface(&m, volume)?);
+            surfaces.push(dirty_surface(&m, volume, dense)?);
         }
     }
     Ok(surfaces)
@@ -508,7 +508,7 @@ fn write_timelapse_frame(
     time_s: f64,
     palette: &DirtPalette,
 ) -> Result<(), RunError> {
-    let surfaces = dirty_surfaces(volumes(world))?;
+    let surfaces = dirty_surfaces(volumes(world), false)?;
     if surfaces.is_empty() {
         return Ok(());
     }

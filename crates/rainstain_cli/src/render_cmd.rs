@@ -42,7 +42,7 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
             ));
         }
         let volume = read_volume(&header).map_err(|e| e.to_string())?;
-        surfaces.push(dirty_surface(&mesh, volume).map_err(|e| e.to_string())?);
+        surfaces.push(dirty_surface(&mesh, volume, false).map_err(|e| e.to_string())?);
     }
     let out = args.out.clone().unwrap_or_else(|| args.dir.clone());
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;

@@ -39,7 +39,7 @@ pub enum OutputError {
 impl OutputError {
     /// Attaches a file name to an [`OutputError::Invalid`] error (other variants already name
     /// their file).
-    pub(crate) fn at(self, path: &Path) -> Self {
+    pub fn at(self, path: &Path) -> Self {
         match self {
             OutputError::Invalid(reason) => OutputError::BadInput {
                 path: path.to_path_buf(),

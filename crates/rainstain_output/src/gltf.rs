@@ -1,10 +1,17 @@
-//! Binary glTF 2.0 (`.glb`) export of meshes with per-vertex colour.
+//! Binary glTF 2.0 (`.glb`) export of dirty meshes, compact and validator-clean.
 //!
-//! One buffer; per object one mesh with `POSITION`, `NORMAL`, `COLOR_0` (float vec3) and
-//! `u32` indices, plus each dirt channel as an application-specific attribute `_DIRT_<NAME>`
-//! (float scalar; glTF reserves the leading underscore for such attributes). `COLOR_0` is
-//! *linear* in glTF, so the sRGB colours are converted. The material is white, non-metallic
-//! and rough, so viewers show the vertex colours as they are.
+//! One buffer; per object one mesh, one node and one material. The primitive has `POSITION`,
+//! `NORMAL` (the welded mesh's smooth normals), `TEXCOORD_0` when the mesh has UVs (flipped to
+//! glTF's top-left origin), `COLOR_0` as normalized unsigned shorts (linear RGBA) when no
+//! colour texture is given, each dirt channel as an application-specific float attribute
+//! `_DIRT_<NAME>` (kg/m², glTF reserves the leading underscore for such attributes), and
+//! indices as unsigned shorts when the mesh has fewer than 65,536 vertices.
+//!
+//! With a colour preview texture, the material's `baseColorTexture` is that preview and
+//! `COLOR_0` is left out (every glTF viewer multiplies the two, which would darken the dirt
+//! twice). The linear masks are embedded too and named from the material's `extras`:
+//! `{"rainstain_masks": {"<channel>": <texture index>}}`, as glTF has no material slot for
+//! them. The material is non-metallic and rough.
 
 use std::io::Write;
 use std::path::Path;
@@ -17,24 +24,43 @@ use crate::atomic::{atomic_write, io_at};
 use crate::image::srgb_to_linear;
 use crate::{OutputError, VertexChannel};
 
+/// A PNG image to embed, with the name it gets in the file.
+#[derive(Clone, Copy, Debug)]
+pub struct GlbImage<'a> {
+    /// The image and texture name.
+    pub name: &'a str,
+    /// The encoded PNG file.
+    pub png: &'a [u8],
+}
+
 /// One object of a glTF export.
 #[derive(Clone, Copy, Debug)]
 pub struct GlbObject<'a> {
-    /// The mesh (its `name` becomes the node and mesh name).
+    /// The mesh (its `name` becomes the node and mesh name). Its UVs, if any, become
+    /// `TEXCOORD_0`.
     pub mesh: &'a TriMesh,
-    /// One sRGB colour (0..1) per vertex.
+    /// One sRGB colour (0..1) per vertex, written as `COLOR_0` unless `preview` is given.
     pub colours: &'a [Vec3],
-    /// Raw dirt amounts per vertex, exported as `_DIRT_<NAME>` attributes (may be empty).
+    /// Dirt per vertex (kg/m²), exported as `_DIRT_<NAME>` attributes (may be empty).
     pub channels: &'a [VertexChannel],
+    /// The colour preview in the mesh's UV layout: the material's base colour texture.
+    pub preview: Option<GlbImage<'a>>,
+    /// Linear masks per channel (channel name, image), embedded and named in the material's
+    /// extras.
+    pub masks: &'a [(String, GlbImage<'a>)],
 }
 
 const GLB_MAGIC: u32 = 0x4654_6C67; // "glTF"
 const CHUNK_JSON: u32 = 0x4E4F_534A; // "JSON"
 const CHUNK_BIN: u32 = 0x004E_4942; // "BIN\0"
 const FLOAT: u32 = 5126;
+const UNSIGNED_SHORT: u32 = 5123;
 const UNSIGNED_INT: u32 = 5125;
 const ARRAY_BUFFER: u32 = 34962;
 const ELEMENT_ARRAY_BUFFER: u32 = 34963;
+const LINEAR: u32 = 9729;
+const LINEAR_MIPMAP_LINEAR: u32 = 9987;
+const CLAMP_TO_EDGE: u32 = 33071;
 
 /// Writes `objects` as one binary glTF 2.0 file, atomically.
 pub fn write_glb(path: &Path, objects: &[GlbObject<'_>]) -> Result<(), OutputError> {
@@ -42,163 +68,208 @@ pub fn write_glb(path: &Path, objects: &[GlbObject<'_>]) -> Result<(), OutputErr
     atomic_write(path, |w| w.write_all(&bytes).map_err(io_at(path)))
 }
 
+/// The growing binary chunk and the JSON arrays that point into it.
+#[derive(Default)]
+struct Builder {
+    bin: Vec<u8>,
+    views: Vec<Value>,
+    accessors: Vec<Value>,
+    images: Vec<Value>,
+    textures: Vec<Value>,
+}
+
+impl Builder {
+    /// Appends a buffer view (4-byte aligned); returns its index.
+    fn view(&mut self, bytes: &[u8], target: Option<u32>) -> usize {
+        self.bin.resize(self.bin.len().next_multiple_of(4), 0);
+        let mut v = json!({"buffer": 0, "byteOffset": self.bin.len(), "byteLength": bytes.len()});
+        if let Some(t) = target {
+            v["target"] = json!(t);
+        }
+        self.bin.extend_from_slice(bytes);
+        self.views.push(v);
+        self.views.len() - 1
+    }
+
+    /// Appends a buffer view and an accessor over it; returns the accessor index.
+    fn accessor(&mut self, bytes: &[u8], count: usize, ty: &str, comp: u32, target: u32) -> usize {
+        let view = self.view(bytes, Some(target));
+        self.accessors.push(
+            json!({"bufferView": view, "componentType": comp, "count": count, "type": ty}),
+        );
+        self.accessors.len() - 1
+    }
+
+    /// Embeds a PNG as image and texture (sampler 0); returns the texture index.
+    fn texture(&mut self, image: &GlbImage<'_>) -> usize {
+        let view = self.view(image.png, None);
+        self.images
+            .push(json!({"name": image.name, "bufferView": view, "mimeType": "image/png"}));
+        self.textures.push(
+            json!({"name": image.name, "source": self.images.len() - 1, "sampler": 0}),
+        );
+        self.textures.len() - 1
+    }
+}
+
+fn check(k: usize, o: &GlbObject<'_>) -> Result<(), OutputError> {
+    let m = o.mesh;
+    let n = m.positions.len();
+    let what = |s: String| OutputError::Invalid(format!("object {k} ('{}'): {s}", m.name));
+    if n == 0 || m.triangles.is_empty() {
+        return Err(what(
+            "glTF needs at least one vertex and one triangle".into(),
+        ));
+    }
+    if o.preview.is_none() && o.colours.len() != n {
+        return Err(what(format!(
+            "{} colours for {n} vertices",
+            o.colours.len()
+        )));
+    }
+    if let Some(c) = o.channels.iter().find(|c| c.kg_m2.len() != n) {
+        return Err(what(format!(
+            "channel '{}' has {} values",
+            c.name,
+            c.kg_m2.len()
+        )));
+    }
+    if m.uvs.as_ref().is_some_and(|u| u.len() != n) {
+        return Err(what(format!("UVs do not match the {n} vertices")));
+    }
+    if m.triangles.iter().flatten().any(|&i| i as usize >= n) {
+        return Err(what(format!("a triangle indexes past the {n} vertices")));
+    }
+    if !m.positions.iter().all(|p| p.is_finite()) {
+        return Err(what("non-finite vertex position".into()));
+    }
+    Ok(())
+}
+
 /// Encodes `objects` as binary glTF 2.0 in memory.
 pub fn encode_glb(objects: &[GlbObject<'_>]) -> Result<Vec<u8>, OutputError> {
     if objects.is_empty() {
         return Err(OutputError::Invalid("no objects to export".into()));
     }
-    let mut bin: Vec<u8> = Vec::new();
-    let mut views: Vec<Value> = Vec::new();
-    let mut accessors: Vec<Value> = Vec::new();
+    let mut b = Builder::default();
     let mut meshes: Vec<Value> = Vec::new();
     let mut nodes: Vec<Value> = Vec::new();
-
-    // Appends a buffer view (4-byte aligned, as every component here is 4 bytes) and an
-    // accessor over it; returns the accessor index.
-    let mut add = |bytes: Vec<u8>, count: usize, ty: &str, comp: u32, target: u32, extra: Value| {
-        let offset = bin.len();
-        let len = bytes.len();
-        bin.extend_from_slice(&bytes);
-        views.push(json!({"buffer": 0, "byteOffset": offset, "byteLength": len, "target": target}));
-        let mut acc = json!({
-            "bufferView": views.len() - 1, "componentType": comp, "count": count, "type": ty
-        });
-        if let (Value::Object(a), Value::Object(e)) = (&mut acc, extra) {
-            a.extend(e);
-        }
-        accessors.push(acc);
-        accessors.len() - 1
-    };
+    let mut materials: Vec<Value> = Vec::new();
 
     for (k, o) in objects.iter().enumerate() {
+        check(k, o)?;
         let m = o.mesh;
         let n = m.positions.len();
-        let what = |s: String| OutputError::Invalid(format!("object {k} ('{}'): {s}", m.name));
-        if n == 0 || m.triangles.is_empty() {
-            return Err(what(
-                "glTF needs at least one vertex and one triangle".into(),
-            ));
-        }
-        if o.colours.len() != n {
-            return Err(what(format!(
-                "{} colours for {n} vertices",
-                o.colours.len()
-            )));
-        }
-        if let Some(c) = o.channels.iter().find(|c| c.amount_kg.len() != n) {
-            return Err(what(format!(
-                "channel '{}' has {} values",
-                c.name,
-                c.amount_kg.len()
-            )));
-        }
-        if m.triangles.iter().flatten().any(|&i| i as usize >= n) {
-            return Err(what(format!("a triangle indexes past the {n} vertices")));
-        }
-        if !m.positions.iter().all(|p| p.is_finite()) {
-            return Err(what("non-finite vertex position".into()));
-        }
         let (lo, hi) = m
             .positions
             .iter()
             .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(l, h), &p| {
                 (l.min(p), h.max(p))
             });
-        // glTF requires unit normals; unused vertices have none, give them +y.
+        // glTF requires unit normals; a vertex of degenerate faces only has none: give it +y.
         let normals: Vec<Vec3> = m
             .vertex_normals()
             .into_iter()
             .map(|v| if v == Vec3::ZERO { Vec3::Y } else { v })
             .collect();
-        let linear: Vec<Vec3> = o
-            .colours
-            .iter()
-            .map(|c| {
-                Vec3::new(
-                    srgb_to_linear(c.x),
-                    srgb_to_linear(c.y),
-                    srgb_to_linear(c.z),
-                )
-            })
-            .collect();
-        let pos = add(
-            vec3_bytes(&m.positions),
-            n,
-            "VEC3",
-            FLOAT,
-            ARRAY_BUFFER,
-            json!({"min": lo.to_array(), "max": hi.to_array()}),
-        );
-        let nor = add(
-            vec3_bytes(&normals),
-            n,
-            "VEC3",
-            FLOAT,
-            ARRAY_BUFFER,
-            json!({}),
-        );
-        let col = add(
-            vec3_bytes(&linear),
-            n,
-            "VEC3",
-            FLOAT,
-            ARRAY_BUFFER,
-            json!({}),
-        );
-        let mut attributes = json!({"POSITION": pos, "NORMAL": nor, "COLOR_0": col});
+        let pos = b.accessor(&vec3_bytes(&m.positions), n, "VEC3", FLOAT, ARRAY_BUFFER);
+        b.accessors[pos]["min"] = json!(lo.to_array());
+        b.accessors[pos]["max"] = json!(hi.to_array());
+        let nor = b.accessor(&vec3_bytes(&normals), n, "VEC3", FLOAT, ARRAY_BUFFER);
+        let mut attributes = json!({"POSITION": pos, "NORMAL": nor});
+        if let Some(uvs) = &m.uvs {
+            // OBJ's v = 0 is the bottom of the image, glTF's the top.
+            let flipped: Vec<u8> = uvs
+                .iter()
+                .flat_map(|uv| [uv.x, 1.0 - uv.y])
+                .flat_map(f32::to_le_bytes)
+                .collect();
+            attributes["TEXCOORD_0"] = json!(b.accessor(&flipped, n, "VEC2", FLOAT, ARRAY_BUFFER));
+        }
+        if o.preview.is_none() {
+            let rgba: Vec<u8> = o
+                .colours
+                .iter()
+                .flat_map(|c| {
+                    let l = c.to_array().map(srgb_to_linear);
+                    [l[0], l[1], l[2], 1.0]
+                })
+                .flat_map(|x| ((x.clamp(0.0, 1.0) * 65535.0).round() as u16).to_le_bytes())
+                .collect();
+            let col = b.accessor(&rgba, n, "VEC4", UNSIGNED_SHORT, ARRAY_BUFFER);
+            b.accessors[col]["normalized"] = json!(true);
+            attributes["COLOR_0"] = json!(col);
+        }
         for c in o.channels {
             let bytes: Vec<u8> = c
-                .amount_kg
+                .kg_m2
                 .iter()
                 .flat_map(|&a| (a as f32).to_le_bytes())
                 .collect();
-            let acc = add(bytes, n, "SCALAR", FLOAT, ARRAY_BUFFER, json!({}));
+            let acc = b.accessor(&bytes, n, "SCALAR", FLOAT, ARRAY_BUFFER);
             attributes[gltf_attribute_name(&c.name)] = json!(acc);
         }
-        let idx: Vec<u8> = m
-            .triangles
-            .iter()
-            .flatten()
-            .flat_map(|i| i.to_le_bytes())
-            .collect();
-        let ind = add(
-            idx,
-            m.triangles.len() * 3,
-            "SCALAR",
-            UNSIGNED_INT,
-            ELEMENT_ARRAY_BUFFER,
-            json!({}),
-        );
+        let ind = if n <= u16::MAX as usize {
+            let idx: Vec<u8> = m
+                .triangles
+                .iter()
+                .flatten()
+                .flat_map(|&i| (i as u16).to_le_bytes())
+                .collect();
+            b.accessor(&idx, m.triangles.len() * 3, "SCALAR", UNSIGNED_SHORT, ELEMENT_ARRAY_BUFFER)
+        } else {
+            let idx: Vec<u8> = m.triangles.iter().flatten().flat_map(|i| i.to_le_bytes()).collect();
+            b.accessor(&idx, m.triangles.len() * 3, "SCALAR", UNSIGNED_INT, ELEMENT_ARRAY_BUFFER)
+        };
         let name = if m.name.is_empty() {
             format!("object{k}")
         } else {
             m.name.clone()
         };
+        let mut pbr = json!({
+            "baseColorFactor": [1.0, 1.0, 1.0, 1.0],
+            "metallicFactor": 0.0,
+            "roughnessFactor": 0.9
+        });
+        if let Some(p) = &o.preview {
+            pbr["baseColorTexture"] = json!({"index": b.texture(p)});
+        }
+        let mut material = json!({"name": format!("{name} dirt"), "pbrMetallicRoughness": pbr});
+        if !o.masks.is_empty() {
+            let mut masks = serde_json::Map::new();
+            for (channel, image) in o.masks {
+                masks.insert(channel.clone(), json!(b.texture(image)));
+            }
+            material["extras"] = json!({"rainstain_masks": masks});
+        }
+        materials.push(material);
         meshes.push(json!({
             "name": name,
-            "primitives": [{"attributes": attributes, "indices": ind, "material": 0, "mode": 4}]
+            "primitives": [{"attributes": attributes, "indices": ind, "material": k, "mode": 4}]
         }));
         nodes.push(json!({"name": name, "mesh": k}));
     }
 
-    let doc = json!({
+    let mut doc = json!({
         "asset": {"version": "2.0", "generator": "rainstain_output"},
         "scene": 0,
         "scenes": [{"nodes": (0..nodes.len()).collect::<Vec<_>>()}],
         "nodes": nodes,
         "meshes": meshes,
-        "materials": [{
-            "name": "vertex colour",
-            "pbrMetallicRoughness": {
-                "baseColorFactor": [1.0, 1.0, 1.0, 1.0],
-                "metallicFactor": 0.0,
-                "roughnessFactor": 0.9
-            }
-        }],
-        "buffers": [{"byteLength": bin.len()}],
-        "bufferViews": views,
-        "accessors": accessors,
+        "materials": materials,
+        "buffers": [{"byteLength": b.bin.len().next_multiple_of(4)}],
+        "bufferViews": b.views,
+        "accessors": b.accessors,
     });
+    if !b.textures.is_empty() {
+        doc["images"] = json!(b.images);
+        doc["textures"] = json!(b.textures);
+        doc["samplers"] = json!([{
+            "magFilter": LINEAR, "minFilter": LINEAR_MIPMAP_LINEAR,
+            "wrapS": CLAMP_TO_EDGE, "wrapT": CLAMP_TO_EDGE
+        }]);
+    }
+    let mut bin = b.bin;
     let mut json_bytes =
         serde_json::to_vec(&doc).map_err(|e| OutputError::Invalid(format!("glTF JSON: {e}")))?;
     // Chunks must be 4-byte aligned: JSON is padded with spaces, BIN with zeros.
@@ -244,65 +315,91 @@ fn vec3_bytes(v: &[Vec3]) -> Vec<u8> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glam::Vec2;
 
-    fn u32_at(b: &[u8], i: usize) -> u32 {
-        u32::from_le_bytes(b[i..i + 4].try_into().unwrap())
-    }
-
-    #[test]
-    fn glb_structure() {
-        let m = TriMesh {
+    fn tri(uvs: bool) -> TriMesh {
+        TriMesh {
             name: "tri".into(),
             positions: vec![Vec3::ZERO, Vec3::X, Vec3::new(0.0, 2.0, -1.0)],
             triangles: vec![[0, 1, 2]],
-            uvs: None,
-        };
+            uvs: uvs.then(|| vec![Vec2::ZERO, Vec2::X, Vec2::Y]),
+        }
+    }
+
+    #[test]
+    fn reads_back_with_the_gltf_crate() {
+        let m = tri(true);
         let cols = vec![Vec3::new(1.0, 0.5, 0.25); 3];
         let ch = vec![VertexChannel {
             name: "insoluble".into(),
-            amount_kg: vec![1.0, 2.0, 3.0],
+            kg_m2: vec![1.0, 2.0, 3.0],
         }];
-        let dir = tempfile::tempdir().unwrap();
-        let p = dir.path().join("t.glb");
         let obj = GlbObject {
             mesh: &m,
             colours: &cols,
             channels: &ch,
+            preview: None,
+            masks: &[],
         };
-        write_glb(&p, &[obj, obj]).unwrap();
-        let b = std::fs::read(&p).unwrap();
-        assert_eq!(&b[0..4], b"glTF");
-        assert_eq!(u32_at(&b, 4), 2);
-        assert_eq!(u32_at(&b, 8) as usize, b.len());
-        let jlen = u32_at(&b, 12) as usize;
-        assert_eq!(jlen % 4, 0);
-        assert_eq!(&b[16..20], b"JSON");
-        let doc: Value = serde_json::from_slice(&b[20..20 + jlen]).unwrap();
-        let blen = u32_at(&b, 20 + jlen) as usize;
-        assert_eq!(&b[24 + jlen..28 + jlen], b"BIN\0");
-        assert_eq!(28 + jlen + blen, b.len());
-        assert_eq!(
-            doc["buffers"][0]["byteLength"].as_u64().unwrap() as usize,
-            blen
-        );
+        let bytes = encode_glb(&[obj, obj]).unwrap();
+        let (doc, buffers, _) = ::gltf::import_slice(&bytes).unwrap();
+        assert_eq!(doc.meshes().count(), 2);
+        let prim = doc.meshes().nth(1).unwrap().primitives().next().unwrap();
+        let r = prim.reader(|b| Some(&buffers[b.index()]));
+        let pos: Vec<[f32; 3]> = r.read_positions().unwrap().collect();
+        assert_eq!(pos[2], [0.0, 2.0, -1.0]);
+        let uv: Vec<[f32; 2]> = r.read_tex_coords(0).unwrap().into_f32().collect();
+        assert_eq!(uv[2], [0.0, 0.0], "v is flipped to glTF's top-left origin");
+        let col = prim.get(&::gltf::Semantic::Colors(0)).unwrap();
+        assert_eq!(col.data_type(), ::gltf::accessor::DataType::U16);
+        assert!(col.normalized());
+        let c: Vec<[f32; 4]> = r.read_colors(0).unwrap().into_rgba_f32().collect();
+        assert!((c[0][1] - srgb_to_linear(0.5)).abs() < 1e-4);
+        let ind: Vec<u32> = r.read_indices().unwrap().into_u32().collect();
+        assert_eq!(ind, vec![0, 1, 2]);
+        let dirt = prim
+            .attributes()
+            .find(|(s, _)| *s == ::gltf::Semantic::Extras("DIRT_INSOLUBLE".into()))
+            .expect("the _DIRT_INSOLUBLE attribute");
+        assert_eq!(dirt.1.count(), 3);
+    }
 
-        let prim = &doc["meshes"][1]["primitives"][0];
-        let acc =
-            |name: &str| &doc["accessors"][prim["attributes"][name].as_u64().unwrap() as usize];
-        assert_eq!(acc("POSITION")["count"], 3);
-        assert_eq!(acc("POSITION")["min"], json!([0.0, 0.0, -1.0]));
-        assert_eq!(acc("POSITION")["max"], json!([1.0, 2.0, 0.0]));
-        assert_eq!(acc("NORMAL")["count"], 3);
-        assert_eq!(acc("COLOR_0")["type"], "VEC3");
-        assert_eq!(acc("_DIRT_INSOLUBLE")["count"], 3);
-        let ind = &doc["accessors"][prim["indices"].as_u64().unwrap() as usize];
-        assert_eq!(ind["count"], 3);
-        assert_eq!(ind["componentType"], UNSIGNED_INT);
-        // Every buffer view lies inside the buffer.
-        for v in doc["bufferViews"].as_array().unwrap() {
-            let end = v["byteOffset"].as_u64().unwrap() + v["byteLength"].as_u64().unwrap();
-            assert!(end as usize <= blen);
-        }
+    #[test]
+    fn a_preview_becomes_the_base_colour_texture_and_replaces_colour_0() {
+        let m = tri(true);
+        let png = crate::encode_png(&crate::RgbImage {
+            width: 2,
+            height: 2,
+            data: vec![200; 12],
+        })
+        .unwrap();
+        let masks = [(
+            "insoluble".to_string(),
+            GlbImage {
+                name: "tri insoluble mask",
+                png: &png,
+            },
+        )];
+        let bytes = encode_glb(&[GlbObject {
+            mesh: &m,
+            colours: &[],
+            channels: &[],
+            preview: Some(GlbImage {
+                name: "tri preview",
+                png: &png,
+            }),
+            masks: &masks,
+        }])
+        .unwrap();
+        let (doc, _, images) = ::gltf::import_slice(&bytes).unwrap();
+        assert_eq!(images.len(), 2);
+        let mat = doc.materials().next().unwrap();
+        let base = mat.pbr_metallic_roughness().base_color_texture().unwrap();
+        assert_eq!(base.texture().name(), Some("tri preview"));
+        let prim = doc.meshes().next().unwrap().primitives().next().unwrap();
+        assert!(prim.get(&::gltf::Semantic::Colors(0)).is_none());
+        let extras: Value = serde_json::from_str(mat.extras().as_ref().unwrap().get()).unwrap();
+        assert_eq!(extras["rainstain_masks"]["insoluble"], 1);
     }
 
     #[test]
@@ -312,6 +409,8 @@ mod tests {
             mesh: &m,
             colours: &[],
             channels: &[],
+            preview: None,
+            masks: &[],
         }]);
         assert!(e.is_err());
     }

@@ -1,13 +1,15 @@
 //! Outputs for rainstain: what a finished run leaves on disk.
 //!
-//! - [`sample_vertex_dirt`]: the dirt amount at each mesh vertex (sampled at the surface, where
-//!   dirt models deposit), and [`DirtPalette`] to turn amounts into colours.
+//! - [`surface_density_kg_m2`]: the one function outputs read dirt with (kg/m² at a surface
+//!   point, from a [`DirtField`]); [`sample_vertex_dirt`] applies it at every vertex, and
+//!   [`DirtPalette`] turns densities into colours.
+//! - [`weld_for_export`]: the input topology welded, with smooth normals below a crease angle.
 //! - [`render`]: a headless, deterministic software rasteriser (perspective [`Camera`],
 //!   per-pixel Lambert shading, 2x2 supersampling) producing an [`RgbImage`]; [`write_png`] and
 //!   [`comparison_sheet`] (tiles side by side with captions) to save it.
 //! - [`write_mesh_ply`], [`write_points_ply`] and [`write_glb`]: mesh and particle exports for
 //!   Blender, MeshLab and glTF viewers.
-//! - [`bake_dirt_texture`]: dirt baked into the mesh's UV layout.
+//! - [`bake_uv`]: dirt baked into the mesh's UV layout (kg/m² per texel), with a colour preview.
 //! - [`write_volume`] / [`read_volume`]: the dirt volume as a RON header plus raw f64 data.
 //!
 //! Every file is written through [`atomic_write`]: a temporary file in the same directory,
@@ -20,7 +22,7 @@
 //! use glam::Vec3;
 //! use rainstain_dirt::DirtVolume;
 //! use rainstain_mesh::TriMesh;
-//! use rainstain_output::{Camera, DirtPalette, render, sample_vertex_dirt, write_png};
+//! use rainstain_output::{Camera, DirtField, DirtPalette, render, sample_vertex_dirt, write_png};
 //!
 //! // A triangle facing the camera, with dirt increasing towards +x.
 //! let mesh = TriMesh {
@@ -36,7 +38,8 @@
 //!     volume.channels[c].amount_kg[idx] = (volume.voxel_centre(i, j, k).x + 1.0) as f64;
 //! }}}
 //!
-//! let dirt = sample_vertex_dirt(&volume, &mesh)?;
+//! let field = DirtField::new(volume, &mesh)?;
+//! let dirt = sample_vertex_dirt(&field, &mesh);
 //! let colours = DirtPalette::default().vertex_colours(&dirt, mesh.positions.len());
 //! let (lo, hi) = mesh.bounds();
 //! let image = render(&[(&mesh, &colours)], &Camera::front(lo, hi), 64, 48)?;
@@ -60,12 +63,13 @@ mod raster;
 mod sampling;
 mod uv_bake;
 mod volume_io;
+mod weld;
 
 pub use atomic::{atomic_write, write_atomically};
 pub use camera::{Camera, DEFAULT_FOV_Y_DEG};
 pub use error::OutputError;
 pub use font::{GLYPH_PX, draw_text, text_size};
-pub use gltf::{GlbObject, encode_glb, gltf_attribute_name, write_glb};
+pub use gltf::{GlbImage, GlbObject, encode_glb, gltf_attribute_name, write_glb};
 pub use image::RgbImage;
 pub use palette::{DirtPalette, ResolvedPalette, Saturation};
 pub use ply::{ply_property_name, write_mesh_ply, write_points_ply};
@@ -73,9 +77,12 @@ pub use png_out::{
     SheetStyle, comparison_sheet, encode_png, write_comparison_png, write_png, write_png_to,
 };
 pub use raster::{Background, MAX_SIDE_PX, Object, RenderOptions, render, render_with};
-pub use sampling::{VertexChannel, sample_vertex_dirt, validate_volume};
-pub use uv_bake::{BakeOptions, bake_dirt_texture, write_dirt_texture_png};
+pub use sampling::{
+    DirtField, VertexChannel, sample_vertex_dirt, surface_density_kg_m2, validate_volume,
+};
+pub use uv_bake::{BakeOptions, UvBake, bake_uv, write_dirt_texture_png};
 pub use volume_io::{
     VOLUME_BYTE_ORDER, VOLUME_FORMAT, VOLUME_FORMAT_VERSION, VolumeError, VolumeHeader,
     read_volume, write_volume,
 };
+pub use weld::{DEFAULT_CREASE_DEG, open_edge_count, weld_for_export};

@@ -26,7 +26,7 @@ use crate::VertexChannel;
 pub enum Saturation {
     /// The given percentile (0..=1, for example 0.99) of the nonzero amounts being coloured.
     Percentile(f64),
-    /// A fixed amount, kilograms per voxel (the volume's sample unit).
+    /// A fixed amount, kg/m² (surface density).
     AmountKg(f64),
 }
 
@@ -90,9 +90,9 @@ pub struct ResolvedPalette {
     soluble_opacity: f32,
     insoluble_response: f32,
     soluble_response: f32,
-    /// Saturation amounts, kilograms per voxel (always positive).
+    /// Saturation amounts, kg/m² (always positive).
     pub insoluble_kg: f64,
-    /// Saturation amounts, kilograms per voxel (always positive).
+    /// Saturation amounts, kg/m² (always positive).
     pub soluble_kg: f64,
 }
 
@@ -121,7 +121,7 @@ impl DirtPalette {
             channels
                 .iter()
                 .find(|c| c.name == name)
-                .map(|c| c.amount_kg.as_slice())
+                .map(|c| c.kg_m2.as_slice())
                 .unwrap_or(&[])
         };
         let ins = find(&self.insoluble_channel);
@@ -139,7 +139,7 @@ impl DirtPalette {
 }
 
 impl ResolvedPalette {
-    /// The sRGB colour (0..1) of a point with the given amounts, kilograms per voxel.
+    /// The sRGB colour (0..1) of a point with the given amounts, kg/m².
     pub fn colour(&self, insoluble_kg: f64, soluble_kg: f64) -> Vec3 {
         let t = |a: f64, s: f64, e: f32| {
             let t = (a / s) as f32;
@@ -258,7 +258,7 @@ mod tests {
         let p = DirtPalette::default();
         let ch = vec![VertexChannel {
             name: "insoluble".into(),
-            amount_kg: vec![0.0, 1.0],
+            kg_m2: vec![0.0, 1.0],
         }];
         let c = p.vertex_colours(&ch, 2);
         assert!(c[1].element_sum() < c[0].element_sum());

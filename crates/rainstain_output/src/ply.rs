@@ -2,7 +2,7 @@
 //!
 //! Binary little-endian PLY 1.0, which Blender, MeshLab and CloudCompare read. Vertex colour is
 //! the standard `uchar red, green, blue` (sRGB); each dirt channel becomes a `float` vertex
-//! property `dirt_<channel>` holding the raw sample (kilograms per voxel), so the amounts can be
+//! property `dirt_<channel>` holding the surface density (kg/m²), so the amounts can be
 //! re-coloured or thresholded in another tool. `float` rather than `double` because more readers
 //! accept it and 24 bits of mantissa are plenty for a visual export.
 
@@ -49,11 +49,11 @@ pub fn write_mesh_ply(
     if colours.len() != n {
         return Err(bad(format!("{} colours for {n} vertices", colours.len())));
     }
-    if let Some(c) = channels.iter().find(|c| c.amount_kg.len() != n) {
+    if let Some(c) = channels.iter().find(|c| c.kg_m2.len() != n) {
         return Err(bad(format!(
             "channel '{}' has {} values for {n} vertices",
             c.name,
-            c.amount_kg.len()
+            c.kg_m2.len()
         )));
     }
     if mesh.triangles.iter().flatten().any(|&i| i as usize >= n) {
@@ -97,7 +97,7 @@ pub fn write_mesh_ply(
             }
             rec.extend_from_slice(&srgb_to_u8(colours[i]));
             for c in channels {
-                rec.extend_from_slice(&(c.amount_kg[i] as f32).to_le_bytes());
+                rec.extend_from_slice(&(c.kg_m2[i] as f32).to_le_bytes());
             }
             w.write_all(&rec).map_err(&io)?;
         }
@@ -208,11 +208,11 @@ mod tests {
         let ch = vec![
             VertexChannel {
                 name: "insoluble".into(),
-                amount_kg: vec![0.0, 1.0, 2.0, 3.0],
+                kg_m2: vec![0.0, 1.0, 2.0, 3.0],
             },
             VertexChannel {
                 name: "sol uble".into(),
-                amount_kg: vec![0.5; 4],
+                kg_m2: vec![0.5; 4],
             },
         ];
         let dir = tempfile::tempdir().unwrap();

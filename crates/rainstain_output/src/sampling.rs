@@ -5,6 +5,7 @@
 //! not at a point offset along the normal: sampling elsewhere would blur in dirt from the
 //! other side of thin walls and lose it on sharp edges.
 
+use glam::Vec3;
 use rainstain_dirt::DirtVolume;
 use rainstain_mesh::TriMesh;
 use rayon::prelude::*;
@@ -16,9 +17,99 @@ use crate::OutputError;
 pub struct VertexChannel {
     /// The channel name, as in the volume (for example `"insoluble"`).
     pub name: String,
-    /// The trilinear sample at each vertex, kilograms per voxel (the volume's unit), one value
-    /// per entry of `mesh.positions`.
-    pub amount_kg: Vec<f64>,
+    /// Surface density at each vertex, kg/m², one value per entry of `mesh.positions`.
+    pub kg_m2: Vec<f64>,
+}
+
+/// The dirt on one object's surface, readable as surface density (kg/m²) at surface points.
+///
+/// Today's store is the coarse [`DirtVolume`] (kilograms per voxel). A voxel holds the dirt of
+/// whatever surface passes through it, so its amount depends on how much surface that is:
+/// the surface area is splatted into a second grid with the same trilinear stencil the dirt
+/// models deposit with, and the density at a point is the dirt sample over the area sample.
+/// Every output reads dirt through [`surface_density_kg_m2`] only, so a finer surface store
+/// replaces this in one place.
+#[derive(Clone, Debug)]
+pub struct DirtField {
+    /// The volume the dirt lives in (kilograms per voxel).
+    pub volume: DirtVolume,
+    /// Surface area splatted per voxel, m², same layout as one channel.
+    area_m2: Vec<f64>,
+    /// Below this splatted area (m²) a point is off the surface and reads 0.
+    min_area_m2: f64,
+}
+
+impl DirtField {
+    /// The field of `volume` over the surface `mesh` (the object's own surface, the one the
+    /// dirt was deposited on).
+    pub fn new(volume: DirtVolume, mesh: &TriMesh) -> Result<Self, OutputError> {
+        validate_volume(&volume).map_err(OutputError::Invalid)?;
+        let mut area = vec![0.0f64; volume.voxel_count()];
+        // Sub-triangles of at most half a voxel, each splatting its area at its centroid, so
+        // the splat is smooth at voxel scale (as the deposits along a particle's path are).
+        let step = 0.5 * volume.voxel_size_m;
+        for t in 0..mesh.triangles.len() {
+            let [a, b, c] = mesh.triangle(t);
+            let longest = (b - a).length().max((c - b).length()).max((a - c).length());
+            if !longest.is_finite() {
+                continue;
+            }
+            let n = ((longest / step).ceil() as u32).clamp(1, 4096);
+            let share = 0.5 * mesh.double_area(t) / f64::from(n * n);
+            let (e1, e2) = ((b - a) / n as f32, (c - a) / n as f32);
+            for j in 0..n {
+                for i in 0..(n - j) {
+                    let o = a + e1 * i as f32 + e2 * j as f32;
+                    let mut splat = |p: Vec3| {
+                        for (k, w) in volume.trilinear_stencil(p) {
+                            area[k] += w * share;
+                        }
+                    };
+                    splat(o + (e1 + e2) / 3.0);
+                    if i + j + 1 < n {
+                        splat(o + (e1 + e2) * (2.0 / 3.0));
+                    }
+                }
+            }
+        }
+        // Below a hundredth of a voxel face the ratio is noise (the point is far from the
+        // surface).
+        let min_area_m2 = 0.01 * f64::from(volume.voxel_size_m).powi(2);
+        Ok(Self {
+            volume,
+            area_m2: area,
+            min_area_m2,
+        })
+    }
+
+    /// The channel index of `name`, if the store has it.
+    pub fn channel_index(&self, name: &str) -> Option<usize> {
+        self.volume.channel_index(name)
+    }
+
+    /// The channel names, in store order.
+    pub fn channel_names(&self) -> Vec<String> {
+        self.volume.channels.iter().map(|c| c.name.clone()).collect()
+    }
+}
+
+/// The surface density of `channel` (kg/m²) at the surface point `point` with outward unit
+/// `normal`. This is the one place outputs read dirt from. Today's volume store does not need
+/// the normal (deposits sit at the surface point itself); a surface-resident store uses it to
+/// tell the two sides of a thin part apart. A non-finite point reads 0.
+pub fn surface_density_kg_m2(field: &DirtField, channel: usize, point: Vec3, normal: Vec3) -> f64 {
+    let _ = normal;
+    if !point.is_finite() {
+        return 0.0;
+    }
+    let v = &field.volume;
+    let data = &v.channels[channel].amount_kg;
+    let (mut kg, mut m2) = (0.0, 0.0);
+    for (i, w) in v.trilinear_stencil(point) {
+        kg += w * data[i];
+        m2 += w * field.area_m2[i];
+    }
+    if m2 > field.min_area_m2 { kg / m2 } else { 0.0 }
 }
 
 /// Checks that `volume` can be sampled without panicking: positive finite voxel size, no zero
@@ -51,63 +142,77 @@ pub fn validate_volume(volume: &DirtVolume) -> Result<(), String> {
     Ok(())
 }
 
-/// Samples every channel of `volume` at every vertex of `mesh` (at the vertex position, see the
-/// module docs). The result has one [`VertexChannel`] per volume channel, in volume order.
-pub fn sample_vertex_dirt(
-    volume: &DirtVolume,
-    mesh: &TriMesh,
-) -> Result<Vec<VertexChannel>, OutputError> {
-    validate_volume(volume).map_err(OutputError::Invalid)?;
-    Ok(volume
-        .channels
-        .iter()
-        .enumerate()
-        .map(|(c, ch)| VertexChannel {
-            name: ch.name.clone(),
-            amount_kg: sample_points(volume, c, &mesh.positions),
+/// Samples every channel of `field` at every vertex of `mesh` (surface density, kg/m², with
+/// the mesh's vertex normals). One [`VertexChannel`] per channel, in store order.
+pub fn sample_vertex_dirt(field: &DirtField, mesh: &TriMesh) -> Vec<VertexChannel> {
+    let normals = mesh.vertex_normals();
+    (0..field.volume.channels.len())
+        .map(|c| VertexChannel {
+            name: field.volume.channels[c].name.clone(),
+            kg_m2: sample_points(field, c, &mesh.positions, &normals),
         })
-        .collect())
+        .collect()
 }
 
-/// Samples channel `channel` at each point. The caller has validated the volume and the index.
+/// Samples channel `channel` at each point (kg/m²); `normals` has one entry per point.
 pub(crate) fn sample_points(
-    volume: &DirtVolume,
+    field: &DirtField,
     channel: usize,
-    points: &[glam::Vec3],
+    points: &[Vec3],
+    normals: &[Vec3],
 ) -> Vec<f64> {
     points
         .par_iter()
-        .map(|&p| {
-            if p.is_finite() {
-                volume.sample(channel, p)
-            } else {
-                0.0
-            }
-        })
+        .zip(normals)
+        .map(|(&p, &n)| surface_density_kg_m2(field, channel, p, n))
         .collect()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use glam::{UVec3, Vec3};
+    use glam::UVec3;
+
+    /// A 1 m square in the plane y = 0.3 (facing +y), off the voxel grid's planes.
+    fn square() -> TriMesh {
+        TriMesh {
+            name: "square".into(),
+            positions: vec![
+                Vec3::new(0.1, 0.3, 0.1),
+                Vec3::new(0.1, 0.3, 0.9),
+                Vec3::new(0.9, 0.3, 0.9),
+                Vec3::new(0.9, 0.3, 0.1),
+            ],
+            triangles: vec![[0, 1, 2], [0, 2, 3]],
+            uvs: None,
+        }
+    }
 
     #[test]
-    fn samples_at_the_vertex_itself() {
-        let mut v = DirtVolume::covering(Vec3::ZERO, Vec3::splat(1.0), 0.25);
+    fn uniform_dust_reads_back_as_its_surface_density() {
+        // 0.05 kg/m² deposited as the dirt models do: amounts at surface points through the
+        // trilinear stencil, here on a fine lattice of the square.
+        let mesh = square();
+        let mut v = DirtVolume::covering(Vec3::ZERO, Vec3::ONE, 0.07);
         let c = v.ensure_channel("insoluble");
-        // Put dirt in the voxel whose centre is (0.125, 0.125, 0.125).
-        let i = v.index(0, 0, 0);
-        v.channels[c].amount_kg[i] = 2.0;
-        let mesh = TriMesh {
-            positions: vec![Vec3::splat(0.125), Vec3::splat(0.875)],
-            ..Default::default()
-        };
-        let d = sample_vertex_dirt(&v, &mesh).unwrap();
-        assert_eq!(d.len(), 1);
-        assert_eq!(d[0].name, "insoluble");
-        assert!((d[0].amount_kg[0] - 2.0).abs() < 1e-9);
-        assert_eq!(d[0].amount_kg[1], 0.0);
+        let n = 200;
+        let cell = 0.8 / n as f32;
+        for i in 0..n {
+            for j in 0..n {
+                let p = Vec3::new(0.1 + (i as f32 + 0.5) * cell, 0.3, 0.1 + (j as f32 + 0.5) * cell);
+                v.deposit_at(c, p, 0.05 * f64::from(cell * cell));
+            }
+        }
+        let field = DirtField::new(v, &mesh).unwrap();
+        for p in [Vec3::new(0.5, 0.3, 0.5), Vec3::new(0.2, 0.3, 0.73), Vec3::new(0.1, 0.3, 0.1)] {
+            let d = surface_density_kg_m2(&field, c, p, Vec3::Y);
+            assert!((d - 0.05).abs() < 0.05 * 0.02, "{p}: {d} kg/m²");
+        }
+        // Far from the surface there is nothing.
+        assert_eq!(surface_density_kg_m2(&field, c, Vec3::new(0.5, 0.95, 0.5), Vec3::Y), 0.0);
+        let at_vertices = sample_vertex_dirt(&field, &mesh);
+        assert_eq!(at_vertices[0].name, "insoluble");
+        assert!(at_vertices[0].kg_m2.iter().all(|&d| (d - 0.05).abs() < 1e-3));
     }
 
     #[test]
@@ -115,13 +220,9 @@ mod tests {
         let mut v = DirtVolume::covering(Vec3::ZERO, Vec3::ONE, 0.5);
         v.ensure_channel("a");
         v.channels[0].amount_kg.pop();
-        let mesh = TriMesh {
-            positions: vec![Vec3::ZERO],
-            ..Default::default()
-        };
-        assert!(sample_vertex_dirt(&v, &mesh).is_err());
+        assert!(DirtField::new(v, &square()).is_err());
         let mut w = DirtVolume::covering(Vec3::ZERO, Vec3::ONE, 0.5);
         w.dims = UVec3::new(0, 1, 1);
-        assert!(sample_vertex_dirt(&w, &mesh).is_err());
+        assert!(DirtField::new(w, &square()).is_err());
     }
 }

@@ -1,22 +1,22 @@
-//! Baking dirt into a texture in the mesh's UV layout.
+//! Baking dirt into the mesh's UV layout, in kg/m².
 //!
 //! Each triangle is rasterised in UV space; for every texel whose centre it covers, the 3-D
-//! surface point is interpolated from the triangle's corners and the volume is sampled there
-//! (dirt lives at the surface, as for per-vertex sampling), then coloured with the
-//! [`DirtPalette`]. Texels just outside the islands are then filled from their neighbours for
-//! a few rings ("dilation"), so bilinear filtering and mip-mapping at UV seams do not pull in
-//! the background. Remaining texels get the palette's clean colour.
+//! surface point and normal are interpolated from the triangle's corners and the surface
+//! density is read there with [`surface_density_kg_m2`], the same function the per-vertex
+//! export uses, so texture and vertex values agree. Texels just outside the islands are then
+//! filled from their neighbours for a few rings ("gutter dilation"), so bilinear filtering and
+//! mip-mapping at UV seams do not pull in the background; the rest read 0 kg/m².
+//! [`UvBake::preview`] colours the bake with a [`DirtPalette`].
 //!
 //! UV convention: OBJ's, `v = 0` at the *bottom* of the image (texel row `height - 1`).
 
 use std::path::Path;
 
 use glam::{Vec2, Vec3};
-use rainstain_dirt::DirtVolume;
 use rainstain_mesh::TriMesh;
 
 use crate::image::srgb_to_u8;
-use crate::sampling::{sample_points, validate_volume};
+use crate::sampling::{DirtField, surface_density_kg_m2};
 use crate::{DirtPalette, OutputError, RgbImage, write_png};
 
 /// Texture size and seam dilation.
@@ -33,20 +33,66 @@ pub struct BakeOptions {
 impl Default for BakeOptions {
     fn default() -> Self {
         Self {
-            width: 1024,
-            height: 1024,
-            dilate_texels: 4,
+            width: 2048,
+            height: 2048,
+            dilate_texels: 8,
         }
     }
 }
 
-/// Bakes `volume` onto `mesh`'s UV layout, coloured with `palette`.
-pub fn bake_dirt_texture(
+/// Surface density per texel for every channel, in the mesh's UV layout.
+#[derive(Clone, Debug, PartialEq)]
+pub struct UvBake {
+    /// Texture width, texels.
+    pub width: u32,
+    /// Texture height, texels.
+    pub height: u32,
+    /// Per channel (name, kg/m² per texel, rows top to bottom).
+    pub channels: Vec<(String, Vec<f32>)>,
+    /// Whether each texel lies on the surface (true) or in the gutter or background (false).
+    pub covered: Vec<bool>,
+}
+
+impl UvBake {
+    /// The channel `name`'s texels, if baked.
+    pub fn channel(&self, name: &str) -> Option<&[f32]> {
+        self.channels
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| v.as_slice())
+    }
+
+    /// The bake coloured with `palette` (saturation percentiles over the covered texels).
+    pub fn preview(&self, palette: &DirtPalette) -> RgbImage {
+        let none = vec![0.0f32; self.covered.len()];
+        let ins = self.channel(&palette.insoluble_channel).unwrap_or(&none);
+        let sol = self.channel(&palette.soluble_channel).unwrap_or(&none);
+        let on = |v: &[f32]| -> Vec<f64> {
+            v.iter()
+                .zip(&self.covered)
+                .filter(|(_, c)| **c)
+                .map(|(&x, _)| f64::from(x))
+                .collect()
+        };
+        let resolved = palette.resolve(&on(ins), &on(sol));
+        let mut data = Vec::with_capacity(self.covered.len() * 3);
+        for (a, b) in ins.iter().zip(sol) {
+            data.extend_from_slice(&srgb_to_u8(resolved.colour(f64::from(*a), f64::from(*b))));
+        }
+        RgbImage {
+            width: self.width,
+            height: self.height,
+            data,
+        }
+    }
+}
+
+/// Bakes every channel of `field` into `mesh`'s UV layout (kg/m²).
+pub fn bake_uv(
     mesh: &TriMesh,
-    volume: &DirtVolume,
-    palette: &DirtPalette,
+    field: &DirtField,
     options: &BakeOptions,
-) -> Result<RgbImage, OutputError> {
+) -> Result<UvBake, OutputError> {
     let (w, h) = (options.width, options.height);
     if w == 0 || h == 0 || w > crate::MAX_SIDE_PX || h > crate::MAX_SIDE_PX {
         return Err(OutputError::Invalid(format!(
@@ -77,15 +123,16 @@ pub fn bake_dirt_texture(
             mesh.name
         )));
     }
-    validate_volume(volume).map_err(OutputError::Invalid)?;
+    let normals = mesh.vertex_normals();
 
-    // 1. Surface point per covered texel.
+    // 1. Surface point and normal per covered texel.
     let (wu, hu) = (w as usize, h as usize);
-    let mut point: Vec<Option<Vec3>> = vec![None; wu * hu];
+    let mut point: Vec<Option<(Vec3, Vec3)>> = vec![None; wu * hu];
     for tri in &mesh.triangles {
         let idx = tri.map(|i| i as usize);
         let t = idx.map(|i| Vec2::new(uvs[i].x * w as f32, (1.0 - uvs[i].y) * h as f32));
         let p = idx.map(|i| mesh.positions[i]);
+        let nn = idx.map(|i| normals[i]);
         let area = (t[1] - t[0]).perp_dot(t[2] - t[0]);
         if area == 0.0 || !area.is_finite() {
             continue;
@@ -106,54 +153,60 @@ pub fn bake_dirt_texture(
                 let b1 = (t[0] - t[2]).perp_dot(c - t[2]) / area;
                 let b2 = 1.0 - b0 - b1;
                 if b0 >= 0.0 && b1 >= 0.0 && b2 >= 0.0 {
-                    point[y * wu + x] = Some(b0 * p[0] + b1 * p[1] + b2 * p[2]);
+                    let q = b0 * p[0] + b1 * p[1] + b2 * p[2];
+                    let m = (b0 * nn[0] + b1 * nn[1] + b2 * nn[2]).normalize_or_zero();
+                    point[y * wu + x] = Some((q, m));
                 }
             }
         }
     }
+    let covered: Vec<bool> = point.iter().map(Option::is_some).collect();
 
-    // 2. Sample and colour the covered texels.
-    let covered: Vec<usize> = (0..point.len()).filter(|&i| point[i].is_some()).collect();
-    let pts: Vec<Vec3> = covered.iter().filter_map(|&i| point[i]).collect();
-    let channel = |name: &str| {
-        volume
-            .channel_index(name)
-            .map(|c| sample_points(volume, c, &pts))
-            .unwrap_or_else(|| vec![0.0; pts.len()])
-    };
-    let ins = channel(&palette.insoluble_channel);
-    let sol = channel(&palette.soluble_channel);
-    let resolved = palette.resolve(&ins, &sol);
-    let mut colour: Vec<Option<Vec3>> = vec![None; wu * hu];
-    for (k, &i) in covered.iter().enumerate() {
-        colour[i] = Some(resolved.colour(ins[k], sol[k]));
-    }
+    // 2. Sample the covered texels, 3. dilate each channel into the gutter.
+    use rayon::prelude::*;
+    let channels = field
+        .channel_names()
+        .into_iter()
+        .enumerate()
+        .map(|(c, name)| {
+            let mut v: Vec<Option<f32>> = point
+                .par_iter()
+                .map(|pt| pt.map(|(q, m)| surface_density_kg_m2(field, c, q, m) as f32))
+                .collect();
+            dilate(&mut v, wu, hu, options.dilate_texels);
+            (name, v.into_iter().map(|x| x.unwrap_or(0.0)).collect())
+        })
+        .collect();
+    Ok(UvBake {
+        width: w,
+        height: h,
+        channels,
+        covered,
+    })
+}
 
-    // 3. Dilate: each ring averages the already-filled 8-neighbours (in a fixed order, so
-    //    the result is deterministic).
-    for _ in 0..options.dilate_texels {
-        let prev = colour.clone();
+/// Fills `rings` rings of empty texels round the filled ones, each ring averaging the already
+/// filled 8-neighbours (in a fixed order, so the result is deterministic).
+fn dilate(values: &mut [Option<f32>], w: usize, h: usize, rings: u32) {
+    for _ in 0..rings {
+        let prev = values.to_vec();
         let mut changed = false;
-        for y in 0..hu {
-            for x in 0..wu {
-                if prev[y * wu + x].is_some() {
+        for y in 0..h {
+            for x in 0..w {
+                if prev[y * w + x].is_some() {
                     continue;
                 }
-                let (mut sum, mut cnt) = (Vec3::ZERO, 0u32);
-                for dy in -1i64..=1 {
-                    for dx in -1i64..=1 {
-                        let (nx, ny) = (x as i64 + dx, y as i64 + dy);
-                        if nx < 0 || ny < 0 || nx >= wu as i64 || ny >= hu as i64 {
-                            continue;
-                        }
-                        if let Some(c) = prev[ny as usize * wu + nx as usize] {
+                let (mut sum, mut cnt) = (0.0f32, 0u32);
+                for ny in y.saturating_sub(1)..(y + 2).min(h) {
+                    for nx in x.saturating_sub(1)..(x + 2).min(w) {
+                        if let Some(c) = prev[ny * w + nx] {
                             sum += c;
                             cnt += 1;
                         }
                     }
                 }
                 if cnt > 0 {
-                    colour[y * wu + x] = Some(sum / cnt as f32);
+                    values[y * w + x] = Some(sum / cnt as f32);
                     changed = true;
                 }
             }
@@ -162,41 +215,43 @@ pub fn bake_dirt_texture(
             break;
         }
     }
-
-    let clean = Vec3::from(palette.clean);
-    let mut data = Vec::with_capacity(wu * hu * 3);
-    for c in colour {
-        data.extend_from_slice(&srgb_to_u8(c.unwrap_or(clean)));
-    }
-    Ok(RgbImage {
-        width: w,
-        height: h,
-        data,
-    })
 }
 
-/// Bakes (see [`bake_dirt_texture`]) and writes the texture to `path` as PNG.
+/// Bakes (see [`bake_uv`]) and writes the colour preview to `path` as PNG.
 pub fn write_dirt_texture_png(
     path: &Path,
     mesh: &TriMesh,
-    volume: &DirtVolume,
+    field: &DirtField,
     palette: &DirtPalette,
     options: &BakeOptions,
 ) -> Result<(), OutputError> {
-    let img = bake_dirt_texture(mesh, volume, palette, options).map_err(|e| e.at(path))?;
-    write_png(path, &img)
+    let bake = bake_uv(mesh, field, options).map_err(|e| e.at(path))?;
+    write_png(path, &bake.preview(palette))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Saturation;
+    use crate::sample_vertex_dirt;
+    use rainstain_dirt::DirtVolume;
 
-    /// A unit quad in the z = 0 plane whose UVs equal its x, y; dirt grows with x.
-    fn setup() -> (TriMesh, DirtVolume) {
+    /// The dust the quad carries, kg/m², at x metres.
+    fn dust(x: f32) -> f64 {
+        0.05 + 0.1 * f64::from(x)
+    }
+
+    /// A unit quad in the z = 0.37 plane whose UVs map it onto the left half of the texture;
+    /// dust deposited as the dirt models do (amounts at surface points through the stencil).
+    fn setup() -> (TriMesh, DirtField) {
+        let z = 0.37;
         let mesh = TriMesh {
             name: "quad".into(),
-            positions: vec![Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y],
+            positions: vec![
+                Vec3::new(0.0, 0.0, z),
+                Vec3::new(1.0, 0.0, z),
+                Vec3::new(1.0, 1.0, z),
+                Vec3::new(0.0, 1.0, z),
+            ],
             triangles: vec![[0, 1, 2], [0, 2, 3]],
             uvs: Some(vec![
                 Vec2::ZERO,
@@ -205,65 +260,58 @@ mod tests {
                 Vec2::new(0.0, 1.0),
             ]),
         };
-        let mut vol =
-            DirtVolume::covering(Vec3::new(0.0, 0.0, -0.1), Vec3::new(1.0, 1.0, 0.1), 0.1);
+        let mut vol = DirtVolume::covering(Vec3::new(-0.1, -0.1, 0.2), Vec3::new(1.1, 1.1, 0.5), 0.06);
         let c = vol.ensure_channel("insoluble");
-        for k in 0..vol.dims.z {
-            for j in 0..vol.dims.y {
-                for i in 0..vol.dims.x {
-                    let idx = vol.index(i, j, k);
-                    vol.channels[c].amount_kg[idx] = vol.voxel_centre(i, j, k).x as f64;
-                }
+        let n = 300;
+        let cell = 1.0 / n as f32;
+        for i in 0..n {
+            for j in 0..n {
+                let p = Vec3::new((i as f32 + 0.5) * cell, (j as f32 + 0.5) * cell, z);
+                vol.deposit_at(c, p, dust(p.x) * f64::from(cell * cell));
             }
         }
-        (mesh, vol)
+        let field = DirtField::new(vol, &mesh).unwrap();
+        (mesh, field)
     }
 
     #[test]
-    fn bakes_a_gradient_into_the_left_half() {
-        let (mesh, vol) = setup();
-        let palette = DirtPalette {
-            insoluble_saturation: Saturation::AmountKg(1.0),
-            ..Default::default()
-        };
+    fn the_bake_is_in_kg_per_m2_and_agrees_with_the_vertices() {
+        let (mesh, field) = setup();
         let opts = BakeOptions {
-            width: 64,
-            height: 32,
-            dilate_texels: 2,
+            width: 128,
+            height: 64,
+            dilate_texels: 3,
         };
-        let img = bake_dirt_texture(&mesh, &vol, &palette, &opts).unwrap();
-        assert_eq!((img.width, img.height), (64, 32));
-        let lum = |x, y| {
-            let p = img.get(x, y).unwrap();
-            p[0] as u32 + p[1] as u32 + p[2] as u32
-        };
-        // The quad occupies u in [0, 0.5]: x = 0 (clean) is lighter than x = 1 (dirty).
-        assert!(
-            lum(2, 16) > lum(29, 16) + 30,
-            "{} {}",
-            lum(2, 16),
-            lum(29, 16)
-        );
-        // Dilation fills one or two texels past the island edge with island colours ...
-        let clean = srgb_to_u8(Vec3::from(palette.clean));
-        assert_ne!(img.get(33, 16).unwrap(), clean);
-        assert!(lum(33, 16) < lum(2, 16));
-        // ... and far outside is the clean colour.
-        assert_eq!(img.get(60, 16).unwrap(), clean);
+        let bake = bake_uv(&mesh, &field, &opts).unwrap();
+        let ins = bake.channel("insoluble").unwrap();
+        // Inside the island the texels hold the deposited surface density.
+        for x in [3usize, 20, 40, 60] {
+            let metres = (x as f32 + 0.5) / 64.0;
+            let got = f64::from(ins[32 * 128 + x]);
+            assert!((got - dust(metres)).abs() < 0.05 * dust(metres), "x {x}: {got}");
+        }
+        // Texture and vertex samples agree within 5 %: the texel under each corner.
+        let at_vertices = sample_vertex_dirt(&field, &mesh);
+        for (v, uv) in mesh.uvs.as_ref().unwrap().iter().enumerate() {
+            let x = ((uv.x * 128.0) as usize).min(63);
+            let y = (((1.0 - uv.y) * 64.0) as usize).min(63);
+            let (t, vtx) = (f64::from(ins[y * 128 + x]), at_vertices[0].kg_m2[v]);
+            assert!((t - vtx).abs() < 0.05 * vtx, "vertex {v}: texture {t}, vertex {vtx}");
+        }
+        // The gutter is filled a few texels past the island, the rest reads 0.
+        assert!(!bake.covered[32 * 128 + 65]);
+        assert!(ins[32 * 128 + 65] > 0.1);
+        assert_eq!(ins[32 * 128 + 100], 0.0);
+        // The preview is darker where there is more dust.
+        let img = bake.preview(&DirtPalette::default());
+        let lum = |x| img.get(x, 32).unwrap().iter().map(|&c| c as u32).sum::<u32>();
+        assert!(lum(3) > lum(60) + 20, "{} {}", lum(3), lum(60));
     }
 
     #[test]
     fn mesh_without_uvs_is_an_error() {
-        let (mut mesh, vol) = setup();
+        let (mut mesh, field) = setup();
         mesh.uvs = None;
-        assert!(
-            bake_dirt_texture(
-                &mesh,
-                &vol,
-                &DirtPalette::default(),
-                &BakeOptions::default()
-            )
-            .is_err()
-        );
+        assert!(bake_uv(&mesh, &field, &BakeOptions::default()).is_err());
     }
 }

@@ -54,7 +54,7 @@ fn bunny_1024() {
         .collect();
     let ch = [VertexChannel {
         name: "insoluble".into(),
-        amount_kg: ins,
+        kg_m2: ins,
     }];
     let colours = DirtPalette::default().vertex_colours(&ch, mesh.positions.len());
     let cam = Camera::three_quarter(lo, hi);

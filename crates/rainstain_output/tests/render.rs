@@ -5,7 +5,7 @@ use rainstain_dirt::DirtVolume;
 use rainstain_mesh::TriMesh;
 use rainstain_output::{
     Background, BakeOptions, Camera, DirtPalette, RenderOptions, RgbImage, Saturation, SheetStyle,
-    VertexChannel, bake_dirt_texture, comparison_sheet, render, render_with, write_png,
+    DirtField, VertexChannel, bake_uv, comparison_sheet, render, render_with, write_png,
 };
 
 /// An axis-aligned box with 24 vertices (flat faces), CCW seen from outside.
@@ -144,7 +144,7 @@ fn darker_dirt_gives_darker_pixels_and_lit_side_is_brighter() {
         p.vertex_colours(
             &[VertexChannel {
                 name: "insoluble".into(),
-                amount_kg: vec![a; n],
+                kg_m2: vec![a; n],
             }],
             n,
         )
@@ -277,11 +277,11 @@ fn visual_check() {
             &[
                 VertexChannel {
                     name: "insoluble".into(),
-                    amount_kg: ins,
+                    kg_m2: ins,
                 },
                 VertexChannel {
                     name: "soluble".into(),
-                    amount_kg: sol,
+                    kg_m2: sol,
                 },
             ],
             m.positions.len(),
@@ -322,17 +322,18 @@ fn visual_check() {
             }
         }
     }
-    let tex = bake_dirt_texture(
+    let field = DirtField::new(vol, &s).unwrap();
+    let tex = bake_uv(
         &s,
-        &vol,
-        &p,
+        &field,
         &BakeOptions {
             width: 256,
             height: 128,
             dilate_texels: 4,
         },
     )
-    .unwrap();
+    .unwrap()
+    .preview(&p);
     let path = std::env::temp_dir().join("rainstain_visual_uv.png");
     write_png(&path, &tex).unwrap();
     println!("wrote {}", path.display());

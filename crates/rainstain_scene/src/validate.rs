@@ -554,6 +554,12 @@ impl Scene {
                 format!("must be in 16 ..= 16384, got {}", o.image_px),
             );
         }
+        if !(512..=8192).contains(&o.texture_px) {
+            c.fail(
+                "outputs.texture_px",
+                format!("must be in 512 ..= 8192, got {}", o.texture_px),
+            );
+        }
         if o.particles_every_steps == Some(0) {
             c.fail(
                 "outputs.particles_every_steps",

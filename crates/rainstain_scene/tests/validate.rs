@@ -419,6 +419,7 @@ fn cameras_and_outputs() {
     );
     accepts(&["cameras=[(), (name: \"top\", eye: [0, 3, 0.01])]"]);
     rejects(&["outputs.image_px=8"], "outputs.image_px", "16 ..= 16384");
+    rejects(&["outputs.texture_px=100"], "outputs.texture_px", "512 ..= 8192");
     rejects(
         &["outputs.particles_every_steps=0"],
         "outputs.particles_every_steps",

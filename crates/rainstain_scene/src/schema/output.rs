@@ -47,8 +47,15 @@ pub struct Outputs {
     pub ply: bool,
     /// The dirtied meshes as binary glTF (GLB). Default `true`.
     pub glb: bool,
-    /// A UV-unwrapped dirt texture with the exported meshes. Default `true`.
+    /// Dirt in the meshes' UV layout (automatic UVs for meshes without them): per channel a
+    /// linear 16-bit PNG mask and an OpenEXR, a colour preview and a sidecar JSON with the
+    /// mask mapping; embedded in the GLB. Default `true`.
     pub uv_texture: bool,
+    /// Side of the UV textures, texels (square), 512 ..= 8192. Default `2048`.
+    pub texture_px: u32,
+    /// Export a dense remesh (every edge split down to the dirt voxel size, watertight where
+    /// the input is) instead of the input's own topology. Default `false`.
+    pub dense_mesh: bool,
     /// The raw dirt volume (3-D texture). Default `true`.
     pub volume: bool,
     /// `stats.json`: timings, particle counts, dirt conservation. Default `true`.
@@ -72,6 +79,8 @@ impl Default for Outputs {
             ply: true,
             glb: true,
             uv_texture: true,
+            texture_px: 2048,
+            dense_mesh: false,
             volume: true,
             stats: true,
             particles_every_steps: None,

@@ -1,0 +1,149 @@
+//! The input topology made fit for export: welded vertices, smooth normals below a crease angle.
+//!
+//! An OBJ loaded with one index per corner repeats a vertex for every distinct (position, UV)
+//! pair, and procedural shapes may repeat corners too. [`weld_for_export`] shares one vertex
+//! between all corners with the same position and UV whose faces belong to the same smoothing
+//! group, so that [`TriMesh::vertex_normals`] of the result gives smooth normals over curved
+//! surfaces (the bunny) and crisp ones across creases (a box edge). [`open_edge_count`] counts
+//! the holes' rims after welding by position alone, the measure a remesh must not change.
+
+use std::collections::HashMap;
+
+use glam::{Vec2, Vec3};
+use rainstain_mesh::TriMesh;
+
+/// Faces meeting at a vertex at more than this angle (degrees) get separate normals there.
+pub const DEFAULT_CREASE_DEG: f32 = 40.0;
+
+fn key3(p: Vec3) -> [u32; 3] {
+    // +0.0 and -0.0 are the same point.
+    (p + Vec3::ZERO).to_array().map(f32::to_bits)
+}
+
+fn key2(p: Vec2) -> [u32; 2] {
+    (p + Vec2::ZERO).to_array().map(f32::to_bits)
+}
+
+/// Position-welded vertex index of each vertex (the first vertex with the same position).
+fn position_classes(mesh: &TriMesh) -> (Vec<u32>, usize) {
+    let mut first: HashMap<[u32; 3], u32> = HashMap::with_capacity(mesh.positions.len());
+    let mut class = Vec::with_capacity(mesh.positions.len());
+    for &p in &mesh.positions {
+        let next = first.len() as u32;
+        class.push(*first.entry(key3(p)).or_insert(next));
+    }
+    (class, first.len())
+}
+
+/// `mesh` with corners that share a position, a UV and a smoothing group merged into one
+/// vertex. Faces around a position fall into smoothing groups greedily in face order: a face
+/// joins the first group whose first face's normal is within `crease_deg` of its own. Unused
+/// vertices are dropped; the triangle list, its order and orientation are kept.
+pub fn weld_for_export(mesh: &TriMesh, crease_deg: f32) -> TriMesh {
+    let cos_crease = crease_deg.to_radians().cos();
+    let (class, classes) = position_classes(mesh);
+    let face_n: Vec<Vec3> = (0..mesh.triangles.len())
+        .map(|t| {
+            let [a, b, c] = mesh.triangle(t);
+            (b - a).cross(c - a).normalize_or_zero()
+        })
+        .collect();
+    // Smoothing groups per position class: the normal of each group's first face.
+    let mut groups: Vec<Vec<Vec3>> = vec![Vec::new(); classes];
+    let mut out = TriMesh {
+        name: mesh.name.clone(),
+        positions: Vec::new(),
+        triangles: Vec::with_capacity(mesh.triangles.len()),
+        uvs: mesh.uvs.as_ref().map(|_| Vec::new()),
+    };
+    let mut vertex: HashMap<(u32, u32, [u32; 2]), u32> = HashMap::new();
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        let n = face_n[t];
+        let corners = tri.map(|i| {
+            let c = class[i as usize];
+            let list = &mut groups[c as usize];
+            let g = match list.iter().position(|&g| g.dot(n) >= cos_crease) {
+                Some(g) => g,
+                None => {
+                    list.push(n);
+                    list.len() - 1
+                }
+            } as u32;
+            let uv = mesh.uvs.as_ref().map_or(Vec2::ZERO, |u| u[i as usize]);
+            *vertex.entry((c, g, key2(uv))).or_insert_with(|| {
+                out.positions.push(mesh.positions[i as usize]);
+                if let Some(u) = &mut out.uvs {
+                    u.push(uv);
+                }
+                (out.positions.len() - 1) as u32
+            })
+        });
+        out.triangles.push(corners);
+    }
+    out
+}
+
+/// Undirected edges used by exactly one triangle once vertices are welded by position:
+/// 0 for a watertight surface, whatever its UV seams and creases.
+pub fn open_edge_count(mesh: &TriMesh) -> usize {
+    let (class, _) = position_classes(mesh);
+    let mut uses: HashMap<[u32; 2], u32> = HashMap::with_capacity(mesh.triangles.len() * 2);
+    for t in &mesh.triangles {
+        for k in 0..3 {
+            let (a, b) = (class[t[k] as usize], class[t[(k + 1) % 3] as usize]);
+            if a != b {
+                *uses.entry([a.min(b), a.max(b)]).or_default() += 1;
+            }
+        }
+    }
+    uses.values().filter(|&&n| n == 1).count()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rainstain_mesh::{box_mesh, uv_sphere};
+
+    /// Every triangle with its own three vertices, as a per-face subdivision writes it.
+    fn unshared(m: &TriMesh) -> TriMesh {
+        let mut out = TriMesh {
+            name: m.name.clone(),
+            uvs: m.uvs.as_ref().map(|_| Vec::new()),
+            ..Default::default()
+        };
+        for (t, tri) in m.triangles.iter().enumerate() {
+            let base = out.positions.len() as u32;
+            out.positions.extend(m.triangle(t));
+            if let (Some(src), Some(dst)) = (&m.uvs, &mut out.uvs) {
+                dst.extend(tri.map(|i| src[i as usize]));
+            }
+            out.triangles.push([base, base + 1, base + 2]);
+        }
+        out
+    }
+
+    #[test]
+    fn a_box_keeps_crisp_faces_and_a_sphere_gets_smooth_normals() {
+        let cube = weld_for_export(&unshared(&box_mesh(Vec3::ZERO, Vec3::ONE)), 40.0);
+        // Four corners per face: no normal is shared across a 90° edge.
+        assert_eq!(cube.positions.len(), 24);
+        for (v, n) in cube.vertex_normals().iter().enumerate() {
+            assert!(n.abs().max_element() > 0.999, "vertex {v}: {n}");
+        }
+        let sphere = uv_sphere(Vec3::ZERO, 1.0, 32);
+        let welded = weld_for_export(&unshared(&sphere), 40.0);
+        assert_eq!(welded.positions.len(), sphere.positions.len());
+        for (p, n) in welded.positions.iter().zip(welded.vertex_normals()) {
+            assert!(p.normalize().dot(n) > 0.99);
+        }
+        assert_eq!(open_edge_count(&welded), 0);
+    }
+
+    #[test]
+    fn open_edges_count_the_rims_of_holes() {
+        let mut cube = box_mesh(Vec3::ZERO, Vec3::ONE);
+        assert_eq!(open_edge_count(&unshared(&cube)), 0);
+        cube.triangles.truncate(10); // drop the +z face
+        assert_eq!(open_edge_count(&unshared(&cube)), 4);
+    }
+}
