@@ -87,9 +87,14 @@ impl DirtField {
         self.volume.channel_index(name)
     }
 
-    /// The channel names, in store order.
+    /// The channel names, in store order (the store's area channel is not dirt: left out).
     pub fn channel_names(&self) -> Vec<String> {
-        self.volume.channels.iter().map(|c| c.name.clone()).collect()
+        self.volume
+            .channels
+            .iter()
+            .filter(|c| c.name != rainstain_dirt::AREA_CHANNEL)
+            .map(|c| c.name.clone())
+            .collect()
     }
 }
 
@@ -98,9 +103,12 @@ impl DirtField {
 /// the normal (deposits sit at the surface point itself); a surface-resident store uses it to
 /// tell the two sides of a thin part apart. A non-finite point reads 0.
 pub fn surface_density_kg_m2(field: &DirtField, channel: usize, point: Vec3, normal: Vec3) -> f64 {
-    let _ = normal;
     if !point.is_finite() {
         return 0.0;
+    }
+    // The physics store's own reading (issue 12): what the dirt models wash and deposit by.
+    if field.volume.channel_index(rainstain_dirt::AREA_CHANNEL).is_some() {
+        return field.volume.surface_density_kg_m2(channel, point, normal);
     }
     let v = &field.volume;
     let data = &v.channels[channel].amount_kg;
@@ -147,6 +155,7 @@ pub fn validate_volume(volume: &DirtVolume) -> Result<(), String> {
 pub fn sample_vertex_dirt(field: &DirtField, mesh: &TriMesh) -> Vec<VertexChannel> {
     let normals = mesh.vertex_normals();
     (0..field.volume.channels.len())
+        .filter(|&c| field.volume.channels[c].name != rainstain_dirt::AREA_CHANNEL)
         .map(|c| VertexChannel {
             name: field.volume.channels[c].name.clone(),
             kg_m2: sample_points(field, c, &mesh.positions, &normals),
