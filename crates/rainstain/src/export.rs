@@ -7,8 +7,9 @@ use rainstain_dirt::DirtVolume;
 use rainstain_mesh::TriMesh;
 use rainstain_output::{
     BakeOptions, Camera, DEFAULT_CREASE_DEG, DirtField, DirtPalette, GlbImage, GlbObject,
-    OutputError, RgbImage, VertexChannel, bake_uv, encode_png, render, sample_vertex_dirt,
-    weld_for_export, write_glb, write_mesh_ply, write_volume,
+    OutputError, RgbImage, VertexChannel, auto_uvs, bake_uv, encode_mask_exr, encode_mask_png,
+    encode_png, mask_mapping, render, sample_vertex_dirt, weld_for_export, write_atomically,
+    write_glb, write_mesh_obj, write_mesh_ply, write_volume,
 };
 use rainstain_scene::Scene;
 
@@ -64,16 +65,24 @@ pub fn dirty_surface(
     })
 }
 
-/// The palette for a scene. Insoluble dirt saturates at the dust a fully up-facing face starts
-/// with (`base_kg_m2 + floor_kg_m2`), so the colour scale is physical and the same for every
-/// variant of a sweep; soluble stain has no such scale and saturates at its 99th percentile.
+/// How many times the dust of a fully up-facing face the insoluble colour saturates at: the
+/// dust water leaves at a foot or under a sill piles above the starting layer, and a dusty up
+/// face (the ground, a cornice top) must still read as dust, not black.
+pub const INSOLUBLE_SATURATION_OVER_FULL_DUST: f64 = 3.0;
+
+/// The palette for a scene. Insoluble dirt saturates at [`INSOLUBLE_SATURATION_OVER_FULL_DUST`]
+/// times the dust a fully up-facing face starts with (`base_kg_m2 + floor_kg_m2`), so the
+/// colour scale is physical and the same for every variant of a sweep; soluble stain has no
+/// such scale and saturates at its 99th percentile.
 pub fn palette_for(scene: &Scene) -> DirtPalette {
     let mut palette = DirtPalette::default();
     for model in &scene.dirt {
         if let rainstain_scene::DirtModel::Insoluble(d) = model {
             let full = (d.base_kg_m2 + d.floor_kg_m2) as f64;
             if full.is_finite() && full > 0.0 {
-                palette.insoluble_saturation = rainstain_output::Saturation::AmountKg(full);
+                palette.insoluble_saturation = rainstain_output::Saturation::AmountKg(
+                    INSOLUBLE_SATURATION_OVER_FULL_DUST * full,
+                );
             }
         }
     }
@@ -106,6 +115,20 @@ pub fn cameras(scene: &Scene, bounds: (Vec3, Vec3)) -> Vec<(String, Camera)> {
             )
         })
         .collect()
+}
+
+/// The stem of an object's output files: its name, or, for a mesh object the scene leaves
+/// unnamed (the default name `object`), the mesh file's stem, so a copied scene pointed at
+/// another file does not write under the old name.
+pub fn output_stem(scene: &Scene, object: &str) -> String {
+    let default_name = rainstain_scene::Object::default().name;
+    let from_file = scene.objects.iter().find_map(|o| match &o.shape {
+        rainstain_scene::Shape::Mesh(m) if o.name == object && o.name == default_name => {
+            Path::new(&m.path).file_stem().map(|s| s.to_string_lossy().into_owned())
+        }
+        _ => None,
+    });
+    file_stem(from_file.as_deref().unwrap_or(object))
 }
 
 /// A file-name-safe version of an object name.
@@ -162,6 +185,83 @@ pub fn render_views(
     Ok(out)
 }
 
+/// Gutter between UV charts and dilation past them, texels.
+const GUTTER_TEXELS: u32 = 8;
+
+/// One surface's UV textures, PNG/EXR-encoded, ready to write and embed.
+struct Textures {
+    /// The colour preview (sRGB PNG).
+    preview: Vec<u8>,
+    /// Per channel: (name, 16-bit PNG mask).
+    masks: Vec<(String, Vec<u8>)>,
+}
+
+/// Bakes `s` into `mesh`'s UV layout and writes the preview, per channel the 16-bit PNG mask,
+/// the EXR and the sidecar JSON (`<stem>_masks.json`), and the mesh itself as OBJ.
+fn write_textures(
+    dir: &Path,
+    stem: &str,
+    mesh: &TriMesh,
+    s: &DirtySurface,
+    palette: &DirtPalette,
+    texture_px: u32,
+    written: &mut Vec<PathBuf>,
+) -> Result<Textures, OutputError> {
+    let options = BakeOptions {
+        width: texture_px,
+        height: texture_px,
+        dilate_texels: GUTTER_TEXELS,
+    };
+    let preview_path = dir.join(format!("{stem}_dirt_texture.png"));
+    let bake = bake_uv(mesh, &s.field, &options).map_err(|e| e.at(&preview_path))?;
+    let preview = encode_png(&bake.preview(palette)).map_err(|e| e.at(&preview_path))?;
+    write_atomically(&preview_path, &preview)?;
+    written.push(preview_path);
+    let mut masks = Vec::new();
+    let mut sidecar = serde_json::Map::new();
+    for (name, _) in &bake.channels {
+        let Some(mapping) = mask_mapping(&bake, name) else {
+            continue;
+        };
+        let clean = file_stem(name);
+        let png_path = dir.join(format!("{stem}_mask_{clean}.png"));
+        let png = encode_mask_png(&bake, &mapping).map_err(|e| e.at(&png_path))?;
+        write_atomically(&png_path, &png)?;
+        written.push(png_path.clone());
+        let exr_path = dir.join(format!("{stem}_mask_{clean}.exr"));
+        let exr = encode_mask_exr(&bake, name).map_err(|e| e.at(&exr_path))?;
+        write_atomically(&exr_path, &exr)?;
+        written.push(exr_path.clone());
+        let mut entry = serde_json::to_value(&mapping).unwrap_or_default();
+        entry["png_file"] = file_name(&png_path).into();
+        entry["exr_file"] = file_name(&exr_path).into();
+        sidecar.insert(name.clone(), entry);
+        masks.push((name.clone(), png));
+    }
+    let obj_path = dir.join(format!("{stem}_uv.obj"));
+    write_mesh_obj(&obj_path, mesh)?;
+    written.push(obj_path.clone());
+    let json_path = dir.join(format!("{stem}_masks.json"));
+    let doc = serde_json::json!({
+        "mesh": file_name(&obj_path),
+        "texture_px": texture_px,
+        "uv_origin": "v = 0 is the bottom row of the images (OBJ); the GLB flips v to glTF's top-left origin",
+        "gutter_texels": GUTTER_TEXELS,
+        "unit": "kg/m2 (surface density)",
+        "channels": sidecar,
+    });
+    let text = serde_json::to_string_pretty(&doc).unwrap_or_default();
+    write_atomically(&json_path, text.as_bytes())?;
+    written.push(json_path);
+    Ok(Textures { preview, masks })
+}
+
+fn file_name(p: &Path) -> String {
+    p.file_name()
+        .map(|f| f.to_string_lossy().into_owned())
+        .unwrap_or_default()
+}
+
 /// Writes everything the scene's `outputs` ask for into `dir`; returns the files written.
 pub fn write_outputs(
     scene: &Scene,
@@ -178,53 +278,71 @@ pub fn write_outputs(
             written.push(path);
         }
     }
-    let colours: Vec<Vec<Vec3>> = surfaces
-        .iter()
-        .map(|s| palette.vertex_colours(&s.channels, s.mesh.positions.len()))
-        .collect();
-    // The colour preview per surface, PNG-encoded, when it has UVs.
-    let mut previews: Vec<Option<Vec<u8>>> = Vec::new();
-    for (s, c) in surfaces.iter().zip(&colours) {
-        let stem = file_stem(&s.name);
+    // Per surface: the mesh as exported (with automatic UVs when textures are asked for and
+    // it has none), its per-vertex dirt and colours, and its textures.
+    let mut exported: Vec<(TriMesh, Vec<VertexChannel>, Vec<Vec3>, Option<Textures>)> = Vec::new();
+    for s in surfaces {
+        let stem = output_stem(scene, &s.name);
+        let (mesh, channels) = if o.uv_texture && s.mesh.uvs.is_none() {
+            let m = auto_uvs(&s.mesh, o.texture_px, GUTTER_TEXELS)?;
+            let c = sample_vertex_dirt(&s.field, &m);
+            (m, c)
+        } else {
+            (s.mesh.clone(), s.channels.clone())
+        };
+        let colours = palette.vertex_colours(&channels, mesh.positions.len());
         if o.ply {
             let path = dir.join(format!("{stem}_dirt.ply"));
-            write_mesh_ply(&path, &s.mesh, c, &s.channels)?;
+            write_mesh_ply(&path, &mesh, &colours, &channels)?;
             written.push(path);
         }
-        let mut preview = None;
-        if o.uv_texture && s.mesh.uvs.is_some() {
-            let path = dir.join(format!("{stem}_dirt_texture.png"));
-            let options = BakeOptions {
-                width: o.texture_px,
-                height: o.texture_px,
-                dilate_texels: 8,
-            };
-            let bake = bake_uv(&s.mesh, &s.field, &options).map_err(|e| e.at(&path))?;
-            let png = encode_png(&bake.preview(palette)).map_err(|e| e.at(&path))?;
-            rainstain_output::write_atomically(&path, &png)?;
-            written.push(path);
-            preview = Some(png);
-        }
-        previews.push(preview);
+        let textures = if o.uv_texture {
+            Some(write_textures(dir, &stem, &mesh, s, palette, o.texture_px, &mut written)?)
+        } else {
+            None
+        };
         if o.volume {
-            written.push(write_volume(dir, &format!("volume_{stem}"), &s.field.volume)?);
+            let header = write_volume(dir, &format!("volume_{stem}"), &s.field.volume)?;
+            written.push(header.with_extension("raw"));
+            written.push(header);
         }
+        exported.push((mesh, channels, colours, textures));
     }
     if o.glb && !surfaces.is_empty() {
-        let names: Vec<String> = surfaces
+        let names: Vec<(String, Vec<String>)> = exported
             .iter()
-            .map(|s| format!("{} dirt preview", s.name))
+            .map(|(m, _, _, t)| {
+                let masks = t.as_ref().map_or(Vec::new(), |t| {
+                    t.masks.iter().map(|(c, _)| format!("{} {c} mask", m.name)).collect()
+                });
+                (format!("{} dirt preview", m.name), masks)
+            })
             .collect();
-        let objects: Vec<GlbObject> = surfaces
+        let masks: Vec<Vec<(String, GlbImage)>> = exported
             .iter()
-            .zip(&colours)
-            .zip(previews.iter().zip(&names))
-            .map(|((s, c), (p, name))| GlbObject {
-                mesh: &s.mesh,
-                colours: c,
-                channels: &s.channels,
-                preview: p.as_deref().map(|png| GlbImage { name, png }),
-                masks: &[],
+            .zip(&names)
+            .map(|((_, _, _, t), (_, mask_names))| {
+                t.as_ref().map_or(Vec::new(), |t| {
+                    t.masks
+                        .iter()
+                        .zip(mask_names)
+                        .map(|((c, png), name)| (c.clone(), GlbImage { name, png }))
+                        .collect()
+                })
+            })
+            .collect();
+        let objects: Vec<GlbObject> = exported
+            .iter()
+            .zip(names.iter().zip(&masks))
+            .map(|((m, channels, colours, t), ((preview_name, _), masks))| GlbObject {
+                mesh: m,
+                colours,
+                channels,
+                preview: t.as_ref().map(|t| GlbImage {
+                    name: preview_name,
+                    png: &t.preview,
+                }),
+                masks,
             })
             .collect();
         let path = dir.join("dirt.glb");
@@ -232,4 +350,41 @@ pub fn write_outputs(
         written.push(path);
     }
     Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_fully_dusty_up_face_reads_as_dust_not_black() {
+        let scene = Scene::default_scene();
+        let palette = palette_for(&scene);
+        let rainstain_scene::DirtModel::Insoluble(d) = &scene.dirt[0] else {
+            panic!("the default scene's first dirt is insoluble")
+        };
+        let full = f64::from(d.base_kg_m2 + d.floor_kg_m2);
+        let r = palette.resolve(&[], &[]);
+        let lum = |c: Vec3| c.x + c.y + c.z;
+        let (clean, dusty, piled) = (r.colour(0.0, 0.0), r.colour(full, 0.0), r.colour(3.0 * full, 0.0));
+        // Full dust is clearly darker than clean, and deposits above it still darken further.
+        assert!(lum(dusty) < 0.8 * lum(clean), "{dusty} vs {clean}");
+        assert!(lum(piled) < 0.85 * lum(dusty), "{piled} vs {dusty}");
+        assert!(lum(dusty) > 0.3 * lum(clean), "{dusty} is near black");
+    }
+
+    #[test]
+    fn an_unnamed_mesh_object_is_named_after_its_file() {
+        let mut scene = Scene::default_scene();
+        let mut o = rainstain_scene::Object::default();
+        o.shape = rainstain_scene::Shape::Mesh(rainstain_scene::MeshShape {
+            path: "models/spot.obj".into(),
+            ..Default::default()
+        });
+        scene.objects = vec![o];
+        assert_eq!(output_stem(&scene, "object"), "spot");
+        scene.objects[0].name = "cow".into();
+        assert_eq!(output_stem(&scene, "cow"), "cow");
+        assert_eq!(output_stem(&scene, "ground"), "ground");
+    }
 }

@@ -100,9 +100,22 @@ fn the_default_facade_exports_its_own_topology_compactly() {
     let size = std::fs::metadata(&glb).unwrap().len();
     eprintln!("facade dirt.glb: {size} bytes");
     assert!(size < 5 << 20, "{size} bytes");
-    let vertices = check_glb(&glb, mesh.uvs.is_some());
+    // The facade has no UVs of its own: it gets automatic ones, and the textures.
+    let vertices = check_glb(&glb, true);
     // The input's triangles, with at most three corners each (welded: far fewer).
+    eprintln!("facade: {vertices} vertices, {} triangles", mesh.triangles.len());
     assert!(vertices <= 3 * mesh.triangles.len(), "{vertices} vertices");
+    for f in ["facade_mask_insoluble.png", "facade_mask_insoluble.exr", "facade_masks.json", "facade_uv.obj", "facade_dirt_texture.png"] {
+        assert!(files.contains(&dir.path().join(f)), "{f} missing from {files:?}");
+    }
+    let sidecar: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("facade_masks.json")).unwrap()).unwrap();
+    let ins = &sidecar["channels"]["insoluble"];
+    let (full, max) = (ins["full_scale_kg_m2"].as_f64().unwrap(), ins["max_kg_m2"].as_f64().unwrap());
+    // Nothing clips, and the scale is the maximum rounded up to two digits. (The maximum is
+    // under the up faces' 0.05 kg/m²: in the coarse volume the thin sills share their voxels
+    // with their vertical faces, which dilutes the density read there.)
+    assert!(full >= max && full <= 1.1 * max && max > 0.01, "{full} {max}");
 }
 
 #[test]

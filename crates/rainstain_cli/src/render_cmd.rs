@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use rainstain::export::{dirty_surface, file_stem, palette_for, render_views};
+use rainstain::export::{dirty_surface, file_stem, output_stem, palette_for, render_views};
 use rainstain::scene_build::object_meshes;
 use rainstain_output::{read_volume, write_png};
 use rainstain_scene::Scene;
@@ -33,7 +33,7 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
     for mesh in meshes {
         let header = args
             .dir
-            .join(format!("volume_{}.ron", file_stem(&mesh.name)));
+            .join(format!("volume_{}.ron", output_stem(&scene, &mesh.name)));
         if !header.exists() {
             return Err(format!(
                 "{}: missing: the run did not save a dirt volume for object `{}` (outputs.volume)",

@@ -222,9 +222,10 @@ fn meshes_with_uvs_get_a_baked_dirt_texture() {
         "--quiet",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    // The sphere has UVs, the incline has none.
+    // The sphere has UVs, the incline gets automatic ones: both get their textures.
     let tex = std::fs::read(out.join("ball_dirt_texture.png")).unwrap();
     assert_eq!(&tex[1..4], b"PNG");
-    assert!(!out.join("slope_dirt_texture.png").exists());
-    assert!(out.join("slope_dirt.ply").exists());
+    for f in ["slope_dirt_texture.png", "slope_mask_insoluble.png", "slope_mask_insoluble.exr", "slope_uv.obj", "slope_dirt.ply"] {
+        assert!(out.join(f).exists(), "{f}");
+    }
 }

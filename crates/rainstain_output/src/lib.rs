@@ -9,7 +9,9 @@
 //!   [`comparison_sheet`] (tiles side by side with captions) to save it.
 //! - [`write_mesh_ply`], [`write_points_ply`] and [`write_glb`]: mesh and particle exports for
 //!   Blender, MeshLab and glTF viewers.
-//! - [`bake_uv`]: dirt baked into the mesh's UV layout (kg/m² per texel), with a colour preview.
+//! - [`auto_uvs`]: UVs for meshes without them (xatlas); [`bake_uv`]: dirt baked into the
+//!   mesh's UV layout (kg/m² per texel), with a colour preview; [`encode_mask_png`] (16-bit
+//!   linear), [`encode_mask_exr`] (kg/m²) and [`mask_mapping`] (the sidecar).
 //! - [`write_volume`] / [`read_volume`]: the dirt volume as a RON header plus raw f64 data.
 //!
 //! Every file is written through [`atomic_write`]: a temporary file in the same directory,
@@ -56,11 +58,14 @@ mod error;
 mod font;
 mod gltf;
 mod image;
+mod masks;
+mod obj;
 mod palette;
 mod ply;
 mod png_out;
 mod raster;
 mod sampling;
+mod unwrap;
 mod uv_bake;
 mod volume_io;
 mod weld;
@@ -80,6 +85,9 @@ pub use raster::{Background, MAX_SIDE_PX, Object, RenderOptions, render, render_
 pub use sampling::{
     DirtField, VertexChannel, sample_vertex_dirt, surface_density_kg_m2, validate_volume,
 };
+pub use masks::{MaskMapping, encode_mask_exr, encode_mask_png, mask_mapping};
+pub use obj::write_mesh_obj;
+pub use unwrap::{CHART_CONE_DEG, auto_uvs};
 pub use uv_bake::{BakeOptions, UvBake, bake_uv, write_dirt_texture_png};
 pub use volume_io::{
     VOLUME_BYTE_ORDER, VOLUME_FORMAT, VOLUME_FORMAT_VERSION, VolumeError, VolumeHeader,

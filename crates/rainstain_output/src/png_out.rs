@@ -40,6 +40,7 @@ fn encode_into<W: Write>(img: &RgbImage, w: W) -> Result<(), String> {
     enc.set_depth(png::BitDepth::Eight);
     // The renderer's bytes are sRGB-encoded; say so, so that viewers do not guess.
     enc.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+    enc.set_compression(png::Compression::High);
     let mut writer = enc.write_header().map_err(|e| e.to_string())?;
     writer
         .write_image_data(&img.data)
