@@ -185,6 +185,9 @@ pub fn render_views(
     Ok(out)
 }
 
+/// One surface as written: mesh, per-vertex dirt (kg/m²), colours and textures.
+type Exported = (TriMesh, Vec<VertexChannel>, Vec<Vec3>, Option<Textures>);
+
 /// Gutter between UV charts and dilation past them, texels.
 const GUTTER_TEXELS: u32 = 8;
 
@@ -280,7 +283,7 @@ pub fn write_outputs(
     }
     // Per surface: the mesh as exported (with automatic UVs when textures are asked for and
     // it has none), its per-vertex dirt and colours, and its textures.
-    let mut exported: Vec<(TriMesh, Vec<VertexChannel>, Vec<Vec3>, Option<Textures>)> = Vec::new();
+    let mut exported: Vec<Exported> = Vec::new();
     for s in surfaces {
         let stem = output_stem(scene, &s.name);
         let (mesh, channels) = if o.uv_texture && s.mesh.uvs.is_none() {
@@ -376,11 +379,13 @@ mod tests {
     #[test]
     fn an_unnamed_mesh_object_is_named_after_its_file() {
         let mut scene = Scene::default_scene();
-        let mut o = rainstain_scene::Object::default();
-        o.shape = rainstain_scene::Shape::Mesh(rainstain_scene::MeshShape {
-            path: "models/spot.obj".into(),
+        let o = rainstain_scene::Object {
+            shape: rainstain_scene::Shape::Mesh(rainstain_scene::MeshShape {
+                path: "models/spot.obj".into(),
+                ..Default::default()
+            }),
             ..Default::default()
-        });
+        };
         scene.objects = vec![o];
         assert_eq!(output_stem(&scene, "object"), "spot");
         scene.objects[0].name = "cow".into();
