@@ -3,4 +3,5 @@
 pub mod moss;
 
 pub mod embed;
+pub mod registry;
 pub mod sprinkler;

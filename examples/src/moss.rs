@@ -15,12 +15,15 @@ use rainstain_dirt::{
 use rainstain_mesh::{SdfSettings, box_mesh};
 use rainstain_sph::prelude::*;
 use rainstain_wall::{Wall, WallPlugin};
+use serde::{Deserialize, Serialize};
 
 /// The moss channel's name.
 pub const MOSS: &str = "moss";
 
-/// How fast moss grows.
-#[derive(Resource, Clone, Copy, Debug, PartialEq)]
+/// How fast moss grows; also its scene section, `Plugin(kind: "moss", params: (...))` in
+/// `dirt` (see `crate::registry`).
+#[derive(Resource, Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct MossParams {
     /// Moss grown per touching particle per second of contact, kg/s.
     pub growth_kg_per_s: f64,
@@ -48,6 +51,7 @@ impl Plugin for MossPlugin {
             eprintln!("warning: no room for dirt kind `{MOSS}`");
             return;
         }
+        // A scene's section (`crate::registry`) inserts its parameters before the plugin.
         app.init_resource::<MossParams>();
         app.add_systems(SimStep, grow_moss.in_set(DirtSet::Transfer));
     }

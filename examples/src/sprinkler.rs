@@ -1,9 +1,12 @@
 //! A custom emitter: a spiral lawn sprinkler.
 //!
-//! The emitter is an ordinary component ([`SpiralSprinkler`]); its plugin ([`SprinklerPlugin`])
-//! adds one system to [`SimSet::Emit`] that spawns drops through the
-//! [`ParticleSpawner`] system parameter, which keeps the shared particle ceiling and the
-//! [`ParticleCounters`] right for every emitter. Nothing in it is random: the nozzle turns at a
+//! The emitter is an ordinary component ([`SpiralSprinkler`]) that implements
+//! [`Emitter`]: it says how many drops are due in a step and where they start. Its plugin
+//! ([`SprinklerPlugin`]) adds the generic emit system for it, which spawns the drops through
+//! `ParticleSpawner` and so keeps the shared particle ceiling and the [`ParticleCounters`] right
+//! for every emitter. [`SprinklerSection`] is its scene section: registered in a
+//! `rainstain::Registry` (`crate::registry`), a scene names it as
+//! `Plugin(kind: "sprinkler", params: (...))` and checkpoints save it. Nothing in it is random: the nozzle turns at a
 //! fixed angular speed and each arm throws drops at a fixed elevation, so a run is reproducible
 //! without a seed.
 //!
@@ -15,15 +18,16 @@ use std::f32::consts::TAU;
 use bevy_app::{App, Plugin};
 use bevy_ecs::prelude::*;
 use glam::Vec3;
-use rainstain_emit::{ParticleSpawner, QueuedThisStep};
+use rainstain_emit::{EmitStep, Emitter, add_emitter};
 use rainstain_sph::prelude::*;
+use serde::{Deserialize, Serialize};
 
 /// A rotating sprinkler with `arms` nozzles, spraying drops in a spiral.
 ///
 /// Drop `i` leaves the nozzle at time `t_i` (the drops of a step are spread evenly over the
 /// step) in the horizontal direction `phase + spin · t_i + 2π · arm / arms`, tilted up by
 /// `elevation_rad`, at `speed_m_s`.
-#[derive(Component, Clone, Debug, PartialEq)]
+#[derive(Component, Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SpiralSprinkler {
     /// Where the drops leave the nozzle, metres.
     pub position: Vec3,
@@ -91,28 +95,95 @@ impl SpiralSprinkler {
     }
 }
 
-/// Emit stage: spawns the drops of every [`SpiralSprinkler`].
-pub fn emit_sprinklers(mut sprinklers: Query<&mut SpiralSprinkler>, mut spawner: ParticleSpawner) {
-    let (now, dt) = (spawner.now_s(), spawner.expected_dt_s());
-    for mut s in &mut sprinklers {
-        let drops = s.drops_for_step(now, dt);
-        if drops.is_empty() {
-            continue;
-        }
-        let spawned = spawner.spawn(drops);
-        s.emitted += spawned as u64;
+/// The drops of a step are computed whole (the accumulator decides how many), so the plan is
+/// the drops themselves; the ceiling may cut them.
+impl Emitter for SpiralSprinkler {
+    type Plan = Vec<(Vec3, Vec3)>;
+
+    fn plan(&mut self, step: &EmitStep) -> Option<(usize, Self::Plan)> {
+        let drops = self.drops_for_step(step.now_s, step.dt_s);
+        (!drops.is_empty()).then(|| (drops.len(), drops))
+    }
+
+    fn sample(&mut self, drops: Self::Plan, n: usize, _: &EmitStep, out: &mut Vec<(Vec3, Vec3)>) {
+        out.extend(drops.into_iter().take(n));
+    }
+
+    fn spawned(&mut self, n: usize) {
+        self.emitted += n as u64;
     }
 }
 
-/// Adds [`emit_sprinklers`] to the emit stage. Needs `SphPlugin`.
+/// Adds the generic emit system for [`SpiralSprinkler`]. Needs `SphPlugin`.
 #[derive(Default)]
 pub struct SprinklerPlugin;
 
 impl Plugin for SprinklerPlugin {
     fn build(&self, app: &mut App) {
-        // ParticleSpawner counts the drops queued in a step in this resource.
-        app.init_resource::<QueuedThisStep>()
-            .add_systems(SimStep, emit_sprinklers.in_set(SimSet::Emit));
+        add_emitter::<SpiralSprinkler>(app);
+    }
+}
+
+/// The sprinkler's scene section, `Plugin(kind: "sprinkler", params: (...))`; every field has
+/// the default of [`SpiralSprinkler::new`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SprinklerSection {
+    /// Where the drops leave the nozzle, `[x, y, z]` metres. Default `[0.0, 0.5, 0.0]`.
+    pub position: [f32; 3],
+    /// Nozzles, >= 1. Default `2`.
+    pub arms: u32,
+    /// Turns of the nozzle per second. Default `1.0`.
+    pub turns_per_s: f32,
+    /// Drops per second, all arms together, > 0. Default `400.0`.
+    pub rate_drops_per_s: f64,
+    /// Speed of a new drop, m/s, >= 0. Default `1.5`.
+    pub speed_m_s: f32,
+    /// Angle of the spray above the horizontal, degrees. Default `30.0`.
+    pub elevation_deg: f32,
+}
+
+impl Default for SprinklerSection {
+    fn default() -> Self {
+        Self {
+            position: [0.0, 0.5, 0.0],
+            arms: 2,
+            turns_per_s: 1.0,
+            rate_drops_per_s: 400.0,
+            speed_m_s: 1.5,
+            elevation_deg: 30.0,
+        }
+    }
+}
+
+impl SprinklerSection {
+    /// The sprinkler component (it draws no random numbers, so the seed is unused); the error
+    /// names the first bad field.
+    pub fn build(self, _seed: u64) -> Result<SpiralSprinkler, String> {
+        if !self.position.iter().all(|v| v.is_finite()) {
+            return Err(format!("`position` = {:?}: expected finite metres", self.position));
+        }
+        if self.arms == 0 {
+            return Err("`arms` = 0: expected at least one nozzle".into());
+        }
+        if !(self.rate_drops_per_s.is_finite() && self.rate_drops_per_s > 0.0) {
+            return Err(format!(
+                "`rate_drops_per_s` = {}: expected drops per second > 0",
+                self.rate_drops_per_s
+            ));
+        }
+        if !(self.speed_m_s.is_finite() && self.speed_m_s >= 0.0) {
+            return Err(format!("`speed_m_s` = {}: expected m/s >= 0", self.speed_m_s));
+        }
+        if !(self.turns_per_s.is_finite() && self.elevation_deg.is_finite()) {
+            return Err("`turns_per_s` and `elevation_deg` must be finite".into());
+        }
+        let mut s = SpiralSprinkler::new(Vec3::from(self.position), self.rate_drops_per_s);
+        s.arms = self.arms;
+        s.spin_rad_per_s = TAU * self.turns_per_s;
+        s.speed_m_s = self.speed_m_s;
+        s.elevation_rad = self.elevation_deg.to_radians();
+        Ok(s)
     }
 }
 

@@ -4,7 +4,7 @@
 //!
 //! On disk, `OUT/checkpoint/`:
 //!
-//! * `current.ron`: `(format: "rainstain-checkpoint", format_version: 1, folder: "step_0001234")`,
+//! * `current.ron`: `(format: "rainstain-checkpoint", format_version: 2, folder: "step_0001234")`,
 //!   replaced atomically as the last act of every checkpoint, so it always names a complete one;
 //! * `step_NNNNNNN/`: one checkpoint (written as `.step_NNNNNNN.tmp/` and renamed when complete;
 //!   older ones are removed after `current.ron` moved on):
@@ -29,13 +29,13 @@ use std::path::{Path, PathBuf};
 use bevy_app::App;
 use bevy_ecs::prelude::*;
 use rainstain_dirt::{DirtLedger, DirtVolume};
-use rainstain_emit::{BlockEmitter, DripLineEmitter, PointEmitter, RainEmitter};
 use rainstain_scene::Scene;
 use rainstain_sph::{ParticleCounters, ParticleLimit, SimClock};
 use rainstain_wall::WallStats;
 use serde::{Deserialize, Serialize};
 
-use crate::scene_build::{BuildError, build_app};
+use crate::registry::Registry;
+use crate::scene_build::{BuildError, build_app_with};
 use particles::ParticleRecord;
 
 /// The folder under a run's output folder that holds its checkpoint.
@@ -45,7 +45,7 @@ pub const MANIFEST_FILE: &str = "current.ron";
 /// The `format` of the manifest and of `state.ron`.
 pub const FORMAT: &str = "rainstain-checkpoint";
 /// The format version this build writes and reads.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 const STATE_FILE: &str = "state.ron";
 const SCENE_FILE: &str = "scene.ron";
 const PARTICLES_FILE: &str = "particles.bin";
@@ -114,17 +114,15 @@ pub struct SavedWall {
     pub insoluble_seeded: bool,
 }
 
-/// Every emitter, per kind, in query iteration order, with its run-time state.
+/// The components of one registered kind ([`Registry::saved`](crate::Registry::saved)), in
+/// query iteration order, each as its RON (the emitters with their generators and rate
+/// accumulators).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct SavedEmitters {
-    /// Rain emitters.
-    pub rain: Vec<RainEmitter>,
-    /// Drip lines.
-    pub drip_line: Vec<DripLineEmitter>,
-    /// Point emitters.
-    pub point: Vec<PointEmitter>,
-    /// Blocks.
-    pub block: Vec<BlockEmitter>,
+pub struct SavedComponents {
+    /// The registered kind's name.
+    pub kind: String,
+    /// Each entity's component.
+    pub components: Vec<String>,
 }
 
 /// The run loop's own bookkeeping, so that `stats.json` of a resumed run covers the whole run.
@@ -155,8 +153,8 @@ pub struct SavedState {
     pub wall_stats: WallStats,
     /// The walls, in wall order.
     pub walls: Vec<SavedWall>,
-    /// The emitters.
-    pub emitters: SavedEmitters,
+    /// The emitters (every kind the registry saves), in the registry's order.
+    pub emitters: Vec<SavedComponents>,
     /// Particles in `particles.bin`.
     pub particles: u64,
     /// Volumes after the first step in `start_<k>.ron` (0 when checkpointed before it).
@@ -201,7 +199,7 @@ impl Checkpoint {
         let walls_e = capture::walls_in_order(world);
         let (walls, volumes) = capture::capture_walls(world);
         let particles = capture::capture_particles(world, &walls_e)?;
-        let emitters = capture::capture_emitters(world);
+        let emitters = capture::capture_emitters(world)?;
         let (clock, counters, limit, ledger, wall_stats) = capture::capture_resources(world);
         Ok(Self {
             dir: PathBuf::new(),
@@ -372,9 +370,15 @@ impl Checkpoint {
         })
     }
 
-    /// A fresh app built from the saved scene with the saved state put back, ready to step.
+    /// A fresh app built from the saved scene with the saved state put back, ready to step
+    /// (the built-in kinds only: see [`restore_with`](Self::restore_with)).
     pub fn restore(&self) -> Result<App, CheckpointError> {
-        let mut app = build_app(&self.scene).map_err(|source| CheckpointError::Build {
+        self.restore_with(&Registry::standard())
+    }
+
+    /// [`restore`](Self::restore) with the kinds of `registry` (the one the run was built with).
+    pub fn restore_with(&self, registry: &Registry) -> Result<App, CheckpointError> {
+        let mut app = build_app_with(&self.scene, registry).map_err(|source| CheckpointError::Build {
             path: self.dir.join(SCENE_FILE),
             source,
         })?;

@@ -23,6 +23,7 @@ pub mod checkpoint;
 pub mod export;
 pub mod memory;
 mod plugins;
+pub mod registry;
 pub mod run;
 pub mod saved_scene;
 pub mod scene_build;
@@ -37,7 +38,8 @@ pub use rainstain_scene as scene;
 pub use rainstain_sph as sph;
 pub use rainstain_sph::{run_sim_step, step};
 pub use rainstain_wall as wall;
-pub use scene_build::{BuildError, build_app};
+pub use registry::Registry;
+pub use scene_build::{BuildError, build_app, build_app_with};
 
 /// The names most users need.
 pub mod prelude {

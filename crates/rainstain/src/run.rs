@@ -19,7 +19,8 @@ pub use outputs::OutputPlan;
 pub use stats::{KindStats, ObjectDirt, ObjectKindDirt, ObjectVolume, RunStats, object_volumes};
 
 use crate::checkpoint::{Checkpoint, CheckpointError, RunBook};
-use crate::scene_build::{BuildError, build_app};
+use crate::registry::Registry;
+use crate::scene_build::{BuildError, build_app_with};
 use stats::{RunOutcome, collect_stats, write_stats};
 
 /// Moved to [`crate::saved_scene`]; kept here for callers of `rainstain::run::scene_as_run`.
@@ -84,8 +85,17 @@ pub enum RunError {
 /// also writes a checkpoint (`OUT/checkpoint/`), as does every `checkpoint_every_s` of
 /// simulated time.
 pub fn run_scene(scene: &Scene, options: &RunOptions) -> Result<RunStats, RunError> {
+    run_scene_with(scene, options, &Registry::standard())
+}
+
+/// [`run_scene`] with the kinds of `registry` (plugin emitters and dirt models).
+pub fn run_scene_with(
+    scene: &Scene,
+    options: &RunOptions,
+    registry: &Registry,
+) -> Result<RunStats, RunError> {
     // Build first: a scene that cannot be built leaves no output folder behind.
-    let app = build_app(scene)?;
+    let app = build_app_with(scene, registry)?;
     make_dir(&options.out_dir)?;
     drive(app, scene, options, Resume::default())
 }
@@ -94,9 +104,18 @@ pub fn run_scene(scene: &Scene, options: &RunOptions) -> Result<RunStats, RunErr
 /// folder) to the end of its scene, writing outputs (and further checkpoints) into
 /// `options.out_dir`. The result is bit-identical to a run that was never interrupted.
 pub fn resume_run(from: &Path, options: &RunOptions) -> Result<RunStats, RunError> {
+    resume_run_with(from, options, &Registry::standard())
+}
+
+/// [`resume_run`] with the kinds of `registry` (the ones the run was built with).
+pub fn resume_run_with(
+    from: &Path,
+    options: &RunOptions,
+    registry: &Registry,
+) -> Result<RunStats, RunError> {
     let checkpoint = Checkpoint::read(from)?;
     make_dir(&options.out_dir)?;
-    let app = checkpoint.restore()?;
+    let app = checkpoint.restore_with(registry)?;
     let resume = Resume {
         book: checkpoint.state.run,
         from_step: Some(checkpoint.state.clock.step),

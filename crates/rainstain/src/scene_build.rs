@@ -18,6 +18,7 @@ use rainstain_sph::{DomainBox, EquationOfState, ParticleLimit, SphParams, TimeSt
 use rainstain_wall::{Wall, WallParams, WallWeightsPlugin};
 
 use crate::RainstainPlugins;
+use crate::registry::Registry;
 
 /// Why a scene could not be turned into an app.
 #[derive(Debug, thiserror::Error)]
@@ -176,8 +177,16 @@ fn emitter_seed(scene_seed: u64, index: usize) -> u64 {
 }
 
 /// Builds the app for `scene`: validates it, loads meshes, builds SDFs and spawns walls and
-/// emitters. The app is finished and ready for `rainstain::step`.
+/// emitters. The app is finished and ready for `rainstain::step`. Only the built-in kinds are
+/// known ([`Registry::standard`]); [`build_app_with`] takes more.
 pub fn build_app(scene: &Scene) -> Result<App, BuildError> {
+    build_app_with(scene, &Registry::standard())
+}
+
+/// [`build_app`] with the kinds of `registry`: the scene's `Plugin(kind: ...)` emitters and
+/// dirt models are built by the registered kinds, and the app keeps the registry (as a
+/// resource) for its checkpoints.
+pub fn build_app_with(scene: &Scene, registry: &Registry) -> Result<App, BuildError> {
     let (params, wall_params) = checked_params(scene)?;
     let domain = DomainBox::open(Vec3::from(scene.domain.min), Vec3::from(scene.domain.max));
     let meshes = object_meshes(scene)?;
@@ -196,6 +205,8 @@ pub fn build_app(scene: &Scene) -> Result<App, BuildError> {
     insert_dirt_model_params(&mut app, scene, &params);
     app.insert_resource(evaporation(scene));
     app.add_plugins(plugins_for(scene));
+    add_registered_kinds(&mut app, scene, registry)?;
+    app.insert_resource(registry.clone());
     app.finish();
     app.cleanup();
 
@@ -204,7 +215,7 @@ pub fn build_app(scene: &Scene) -> Result<App, BuildError> {
     for wall in walls {
         world.spawn(wall);
     }
-    spawn_emitters(world, scene);
+    spawn_emitters(world, scene, registry)?;
     Ok(app)
 }
 
@@ -376,8 +387,39 @@ fn evaporation(scene: &Scene) -> Evaporation {
     }
 }
 
+/// The registered dirt models the scene names, and the plugins of the registered emitter
+/// kinds it uses (once per kind).
+fn add_registered_kinds(app: &mut App, scene: &Scene, registry: &Registry) -> Result<(), BuildError> {
+    for (i, d) in scene.dirt.iter().enumerate() {
+        if let DirtModel::Plugin(p) = d {
+            let kind = registry
+                .need_dirt_model(&p.kind)
+                .map_err(|e| field_err(format!("dirt.{i}.kind"), e))?;
+            kind.build(app, &p.params)
+                .map_err(|e| field_err(format!("dirt.{i}.params"), e))?;
+        }
+    }
+    let mut added: Vec<&str> = Vec::new();
+    for (i, e) in scene.emitters.iter().enumerate() {
+        if let Emitter::Plugin(p) = e {
+            let kind = registry
+                .need_emitter(&p.kind)
+                .map_err(|e| field_err(format!("emitters.{i}.kind"), e))?;
+            if !added.contains(&kind.name) {
+                added.push(kind.name);
+                kind.add_plugin(app);
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Spawns one emitter entity per scene emitter, each with its own seed.
-fn spawn_emitters(world: &mut bevy_ecs::world::World, scene: &Scene) {
+fn spawn_emitters(
+    world: &mut bevy_ecs::world::World,
+    scene: &Scene,
+    registry: &Registry,
+) -> Result<(), BuildError> {
     for (i, e) in scene.emitters.iter().enumerate() {
         let seed = emitter_seed(scene.seed, i);
         let times = |start: f32, stop: Option<f32>| (start as f64, stop.map(|s| s as f64));
@@ -433,6 +475,11 @@ fn spawn_emitters(world: &mut bevy_ecs::world::World, scene: &Scene) {
                         .with_time(b.at_s as f64),
                 );
             }
+            Emitter::Plugin(p) => registry
+                .need_emitter(&p.kind)
+                .and_then(|kind| kind.spawn(world, &p.params, seed))
+                .map_err(|e| field_err(format!("emitters.{i}.params"), e))?,
         }
     }
+    Ok(())
 }

@@ -141,10 +141,17 @@ impl Node {
                         "{here} is a plain value (`{text}`) and has no field `{segment}`"
                     ));
                 }
-                Node::Map(_) => {
-                    return Err(format!(
-                        "{here} is a map: paths into maps are not supported"
-                    ));
+                // A plugin section's `params`: keys are strings; a key not there yet is added
+                // (the registered kind refuses a misspelt one, naming it).
+                Node::Map(entries) => {
+                    let key = format!("{segment:?}");
+                    match entries.iter().position(|(k, _)| k.render() == key) {
+                        Some(i) => &mut entries[i].1,
+                        None => {
+                            entries.push((Node::Leaf(key), Node::Leaf("()".into())));
+                            &mut entries.last_mut().expect("just pushed").1
+                        }
+                    }
                 }
                 Node::Some(_) => unreachable!("Some is looked through above"),
             };

@@ -387,6 +387,8 @@ impl Scene {
         let f = |name: &str| format!("{at}.{name}");
         let d = &self.domain;
         match e {
+            // Its registered kind validates it when the app is built.
+            Emitter::Plugin(p) => check_plugin_kind(c, &f("kind"), p),
             Emitter::Rain(r) => {
                 self.check_timing(c, at, "start_s", e);
                 c.ordered(&f("area_min"), &r.area_min, &r.area_max);
@@ -513,6 +515,8 @@ impl Scene {
                     c.positive(&f("concentration_kg_m3"), d.concentration_kg_m3);
                     c.positive(&f("transfer_per_s"), d.transfer_per_s);
                 }
+                // Its registered kind validates it when the app is built.
+                DirtModel::Plugin(p) => check_plugin_kind(c, &f("kind"), p),
             }
         }
         match self.evaporation {
@@ -609,5 +613,15 @@ mod tests {
             lo,
             hi
         ));
+    }
+}
+
+/// A plugin section names its kind.
+fn check_plugin_kind(c: &mut Checker, field: &str, p: &crate::PluginSection) {
+    if p.kind.trim().is_empty() {
+        c.fail(
+            field,
+            "names no kind: expected the name a plugin registers, e.g. `kind: \"sprinkler\"`",
+        );
     }
 }

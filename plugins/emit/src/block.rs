@@ -6,11 +6,10 @@
 use bevy_app::{App, Plugin};
 use bevy_ecs::prelude::*;
 use glam::Vec3;
-use rainstain_sph::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::rate::validate_finite;
-use crate::spawn::{ParticleSpawner, QueuedThisStep};
+use crate::emitter::{EmitStep, Emitter, add_emitter};
 
 /// An emitter entity that fills `[min, max]` with particles at the rest spacing, once: on the
 /// first step that reaches `at_s`.
@@ -104,30 +103,31 @@ impl BlockEmitter {
     }
 }
 
-/// Spawns every pending [`BlockEmitter`] whose time has come (respecting the [`ParticleLimit`]).
-/// An invalid block is skipped, with a warning.
-pub fn spawn_blocks(mut emitters: Query<&mut BlockEmitter>, mut spawner: ParticleSpawner) {
-    // The block appears on the step whose interval [now, now + dt) reaches `at_s`.
-    let end_of_step = spawner.now_s() + spawner.expected_dt_s();
-    let spacing = spawner.params().spacing_m;
-    for mut block in &mut emitters {
-        if block.done || block.at_s >= end_of_step {
-            continue;
+/// A block is due on the step whose interval [now, now + dt) reaches `at_s`, once; an invalid
+/// block is skipped, with a warning. Building the lattice waits for the ceiling's answer, so a
+/// huge block under the ceiling costs nothing.
+impl Emitter for BlockEmitter {
+    type Plan = ();
+
+    fn plan(&mut self, step: &EmitStep) -> Option<(usize, ())> {
+        if self.done || self.at_s >= step.now_s + step.dt_s {
+            return None;
         }
-        block.done = true;
-        if let Err(e) = block.validate() {
+        self.done = true;
+        if let Err(e) = self.validate() {
             eprintln!("warning: BlockEmitter does not emit: {e}");
-            continue;
+            return None;
         }
-        let v = block.velocity;
-        // Ask before building the lattice, so that a huge block under the ceiling costs nothing.
-        let wanted = lattice_count(&block, spacing);
-        let allowed = spawner.allow(wanted);
-        if allowed == 0 {
-            continue;
-        }
-        let points = block.first_lattice_points(spacing, allowed);
-        spawner.spawn(points.into_iter().map(|p| (p, v)).collect());
+        Some((lattice_count(self, step.spacing_m), ()))
+    }
+
+    fn sample(&mut self, _: (), n: usize, step: &EmitStep, out: &mut Vec<(Vec3, Vec3)>) {
+        let v = self.velocity;
+        out.extend(
+            self.first_lattice_points(step.spacing_m, n)
+                .into_iter()
+                .map(|p| (p, v)),
+        );
     }
 }
 
@@ -142,20 +142,21 @@ fn lattice_count(block: &BlockEmitter, s: f32) -> usize {
         .saturating_mul(n.z as usize)
 }
 
-/// Adds [`spawn_blocks`] to the emit stage.
+/// Adds the [`BlockEmitter`] to the emit stage ([`add_emitter`]).
 #[derive(Default)]
 pub struct BlockEmitterPlugin;
 
 impl Plugin for BlockEmitterPlugin {
     fn build(&self, app: &mut App) {
-        app.init_resource::<QueuedThisStep>()
-            .add_systems(SimStep, spawn_blocks.in_set(SimSet::Emit));
+        add_emitter::<BlockEmitter>(app);
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[allow(unused_imports)]
+    use rainstain_sph::prelude::*;
 
     #[test]
     fn block_has_the_expected_lattice() {

@@ -4,12 +4,11 @@
 use bevy_app::{App, Plugin};
 use bevy_ecs::prelude::*;
 use glam::Vec3;
-use rainstain_sph::prelude::*;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::rate::{EmissionState, EmitWindow, validate_finite, validate_rate, validate_times};
-use crate::spawn::{ParticleSpawner, QueuedThisStep};
+use crate::emitter::{EmitStep, Emitter, add_emitter};
 
 /// Drops released at `rate_drops_per_s` (along the whole segment) at uniformly random points of
 /// the segment `from`–`to`, each with velocity `velocity_m_s`. Drops start exactly on the segment.
@@ -100,40 +99,37 @@ impl DripLineEmitter {
     }
 }
 
-/// Emit stage: spawns the drops due from every valid [`DripLineEmitter`].
-pub fn emit_drip_lines(mut emitters: Query<&mut DripLineEmitter>, mut spawner: ParticleSpawner) {
-    let (now, dt) = (spawner.now_s(), spawner.expected_dt_s());
-    for mut line in &mut emitters {
-        let line = &mut *line;
-        let valid = line.validate();
-        if !line.state.check("DripLineEmitter", valid) {
-            continue;
+impl Emitter for DripLineEmitter {
+    type Plan = ();
+
+    fn plan(&mut self, step: &EmitStep) -> Option<(usize, ())> {
+        let valid = self.validate();
+        if !self.state.check("DripLineEmitter", valid) {
+            return None;
         }
-        let window = line.advance(now, dt);
-        let n = spawner.allow(window.count);
-        if n == 0 {
-            continue;
-        }
-        let mut drops = Vec::with_capacity(n);
-        line.sample_drops(n, &mut drops);
-        spawner.spawn(drops);
+        Some((self.advance(step.now_s, step.dt_s).count, ()))
+    }
+
+    fn sample(&mut self, _: (), n: usize, _: &EmitStep, out: &mut Vec<(Vec3, Vec3)>) {
+        self.sample_drops(n, out);
     }
 }
 
-/// Adds [`emit_drip_lines`] to the emit stage.
+/// Adds the [`DripLineEmitter`] to the emit stage ([`add_emitter`]).
 #[derive(Default)]
 pub struct DripLineEmitterPlugin;
 
 impl Plugin for DripLineEmitterPlugin {
     fn build(&self, app: &mut App) {
-        app.init_resource::<QueuedThisStep>()
-            .add_systems(SimStep, emit_drip_lines.in_set(SimSet::Emit));
+        add_emitter::<DripLineEmitter>(app);
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[allow(unused_imports)]
+    use rainstain_sph::prelude::*;
     use crate::test_util::*;
 
     fn gutter(rate: f32) -> DripLineEmitter {
@@ -153,7 +149,7 @@ mod tests {
         let g = gutter(400_000.0);
         let (a, b) = (g.from, g.to);
         w.spawn(g);
-        let drops = spawn_once(w, emit_drip_lines);
+        let drops = spawn_once(w, crate::emit::<DripLineEmitter>);
         assert_eq!(drops.len(), 200);
         let d = b - a;
         let mut ts = Vec::new();

@@ -10,9 +10,15 @@
 //! - [`BlockEmitter`] / [`BlockEmitterPlugin`]: a box of particles at rest spacing, once (the
 //!   dam break).
 //!
-//! [`EmitterPlugins`] adds all four. To use your own emitter, disable a plugin and add yours;
-//! [`ParticleSpawner`] is the system parameter the built-in emitters spawn through (shared
-//! particle ceiling, counters, expected time step).
+//! [`EmitterPlugins`] adds all four. Each is an [`Emitter`] (the trait says how many particles
+//! are due in a step and where they start); the one generic system [`emit`] runs the loop they
+//! share through [`ParticleSpawner`] (shared particle ceiling, counters, expected time step).
+//!
+//! **Adding an emitter**: a component, `impl Emitter` for it, and
+//! `app.add_plugins(EmitterPlugin::<MyEmitter>::default())`. To reach it from scene files,
+//! `--set` and checkpoints, register it in a `rainstain::registry::Registry`
+//! (`examples/src/sprinkler.rs` does both, `examples/examples/scene_plugins.rs` runs it from a
+//! scene file).
 //!
 //! Random emitters are reproducible: each keeps its own generator, seeded from its `seed` field,
 //! and its rate accumulator in the component, so a serialised component resumes exactly. The
@@ -50,6 +56,7 @@
 
 pub mod block;
 pub mod drip_line;
+pub mod emitter;
 pub mod group;
 pub mod point;
 pub mod rain;
@@ -58,6 +65,7 @@ pub mod spawn;
 
 pub use block::{BlockEmitter, BlockEmitterPlugin};
 pub use drip_line::{DripLineEmitter, DripLineEmitterPlugin};
+pub use emitter::{EmitStep, Emitter, EmitterEntity, EmitterPlugin, add_emitter, emit};
 pub use group::EmitterPlugins;
 pub use point::{PointEmitter, PointEmitterPlugin};
 pub use rain::{RainEmitter, RainEmitterPlugin, RainIntensity};

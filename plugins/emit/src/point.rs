@@ -3,12 +3,11 @@
 use bevy_app::{App, Plugin};
 use bevy_ecs::prelude::*;
 use glam::Vec3;
-use rainstain_sph::prelude::*;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::rate::{EmissionState, EmitWindow, validate_finite, validate_rate, validate_times};
-use crate::spawn::{ParticleSpawner, QueuedThisStep};
+use crate::emitter::{EmitStep, Emitter, add_emitter};
 
 /// Drops at `rate_drops_per_s` from `position`, each with velocity `velocity_m_s`.
 ///
@@ -124,40 +123,38 @@ fn unit_ball_point(rng: &mut impl Rng) -> Vec3 {
     Vec3::ZERO
 }
 
-/// Emit stage: spawns the drops due from every valid [`PointEmitter`].
-pub fn emit_points(mut emitters: Query<&mut PointEmitter>, mut spawner: ParticleSpawner) {
-    let (now, dt) = (spawner.now_s(), spawner.expected_dt_s());
-    for mut source in &mut emitters {
-        let source = &mut *source;
-        let valid = source.validate();
-        if !source.state.check("PointEmitter", valid) {
-            continue;
+impl Emitter for PointEmitter {
+    type Plan = EmitWindow;
+
+    fn plan(&mut self, step: &EmitStep) -> Option<(usize, EmitWindow)> {
+        let valid = self.validate();
+        if !self.state.check("PointEmitter", valid) {
+            return None;
         }
-        let window = source.advance(now, dt);
-        let n = spawner.allow(window.count);
-        if n == 0 {
-            continue;
-        }
-        let mut drops = Vec::with_capacity(n);
-        source.sample_drops(&window, n, &mut drops);
-        spawner.spawn(drops);
+        let window = self.advance(step.now_s, step.dt_s);
+        Some((window.count, window))
+    }
+
+    fn sample(&mut self, window: EmitWindow, n: usize, _: &EmitStep, out: &mut Vec<(Vec3, Vec3)>) {
+        self.sample_drops(&window, n, out);
     }
 }
 
-/// Adds [`emit_points`] to the emit stage.
+/// Adds the [`PointEmitter`] to the emit stage ([`add_emitter`]).
 #[derive(Default)]
 pub struct PointEmitterPlugin;
 
 impl Plugin for PointEmitterPlugin {
     fn build(&self, app: &mut App) {
-        app.init_resource::<QueuedThisStep>()
-            .add_systems(SimStep, emit_points.in_set(SimSet::Emit));
+        add_emitter::<PointEmitter>(app);
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[allow(unused_imports)]
+    use rainstain_sph::prelude::*;
     use crate::test_util::*;
 
     fn tap(rate: f32) -> PointEmitter {
@@ -185,7 +182,7 @@ mod tests {
         let t = tap(400_000.0).with_jitter(0.01);
         let p0 = t.position;
         w.spawn(t);
-        let drops = spawn_once(w, emit_points);
+        let drops = spawn_once(w, crate::emit::<PointEmitter>);
         assert_eq!(drops.len(), 200);
         let reach = 0.01 + 1.0 * DT_S + 1e-6;
         let mut far = 0;

@@ -4,14 +4,13 @@
 use bevy_app::{App, Plugin};
 use bevy_ecs::prelude::*;
 use glam::{Vec2, Vec3};
-use rainstain_sph::prelude::*;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::rate::{
     EmissionState, EmitWindow, mm_per_hour_to_particles_per_s, validate_finite, validate_times,
 };
-use crate::spawn::{ParticleSpawner, QueuedThisStep};
+use crate::emitter::{EmitStep, Emitter, add_emitter};
 
 /// How much rain falls.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -214,44 +213,38 @@ impl RainEmitter {
     }
 }
 
-/// Emit stage: spawns the drops due from every valid [`RainEmitter`].
-pub fn emit_rain(mut emitters: Query<&mut RainEmitter>, mut spawner: ParticleSpawner) {
-    let (now, dt, volume) = (
-        spawner.now_s(),
-        spawner.expected_dt_s(),
-        spawner.particle_volume_m3(),
-    );
-    for mut rain in &mut emitters {
-        let rain = &mut *rain;
-        let valid = rain.validate();
-        if !rain.state.check("RainEmitter", valid) {
-            continue;
+impl Emitter for RainEmitter {
+    type Plan = EmitWindow;
+
+    fn plan(&mut self, step: &EmitStep) -> Option<(usize, EmitWindow)> {
+        let valid = self.validate();
+        if !self.state.check("RainEmitter", valid) {
+            return None;
         }
-        let window = rain.advance(now, dt, volume);
-        let n = spawner.allow(window.count);
-        if n == 0 {
-            continue;
-        }
-        let mut drops = Vec::with_capacity(n);
-        rain.sample_drops(&window, n, &mut drops);
-        spawner.spawn(drops);
+        let window = self.advance(step.now_s, step.dt_s, step.particle_volume_m3);
+        Some((window.count, window))
+    }
+
+    fn sample(&mut self, window: EmitWindow, n: usize, _: &EmitStep, out: &mut Vec<(Vec3, Vec3)>) {
+        self.sample_drops(&window, n, out);
     }
 }
 
-/// Adds [`emit_rain`] to the emit stage.
+/// Adds the [`RainEmitter`] to the emit stage ([`add_emitter`]).
 #[derive(Default)]
 pub struct RainEmitterPlugin;
 
 impl Plugin for RainEmitterPlugin {
     fn build(&self, app: &mut App) {
-        app.init_resource::<QueuedThisStep>()
-            .add_systems(SimStep, emit_rain.in_set(SimSet::Emit));
+        add_emitter::<RainEmitter>(app);
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[allow(unused_imports)]
+    use rainstain_sph::prelude::*;
     use crate::rate::particle_volume_m3;
     use crate::test_util::*;
 
@@ -329,7 +322,7 @@ mod tests {
         r.intensity = RainIntensity::DropsPerSecondPerM2(400_000.0);
         let (lo, hi) = (r.area_min, r.area_max);
         w.spawn(r);
-        let drops = spawn_once(w, emit_rain);
+        let drops = spawn_once(w, crate::emit::<RainEmitter>);
         assert_eq!(drops.len(), 200);
         let band = 5.0 * DT_S;
         let (mut ymin, mut ymax) = (f32::MAX, f32::MIN);

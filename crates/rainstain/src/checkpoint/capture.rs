@@ -4,7 +4,6 @@ use bevy_ecs::component::ComponentId;
 use bevy_ecs::prelude::*;
 use rainstain_dirt::{CarriedDirt, DirtLedger, DirtVolume, SurfaceContact};
 use rainstain_dirt_insoluble::InsolubleSeeded;
-use rainstain_emit::{BlockEmitter, DripLineEmitter, PointEmitter, RainEmitter};
 use rainstain_sph::{
     Acceleration, Density, FluidParticle, ParticleCounters, ParticleLimit, Position, Pressure,
     SimClock, Velocity,
@@ -12,7 +11,8 @@ use rainstain_sph::{
 use rainstain_wall::{Wall, WallStats};
 
 use super::particles::ParticleRecord;
-use super::{CheckpointError, SavedEmitters, SavedWall};
+use super::{CheckpointError, SavedComponents, SavedWall};
+use crate::registry::Registry;
 
 /// The `Wall` entities sorted by entity. `build_app` spawns the walls first, so a rebuilt app
 /// gives them the same entities and the same index
@@ -44,19 +44,41 @@ pub fn capture_walls(world: &mut World) -> (Vec<SavedWall>, Vec<Option<DirtVolum
     (saved, volumes)
 }
 
-/// Every emitter component, per kind in query iteration order (the order its system visits
-/// them in), with its run-time state.
-pub fn capture_emitters(world: &mut World) -> SavedEmitters {
-    fn all<T: Component + Clone>(world: &mut World) -> Vec<T> {
-        let mut q = world.query::<&T>();
-        q.iter(world).cloned().collect()
+/// The registry of `world` (the app's, from `build_app_with`), or the built-in kinds.
+pub fn registry_of(world: &World) -> Registry {
+    world
+        .get_resource::<Registry>()
+        .cloned()
+        .unwrap_or_else(Registry::standard)
+}
+
+/// Every registered kind's components, in query iteration order (the order its system visits
+/// them in), with their run-time state. Refuses an emitter entity that no registered kind
+/// saves: resuming without it would not be the same run.
+pub fn capture_emitters(world: &mut World) -> Result<Vec<SavedComponents>, CheckpointError> {
+    let registry = registry_of(world);
+    let unsaved = registry.unsaved_emitters(world);
+    if let Some(&e) = unsaved.first() {
+        return Err(CheckpointError::Unsupported(format!(
+            "{} emitter entit{} (the first: {e}) of no kind the registry saves, so a resumed \
+             run would lose {}; register the emitter's kind with `Registry::emitter` (or its \
+             component with `Registry::saved`)",
+            unsaved.len(),
+            if unsaved.len() == 1 { "y" } else { "ies" },
+            if unsaved.len() == 1 { "it" } else { "them" },
+        )));
     }
-    SavedEmitters {
-        rain: all::<RainEmitter>(world),
-        drip_line: all::<DripLineEmitter>(world),
-        point: all::<PointEmitter>(world),
-        block: all::<BlockEmitter>(world),
+    let mut out = Vec::new();
+    for kind in registry.saved_kinds() {
+        let components = kind.capture(world).map_err(|e| {
+            CheckpointError::Unsupported(format!("`{}` does not serialise: {e}", kind.name))
+        })?;
+        out.push(SavedComponents {
+            kind: kind.name.to_string(),
+            components,
+        });
     }
+    Ok(out)
 }
 
 /// The components a checkpoint saves for a particle. A particle with any other component

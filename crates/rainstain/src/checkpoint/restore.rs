@@ -24,33 +24,46 @@ use bevy_ecs::change_detection::{DetectChangesMut, MAX_CHANGE_AGE, Tick};
 use bevy_ecs::prelude::*;
 use rainstain_dirt::{CarriedDirt, DirtLedger, SurfaceContact};
 use rainstain_dirt_insoluble::InsolubleSeeded;
-use rainstain_emit::{BlockEmitter, DripLineEmitter, PointEmitter, RainEmitter};
 use rainstain_sph::{
     Acceleration, Density, FluidParticle, ParticleCounters, ParticleLimit, Position, Pressure,
     SimClock, Velocity,
 };
 use rainstain_wall::{Wall, WallStats};
 
-use super::capture::walls_in_order;
+use super::capture::{registry_of, walls_in_order};
 use super::{Checkpoint, CheckpointError};
 
-/// Replaces the emitters `build_app` spawned with the saved ones, kind by kind in saved order.
-fn restore_emitters(world: &mut World, cp: &Checkpoint) {
-    fn replace<T: Component + Clone>(world: &mut World, saved: &[T]) {
-        let mut q = world.query_filtered::<Entity, With<T>>();
-        let old: Vec<Entity> = q.iter(world).collect();
-        for e in old {
-            world.despawn(e);
-        }
-        for e in saved {
-            world.spawn(e.clone());
+/// Replaces the emitters `build_app` spawned with the saved ones, kind by kind in the
+/// registry's order, each in saved order. A saved kind the registry does not know is an error
+/// (unless nothing of it was saved).
+fn restore_emitters(world: &mut World, cp: &Checkpoint) -> Result<(), CheckpointError> {
+    let registry = registry_of(world);
+    let corrupt = |reason: String| CheckpointError::Corrupt {
+        path: cp.dir.join(super::STATE_FILE),
+        reason,
+    };
+    for saved in &cp.state.emitters {
+        if !saved.components.is_empty()
+            && !registry.saved_kinds().iter().any(|k| k.name == saved.kind)
+        {
+            return Err(corrupt(format!(
+                "it saves {} `{}` emitter(s), a kind this app does not register",
+                saved.components.len(),
+                saved.kind
+            )));
         }
     }
-    let em = &cp.state.emitters;
-    replace::<RainEmitter>(world, &em.rain);
-    replace::<DripLineEmitter>(world, &em.drip_line);
-    replace::<PointEmitter>(world, &em.point);
-    replace::<BlockEmitter>(world, &em.block);
+    for kind in registry.saved_kinds() {
+        let saved = cp
+            .state
+            .emitters
+            .iter()
+            .find(|s| s.kind == kind.name)
+            .map_or(&[][..], |s| &s.components[..]);
+        kind.restore(world, saved)
+            .map_err(|e| corrupt(format!("emitters `{}`: {e}", kind.name)))?;
+    }
+    Ok(())
 }
 
 /// Gives every wall its saved volume, then its seeding marker, the way the first step did:
@@ -156,7 +169,7 @@ fn restore_particles(world: &mut World, cp: &Checkpoint, walls: &[Entity]) {
 /// `build_app` and not stepped yet.
 pub fn apply(world: &mut World, cp: &Checkpoint) -> Result<(), CheckpointError> {
     let walls = walls_in_order(world);
-    restore_emitters(world, cp);
+    restore_emitters(world, cp)?;
     restore_walls(world, cp, &walls)?;
     let s = &cp.state;
     *world.resource_mut::<SimClock>() = s.clock;

@@ -2,6 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::schema::PluginSection;
 use crate::serde_util::{struct_variant_enum, vec3};
 
 /// A dirt model (each one a swappable plugin). A scene may list several.
@@ -11,11 +12,14 @@ pub enum DirtModel {
     Insoluble(InsolubleDirt),
     /// Stain carried by the rain from the start, deposited on contact, never moving again.
     Soluble(SolubleDirt),
+    /// A dirt model of a kind a plugin registers (`rainstain::registry`).
+    Plugin(PluginSection),
 }
 
 struct_variant_enum!(DirtModel {
     Insoluble(InsolubleDirt),
     Soluble(SolubleDirt),
+    Plugin(PluginSection),
 });
 
 /// `Insoluble(...)`. Initial surface density at a point with unit normal n:

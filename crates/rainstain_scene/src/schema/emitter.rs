@@ -3,6 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::schema::PluginSection;
 use crate::serde_util::{struct_variant_enum, vec2, vec3};
 
 /// A source of water particles.
@@ -16,6 +17,8 @@ pub enum Emitter {
     Point(PointEmitter),
     /// A box filled with particles once (the dam-break block).
     Block(BlockEmitter),
+    /// An emitter of a kind a plugin registers (`rainstain::registry`).
+    Plugin(PluginSection),
 }
 
 struct_variant_enum!(Emitter {
@@ -23,6 +26,7 @@ struct_variant_enum!(Emitter {
     DripLine(DripLineEmitter),
     Point(PointEmitter),
     Block(BlockEmitter),
+    Plugin(PluginSection),
 });
 
 impl Emitter {
@@ -33,6 +37,7 @@ impl Emitter {
             Emitter::DripLine(e) => e.start_s,
             Emitter::Point(e) => e.start_s,
             Emitter::Block(e) => e.at_s,
+            Emitter::Plugin(_) => 0.0,
         }
     }
 
@@ -43,6 +48,7 @@ impl Emitter {
             Emitter::DripLine(e) => e.stop_s,
             Emitter::Point(e) => e.stop_s,
             Emitter::Block(e) => Some(e.at_s),
+            Emitter::Plugin(_) => None,
         }
     }
 }

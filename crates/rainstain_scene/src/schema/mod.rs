@@ -8,6 +8,7 @@ mod dirt;
 mod emitter;
 mod object;
 mod output;
+mod plugin;
 mod sph;
 mod wall;
 
@@ -18,6 +19,7 @@ pub use object::{
     Transform,
 };
 pub use output::{Camera, Outputs};
+pub use plugin::PluginSection;
 pub use sph::{Eos, Sph, TimeStep};
 pub use wall::{BoundaryMethod, Wall};
 

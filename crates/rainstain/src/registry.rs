@@ -1,0 +1,275 @@
+//! One place per kind: the [`Registry`] says, for every emitter and dirt model a scene can
+//! name as `Plugin(kind: "...", params: (...))`, how its section is read (parse, validate,
+//! defaults), how it is built into the app, and, for every component a checkpoint must keep
+//! (the emitters with their generators), how it is saved and restored.
+//!
+//! The built-in kinds (`Rain`, `DripLine`, `Point`, `Block`, `Insoluble`, `Soluble`) have
+//! typed sections in the scene schema; [`Registry::standard`] registers their components for
+//! checkpoints. A new kind is its own crate plus one registration line:
+//!
+//! ```ignore
+//! let registry = Registry::standard()
+//!     .emitter::<SprinklerSection, SpiralSprinkler>("sprinkler", SprinklerSection::build)
+//!     .dirt_model::<MossParams>("moss", |app, params| {
+//!         app.insert_resource(params);
+//!         app.add_plugins(MossPlugin);
+//!     });
+//! let app = rainstain::scene_build::build_app_with(&scene, &registry)?;
+//! ```
+//!
+//! It is then reachable from scene files, `--set emitters.0.params.rate_drops_per_s=800`,
+//! sweeps and checkpoints (`examples/examples/scene_plugins.rs`, tested in
+//! `examples/tests/scene_plugins.rs`). A checkpoint refuses an emitter entity whose component
+//! no registered kind saves, rather than dropping it.
+
+use std::sync::Arc;
+
+use bevy_app::App;
+use bevy_ecs::component::{Component, Mutable};
+use bevy_ecs::prelude::*;
+use rainstain_emit::{
+    BlockEmitter, DripLineEmitter, Emitter, EmitterEntity, PointEmitter, RainEmitter, add_emitter,
+};
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+
+type SpawnFn = dyn Fn(&mut World, &ron::Value, u64) -> Result<(), String> + Send + Sync;
+type AddFn = dyn Fn(&mut App) + Send + Sync;
+type BuildDirtFn = dyn Fn(&mut App, &ron::Value) -> Result<(), String> + Send + Sync;
+type CaptureFn = dyn Fn(&mut World) -> Result<Vec<String>, String> + Send + Sync;
+type RestoreFn = dyn Fn(&mut World, &[String]) -> Result<(), String> + Send + Sync;
+type HasFn = dyn Fn(&World, Entity) -> bool + Send + Sync;
+
+/// An emitter kind a scene names as `Plugin(kind: name, params: ...)`.
+#[derive(Clone)]
+pub struct EmitterKind {
+    /// The name in scenes.
+    pub name: &'static str,
+    /// Its section with every default, as RON (for `reference.ron` and `--help`).
+    pub defaults_ron: String,
+    add_plugin: Arc<AddFn>,
+    spawn: Arc<SpawnFn>,
+}
+
+/// A dirt model kind a scene names as `Plugin(kind: name, params: ...)` in `dirt`.
+#[derive(Clone)]
+pub struct DirtModelKind {
+    /// The name in scenes.
+    pub name: &'static str,
+    /// Its section with every default, as RON.
+    pub defaults_ron: String,
+    build: Arc<BuildDirtFn>,
+}
+
+/// A component a checkpoint saves on every entity that has it, and respawns on resume.
+#[derive(Clone)]
+pub struct SavedKind {
+    /// The name in `state.ron`.
+    pub name: &'static str,
+    has: Arc<HasFn>,
+    capture: Arc<CaptureFn>,
+    restore: Arc<RestoreFn>,
+}
+
+/// Every kind a scene, `--set` and a checkpoint can reach (see the module docs).
+#[derive(Resource, Clone, Default)]
+pub struct Registry {
+    emitters: Vec<EmitterKind>,
+    dirt_models: Vec<DirtModelKind>,
+    saved: Vec<SavedKind>,
+}
+
+fn defaults_of<S: Default + Serialize>() -> String {
+    ron::ser::to_string(&S::default()).unwrap_or_default()
+}
+
+/// Reads a kind's parameters: its defaults, with the fields given in `params`.
+fn read_params<S: DeserializeOwned>(params: &ron::Value) -> Result<S, String> {
+    params.clone().into_rust::<S>().map_err(|e| e.to_string())
+}
+
+impl Registry {
+    /// The built-in kinds: the four emitters' components for checkpoints.
+    pub fn standard() -> Self {
+        Self::default()
+            .saved::<RainEmitter>("rain")
+            .saved::<DripLineEmitter>("drip_line")
+            .saved::<PointEmitter>("point")
+            .saved::<BlockEmitter>("block")
+    }
+
+    /// Registers emitter kind `name`: a scene's `Plugin(kind: name, params: S)` is read as `S`
+    /// (fields left out take `S::default()`; `S` should be `#[serde(default,
+    /// deny_unknown_fields)]`), turned into the component `E` by `build` (with the emitter's
+    /// seed; an `Err` names what is wrong) and spawned; `E`'s plugin is added, and checkpoints
+    /// save every `E`.
+    pub fn emitter<S, E>(
+        mut self,
+        name: &'static str,
+        build: fn(S, u64) -> Result<E, String>,
+    ) -> Self
+    where
+        S: DeserializeOwned + Serialize + Default + 'static,
+        E: Emitter + Clone + Serialize + DeserializeOwned,
+    {
+        self.emitters.push(EmitterKind {
+            name,
+            defaults_ron: defaults_of::<S>(),
+            add_plugin: Arc::new(add_emitter::<E>),
+            spawn: Arc::new(move |world, params, seed| {
+                let emitter = build(read_params::<S>(params)?, seed)?;
+                world.spawn(emitter);
+                Ok(())
+            }),
+        });
+        self.saved::<E>(name)
+    }
+
+    /// Registers dirt model `name`: a scene's `Plugin(kind: name, params: S)` in `dirt` is read
+    /// as `S` and `build` adds the model to the app (its parameters and plugin).
+    pub fn dirt_model<S>(mut self, name: &'static str, build: fn(&mut App, S)) -> Self
+    where
+        S: DeserializeOwned + Serialize + Default + 'static,
+    {
+        self.dirt_models.push(DirtModelKind {
+            name,
+            defaults_ron: defaults_of::<S>(),
+            build: Arc::new(move |app, params| {
+                build(app, read_params::<S>(params)?);
+                Ok(())
+            }),
+        });
+        self
+    }
+
+    /// Registers component `C` for checkpoints under `name`: every entity with it is saved (its
+    /// RON, in query order) and respawned in that order on resume, replacing the ones the
+    /// rebuilt app spawned.
+    pub fn saved<C>(mut self, name: &'static str) -> Self
+    where
+        C: Component<Mutability = Mutable> + Clone + Serialize + DeserializeOwned,
+    {
+        self.saved.push(SavedKind {
+            name,
+            has: Arc::new(|world, e| world.get::<C>(e).is_some()),
+            capture: Arc::new(|world| {
+                let mut q = world.query::<&C>();
+                q.iter(world)
+                    .map(|c| ron::ser::to_string(c).map_err(|e| e.to_string()))
+                    .collect()
+            }),
+            restore: Arc::new(|world, saved| {
+                let parsed = saved
+                    .iter()
+                    .map(|text| ron::from_str::<C>(text).map_err(|e| e.to_string()))
+                    .collect::<Result<Vec<C>, String>>()?;
+                let mut q = world.query_filtered::<Entity, With<C>>();
+                let old: Vec<Entity> = q.iter(world).collect();
+                for e in old {
+                    world.despawn(e);
+                }
+                for c in parsed {
+                    world.spawn(c);
+                }
+                Ok(())
+            }),
+        });
+        self
+    }
+
+    /// The emitter kind called `name`.
+    pub fn emitter_kind(&self, name: &str) -> Option<&EmitterKind> {
+        self.emitters.iter().find(|k| k.name == name)
+    }
+
+    /// The dirt model kind called `name`.
+    pub fn dirt_model_kind(&self, name: &str) -> Option<&DirtModelKind> {
+        self.dirt_models.iter().find(|k| k.name == name)
+    }
+
+    /// The registered emitter kinds.
+    pub fn emitter_kinds(&self) -> &[EmitterKind] {
+        &self.emitters
+    }
+
+    /// The registered dirt model kinds.
+    pub fn dirt_model_kinds(&self) -> &[DirtModelKind] {
+        &self.dirt_models
+    }
+
+    /// The kinds a checkpoint saves, in the order it saves and restores them.
+    pub fn saved_kinds(&self) -> &[SavedKind] {
+        &self.saved
+    }
+
+    /// The emitter and dirt model names, for error messages.
+    fn names(kinds: impl Iterator<Item = &'static str>) -> String {
+        let names: Vec<&str> = kinds.collect();
+        if names.is_empty() {
+            "none is registered".into()
+        } else {
+            format!("registered: {}", names.join(", "))
+        }
+    }
+
+    /// The emitter kind `name`, or an error listing the registered ones.
+    pub fn need_emitter(&self, name: &str) -> Result<&EmitterKind, String> {
+        self.emitter_kind(name).ok_or_else(|| {
+            format!(
+                "no emitter kind `{name}` ({})",
+                Self::names(self.emitters.iter().map(|k| k.name))
+            )
+        })
+    }
+
+    /// The dirt model kind `name`, or an error listing the registered ones.
+    pub fn need_dirt_model(&self, name: &str) -> Result<&DirtModelKind, String> {
+        self.dirt_model_kind(name).ok_or_else(|| {
+            format!(
+                "no dirt model kind `{name}` ({})",
+                Self::names(self.dirt_models.iter().map(|k| k.name))
+            )
+        })
+    }
+
+    /// Emitter entities (marked [`EmitterEntity`]) that no saved kind covers: a checkpoint of
+    /// them would lose them.
+    pub fn unsaved_emitters(&self, world: &mut World) -> Vec<Entity> {
+        let mut q = world.query_filtered::<Entity, With<EmitterEntity>>();
+        let all: Vec<Entity> = q.iter(world).collect();
+        all.into_iter()
+            .filter(|&e| !self.saved.iter().any(|k| (k.has)(world, e)))
+            .collect()
+    }
+}
+
+impl EmitterKind {
+    /// Adds the kind's plugin.
+    pub fn add_plugin(&self, app: &mut App) {
+        (self.add_plugin)(app)
+    }
+
+    /// Reads `params` and spawns the emitter with `seed`.
+    pub fn spawn(&self, world: &mut World, params: &ron::Value, seed: u64) -> Result<(), String> {
+        (self.spawn)(world, params, seed)
+    }
+}
+
+impl DirtModelKind {
+    /// Reads `params` and adds the model to `app`.
+    pub fn build(&self, app: &mut App, params: &ron::Value) -> Result<(), String> {
+        (self.build)(app, params)
+    }
+}
+
+impl SavedKind {
+    /// The RON of every entity's component, in query order.
+    pub fn capture(&self, world: &mut World) -> Result<Vec<String>, String> {
+        (self.capture)(world)
+    }
+
+    /// Replaces the components in `world` with the saved ones.
+    pub fn restore(&self, world: &mut World, saved: &[String]) -> Result<(), String> {
+        (self.restore)(world, saved)
+    }
+}

@@ -1,0 +1,151 @@
+//! Kinds a plugin registers, run from a scene file: the sprinkler and the moss model are built
+//! from `examples/scenes/moss_sprinkler.ron`, reachable by `--set`, and a checkpoint of the run
+//! resumes bit-identically; a checkpoint refuses an emitter no registered kind saves.
+
+use bevy_ecs::prelude::*;
+use rainstain::Registry;
+use rainstain::checkpoint::{Checkpoint, RunBook};
+use rainstain::scene::Scene;
+use rainstain::scene_build::{build_app, build_app_with};
+use rainstain_examples::moss::MOSS;
+use rainstain_examples::registry::example_registry;
+use rainstain_examples::sprinkler::SpiralSprinkler;
+use rainstain_sph::SimClock;
+
+fn scene() -> Scene {
+    Scene::from_path(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenes/moss_sprinkler.ron"
+    ))
+    .expect("the example scene parses")
+}
+
+fn run_until(world: &mut World, t_s: f64) {
+    while world.resource::<SimClock>().time_s < t_s {
+        rainstain_sph::step(world).expect("the run stays finite");
+    }
+}
+
+/// Everything a checkpoint holds, as text (Rust prints floats so that they read back exactly,
+/// so equal text is equal bits).
+fn state_text(world: &mut World, scene: &Scene) -> String {
+    let cp = Checkpoint::capture(world, scene, RunBook::default(), &[]).expect("capture");
+    format!("{:?}\n{:?}\n{:?}", cp.state, cp.particles, cp.volumes)
+}
+
+#[test]
+fn the_scene_runs_both_kinds_and_resumes_bit_identically() {
+    let scene = scene();
+    let registry = example_registry();
+    let end = scene.duration_s as f64;
+
+    let mut whole = build_app_with(&scene, &registry).expect("the scene builds");
+    let world = whole.world_mut();
+    run_until(world, end);
+    let emitted: u64 = world
+        .query::<&SpiralSprinkler>()
+        .iter(world)
+        .map(|s| s.emitted)
+        .sum();
+    assert!(emitted > 100, "the sprinkler sprays: {emitted} drops");
+    let ledger = world.resource::<rainstain_dirt::DirtLedger>().clone();
+    let moss = ledger.by_name(MOSS).expect("the moss kind is registered");
+    assert!(moss.on_surface_kg > 0.0, "moss grows on the wet slab: {moss:?}");
+    assert!(moss.conservation_error < 1e-9, "{moss:?}");
+    let expected = state_text(world, &scene);
+
+    let mut first = build_app_with(&scene, &registry).unwrap();
+    run_until(first.world_mut(), 0.5 * end);
+    let dir = std::env::temp_dir().join(format!("rainstain-scene-plugins-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut cp = Checkpoint::capture(first.world_mut(), &scene, RunBook::default(), &[]).unwrap();
+    cp.write(&dir).unwrap();
+    drop(first);
+    let read = Checkpoint::read(&dir).unwrap();
+    assert!(
+        read.state
+            .emitters
+            .iter()
+            .any(|s| s.kind == "sprinkler" && s.components.len() == 1),
+        "the checkpoint saves the sprinkler: {:?}",
+        read.state.emitters
+    );
+    let mut resumed = read.restore_with(&registry).expect("the checkpoint restores");
+    let world = resumed.world_mut();
+    run_until(world, end);
+    let got = state_text(world, &scene);
+    let _ = std::fs::remove_dir_all(&dir);
+    assert!(got == expected, "the resumed run differs from the whole run");
+}
+
+#[test]
+fn a_checkpoint_refuses_an_emitter_no_registered_kind_saves() {
+    let scene = scene();
+    let mut app = build_app_with(&scene, &example_registry()).unwrap();
+    let world = app.world_mut();
+    rainstain_sph::step(world).unwrap();
+    // The same world, as seen by a registry that does not know the sprinkler.
+    world.insert_resource(Registry::standard());
+    let err = Checkpoint::capture(world, &scene, RunBook::default(), &[]).unwrap_err();
+    assert!(
+        err.to_string().contains("1 emitter entity")
+            && err.to_string().contains("no kind the registry saves"),
+        "the error says what would be lost: {err}"
+    );
+}
+
+#[test]
+fn unknown_kinds_are_errors_naming_the_field() {
+    let err = build_app(&scene()).err().expect("the standard registry has no sprinkler");
+    let text = err.to_string();
+    assert!(
+        text.contains("dirt.0.kind") && text.contains("`moss`"),
+        "the first unknown kind is named with its field: {text}"
+    );
+    let mut bad = scene();
+    bad.apply_override("emitters.0.params.arms=0").unwrap();
+    let err = build_app_with(&bad, &example_registry()).err().expect("0 arms is refused");
+    assert!(err.to_string().contains("emitters.0.params"), "{err}");
+    let mut typo = scene();
+    typo.apply_override("emitters.0.params=(rate_drop_per_s: 5.0)")
+        .unwrap_or_else(|e| panic!("{e}"));
+    let err = build_app_with(&typo, &example_registry()).err().expect("a misspelt field is refused");
+    assert!(err.to_string().contains("rate_drop_per_s"), "{err}");
+}
+
+#[test]
+fn set_reaches_a_plugin_section() {
+    let mut scene = scene();
+    scene
+        .apply_override("emitters.0.params.rate_drops_per_s=1600")
+        .expect("a path into params");
+    let mut app = build_app_with(&scene, &example_registry()).unwrap();
+    let world = app.world_mut();
+    let rates: Vec<f64> = world
+        .query::<&SpiralSprinkler>()
+        .iter(world)
+        .map(|s| s.rate_drops_per_s)
+        .collect();
+    assert_eq!(rates, vec![1600.0]);
+    // The saved scene (scene.ron, checkpoints) reads back to the same section.
+    let again = Scene::from_str(&scene.to_ron_string(), "saved").unwrap();
+    assert_eq!(again.emitters, scene.emitters);
+}
+
+#[test]
+fn every_registered_kind_documents_defaults_that_read_back() {
+    let registry = example_registry();
+    for kind in registry.emitter_kinds() {
+        let v: ron::Value = ron::from_str(&kind.defaults_ron).unwrap();
+        let mut world = World::new();
+        kind.spawn(&mut world, &v, 1)
+            .unwrap_or_else(|e| panic!("`{}` defaults: {e}", kind.name));
+    }
+    for kind in registry.dirt_model_kinds() {
+        let v: ron::Value = ron::from_str(&kind.defaults_ron).unwrap();
+        let mut app = bevy_app::App::new();
+        app.add_plugins((rainstain_sph::SphPlugin, rainstain_dirt::DirtPlugin));
+        kind.build(&mut app, &v)
+            .unwrap_or_else(|e| panic!("`{}` defaults: {e}", kind.name));
+    }
+}
