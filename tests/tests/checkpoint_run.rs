@@ -174,7 +174,10 @@ fn missing_and_corrupt_checkpoints_are_clear_errors() {
     let manifest = root.join("current.ron");
     std::fs::write(
         &manifest,
-        "(format: \"rainstain-checkpoint\", format_version: 1, folder: \"step_9999999\")",
+        format!(
+            "(format: \"rainstain-checkpoint\", format_version: {}, folder: \"step_9999999\")",
+            rainstain::checkpoint::FORMAT_VERSION
+        ),
     )
     .unwrap();
     let e = resume_err(&out);
