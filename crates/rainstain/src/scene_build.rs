@@ -193,7 +193,8 @@ pub fn build_app(scene: &Scene) -> Result<App, BuildError> {
     let h = params.support_radius_m;
     let wall_params = WallParams {
         adhesion_k_w: scene.wall.adhesion_k_w,
-        collision_friction: scene.wall.friction,
+        wall_drag_per_s: scene.wall.drag_per_s,
+        impact_friction: scene.wall.impact_friction,
         ..Default::default()
     };
     wall_params

@@ -230,9 +230,10 @@ impl Scene {
 
     fn check_wall(&self, c: &mut Checker) {
         c.non_negative("wall.adhesion_k_w", self.wall.adhesion_k_w);
-        let f = self.wall.friction;
+        c.non_negative("wall.drag_per_s", self.wall.drag_per_s);
+        let f = self.wall.impact_friction;
         if f.is_finite() && !(0.0..=1.0).contains(&f) {
-            c.fail("wall.friction", format!("must be in 0 ..= 1, got {f}"));
+            c.fail("wall.impact_friction", format!("must be in 0 ..= 1, got {f}"));
         }
     }
 

@@ -194,7 +194,7 @@ fn fixed_time_step_bounds() {
 fn wall() {
     rejects(&["wall.adhesion_k_w=-1"], "wall.adhesion_k_w", ">= 0");
     accepts(&["wall.adhesion_k_w=0"]);
-    rejects(&["wall.friction=1.5"], "wall.friction", "0 ..= 1");
+    rejects(&["wall.impact_friction=1.5"], "wall.impact_friction", "0 ..= 1");
 }
 
 #[test]

@@ -6,7 +6,11 @@
 //! moved along the normal to the skin, `x ← x + (skin − d) n`; the SDF is sampled again and the
 //! move repeated (up to [`WallParams::collision_iterations`] times) because at a corner the
 //! first move can land inside the neighbouring face or another wall. Then the velocity loses its
-//! component into the wall (and, optionally, a fraction of its tangential part).
+//! component into the wall. Only a real impact, an inward speed above
+//! [`WallParams::impact_speed_m_s`], also loses [`WallParams::impact_friction`] of its tangential
+//! part: a film pulled back in by adhesion or gravity every step comes in at `a dt`, under the
+//! threshold, so the cut stays an event per impact and does not turn into a damping of
+//! `friction/dt` (the slow drag of a film is [`crate::drag`]'s, as a rate).
 //!
 //! The test is on the end position only: a particle faster than the thinnest part of an object
 //! per step could cross it whole (the CFL time step makes that unlikely for objects thicker than
@@ -42,6 +46,14 @@ enum Outcome {
     Inside,
 }
 
+/// The tangential cut of a real impact: `friction` of the tangential velocity is removed when a
+/// particle comes in faster than `speed_m_s`.
+#[derive(Clone, Copy, Debug)]
+struct Impact {
+    speed_m_s: f32,
+    friction: f32,
+}
+
 /// Moves `x` out of the walls and removes the inward velocity; returns what happened and whether
 /// it is resolved.
 #[inline]
@@ -49,7 +61,7 @@ fn collide(
     sdfs: &[SharedSdf],
     skin: f32,
     iterations: u32,
-    friction: f32,
+    impact: Impact,
     x: &mut Vec3A,
     v: &mut Vec3A,
 ) -> (Outcome, bool) {
@@ -80,8 +92,9 @@ fn collide(
     let vn = v.dot(nn);
     if vn < 0.0 {
         *v -= nn * vn;
-        let vt = *v;
-        *v = vt * (1.0 - friction);
+        if -vn > impact.speed_m_s {
+            *v *= 1.0 - impact.friction;
+        }
     }
     // Resolved unless still inside (d < 0); within the skin but outside counts as fine.
     (outcome, d >= 0.0 || !d.is_finite())
@@ -101,7 +114,10 @@ pub fn resolve_wall_collisions(
     }
     let skin = params.spacing_m * wall_params.collision_skin_spacing.clamp(0.0, 1.0);
     let iterations = wall_params.collision_iterations.clamp(1, 64);
-    let friction = wall_params.collision_friction.clamp(0.0, 1.0);
+    let impact = Impact {
+        speed_m_s: wall_params.impact_speed_m_s.max(0.0),
+        friction: wall_params.impact_friction.clamp(0.0, 1.0),
+    };
     let a = &mut *arrays;
     // Integer counts: order-independent sums, so the result does not depend on threads.
     let (inside, skinned, unresolved) = a
@@ -110,7 +126,7 @@ pub fn resolve_wall_collisions(
         .zip(a.velocity.par_iter_mut())
         .with_min_len(1024)
         .map(|(x, v)| {
-            let (o, ok) = collide(&sdfs, skin, iterations, friction, x, v);
+            let (o, ok) = collide(&sdfs, skin, iterations, impact, x, v);
             (
                 (o == Outcome::Inside) as u64,
                 (o == Outcome::Skin) as u64,

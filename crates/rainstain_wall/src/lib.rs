@@ -12,6 +12,7 @@
 //! | `ForceSet::Boundary` | [`apply_wall_pressure`] | a += p Z_press n / ρ² |
 //! | `ForceSet::Boundary` | [`apply_wall_friction`] | a += μ_w (0 − v) Z_visc / (ρ0 ρ) |
 //! | `ForceSet::Boundary` | [`apply_wall_adhesion`] | a −= k_w Z_w n / ρ |
+//! | `IntegrateSet::Constrain` | [`apply_wall_drag`] | v_t ← v_t / (1 + c w(d) dt) |
 //! | `IntegrateSet::Constrain` | [`resolve_wall_collisions`] | nobody ends inside; [`WallStats`] |
 //!
 //! [`WallPlugin`] (a plugin group) adds them all: [`WallCollisionPlugin`] (contacts, collision)
@@ -52,6 +53,7 @@ pub mod collision;
 pub mod components;
 pub mod contacts;
 pub mod density;
+pub mod drag;
 pub mod friction;
 pub mod params;
 pub mod plugin;
@@ -64,6 +66,7 @@ pub use collision::{WallStats, particles_inside, resolve_wall_collisions};
 pub use components::Wall;
 pub use contacts::{NO_WALL, SharedSdf, WallContacts, compute_wall_contacts, nearest_wall};
 pub use density::{add_wall_density, update_wall_tables};
+pub use drag::apply_wall_drag;
 pub use friction::apply_wall_friction;
 pub use params::{WallParamError, WallParams};
 pub use plugin::{WallCollisionPlugin, WallPlugin, WallWeightsPlugin};

@@ -16,9 +16,19 @@ pub struct WallParams {
     /// A particle closer to a wall than this fraction of the rest spacing at the end of a step is
     /// put back to that distance (0 = exactly on the surface).
     pub collision_skin_spacing: f32,
-    /// Fraction of the tangential velocity removed when a particle is put back (0 = frictionless
-    /// collision, 1 = it sticks). The wall viscosity already acts on particles near the wall.
-    pub collision_friction: f32,
+    /// Tangential drag of the wall c, 1/s: within h of a wall the velocity along it is divided
+    /// by `1 + c w(d) dt` every step (implicit, see [`crate::drag`]; w = 1 in the first layer),
+    /// so a particle there slides under an acceleration a at `a/c`, whatever dt. 0 = none.
+    pub wall_drag_per_s: f32,
+    /// Fraction of the tangential velocity removed by a real impact: when the collision puts a
+    /// particle back that came in faster than [`impact_speed_m_s`](Self::impact_speed_m_s)
+    /// (0 = frictionless, 1 = it sticks). Slower contacts (a film pulled back in every step)
+    /// only lose their inward velocity.
+    pub impact_friction: f32,
+    /// The inward speed above which a collision counts as an impact, m/s. It must stay above
+    /// what adhesion or gravity give a resting particle in one step (`a dt`, ≤ 0.3 m/s in the
+    /// shipped scenes), or the cut acts every step and depends on dt again.
+    pub impact_speed_m_s: f32,
     /// How many times the collision re-samples the SDF and pushes out (corners need several).
     pub collision_iterations: u32,
     /// Samples of each wall-weight table over [0, h] (at least 2).
@@ -31,7 +41,9 @@ impl Default for WallParams {
             adhesion_k_w: 1000.0,
             wall_viscosity_mu: 0.5,
             collision_skin_spacing: 0.25,
-            collision_friction: 0.0,
+            wall_drag_per_s: 60.0,
+            impact_friction: 0.1,
+            impact_speed_m_s: 0.5,
             collision_iterations: 4,
             table_samples: 128,
         }
@@ -78,8 +90,14 @@ impl WallParams {
                 "in [0, 1]",
             );
         }
-        if !(self.collision_friction >= 0.0 && self.collision_friction <= 1.0) {
-            return err("collision_friction", self.collision_friction, "in [0, 1]");
+        if !(self.wall_drag_per_s.is_finite() && self.wall_drag_per_s >= 0.0) {
+            return err("wall_drag_per_s", self.wall_drag_per_s, "a finite number ≥ 0");
+        }
+        if !(self.impact_friction >= 0.0 && self.impact_friction <= 1.0) {
+            return err("impact_friction", self.impact_friction, "in [0, 1]");
+        }
+        if !(self.impact_speed_m_s.is_finite() && self.impact_speed_m_s >= 0.0) {
+            return err("impact_speed_m_s", self.impact_speed_m_s, "a finite number ≥ 0");
         }
         if self.collision_iterations == 0 || self.collision_iterations > 64 {
             return err(
@@ -103,10 +121,15 @@ mod tests {
     fn defaults_are_valid_and_bad_values_are_named() {
         WallParams::default().validate().unwrap();
         let bad = WallParams {
-            collision_friction: 2.0,
+            impact_friction: 2.0,
             ..Default::default()
         };
-        assert_eq!(bad.validate().unwrap_err().field, "collision_friction");
+        assert_eq!(bad.validate().unwrap_err().field, "impact_friction");
+        let bad = WallParams {
+            wall_drag_per_s: -1.0,
+            ..Default::default()
+        };
+        assert_eq!(bad.validate().unwrap_err().field, "wall_drag_per_s");
         let bad = WallParams {
             adhesion_k_w: f32::NAN,
             ..Default::default()

@@ -8,13 +8,14 @@ use crate::adhesion::apply_wall_adhesion;
 use crate::collision::{WallStats, resolve_wall_collisions};
 use crate::contacts::{WallContacts, compute_wall_contacts};
 use crate::density::{add_wall_density, update_wall_tables};
+use crate::drag::apply_wall_drag;
 use crate::friction::apply_wall_friction;
 use crate::params::WallParams;
 use crate::pressure::apply_wall_pressure;
 use crate::tables::WallTables;
 
-/// Wall contacts (distance and normal per particle, in `GridSet::Boundary`) and the collision
-/// (in `IntegrateSet::Constrain`). Every boundary method needs it: it is what keeps particles
+/// Wall contacts (distance and normal per particle, in `GridSet::Boundary`), the wall drag and
+/// the collision (in `IntegrateSet::Constrain`). Every boundary method needs it: it is what keeps particles
 /// out of objects.
 #[derive(Default)]
 pub struct WallCollisionPlugin;
@@ -28,7 +29,9 @@ impl Plugin for WallCollisionPlugin {
             SimStep,
             (
                 compute_wall_contacts.in_set(GridSet::Boundary),
-                resolve_wall_collisions.in_set(IntegrateSet::Constrain),
+                (apply_wall_drag, resolve_wall_collisions)
+                    .chain()
+                    .in_set(IntegrateSet::Constrain),
             ),
         );
     }

@@ -46,7 +46,7 @@ pub struct Scene {
     pub resolution: Resolution,
     /// The fluid (SPH) parameters.
     pub sph: Sph,
-    /// How the fluid meets the objects: boundary method, adhesion, friction.
+    /// How the fluid meets the objects: boundary method, adhesion, drag, impact friction.
     pub wall: Wall,
     /// The static objects rain falls on. Default: none.
     pub objects: Vec<Object>,

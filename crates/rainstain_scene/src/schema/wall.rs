@@ -13,9 +13,15 @@ pub struct Wall {
     /// `100` (weak, well under g) with `10000` (strong, several g). Must be >= 0. Default `1000.0`,
     /// between the two.
     pub adhesion_k_w: f32,
-    /// Fraction of a particle's tangential velocity removed when it is pushed back out of an
-    /// object or the ground (0 = free slip, 1 = sticks). 0 ..= 1. Default `0.1`.
-    pub friction: f32,
+    /// The wall's tangential drag c, 1/s, >= 0: within h of an object the velocity along its
+    /// surface is divided by `1 + c w(d) dt` each step (implicit; w = 1 in the first layer,
+    /// 0 at h), so water there slides under an acceleration a at about `a / c` whatever the
+    /// time step (g / c = 0.16 m/s down a vertical wall at the default). Default `60.0`.
+    pub drag_per_s: f32,
+    /// Fraction of the tangential velocity removed when a particle hits an object or the ground
+    /// (comes in faster than 0.5 m/s; slower contacts lose only their inward velocity).
+    /// 0 ..= 1. Default `0.1`.
+    pub impact_friction: f32,
 }
 
 impl Default for Wall {
@@ -23,7 +29,8 @@ impl Default for Wall {
         Self {
             boundary: BoundaryMethod::default(),
             adhesion_k_w: 1000.0,
-            friction: 0.1,
+            drag_per_s: 60.0,
+            impact_friction: 0.1,
         }
     }
 }
