@@ -174,10 +174,26 @@ mod tests {
             "{:?}",
             a.position[0]
         );
-        assert_eq!(a.velocity[0], Vec3A::new(1.0, 0.0, 0.0));
+        // An impact (2 m/s inward): the inward part goes, and impact_friction of the rest.
+        let keep = 1.0 - WallParams::default().impact_friction;
+        assert_eq!(a.velocity[0], Vec3A::new(keep, 0.0, 0.0));
         let s = *world.resource::<WallStats>();
         assert_eq!(s.penetrations_corrected, 1);
         assert_eq!(s.unresolved, 0);
+    }
+
+    #[test]
+    fn a_slow_contact_keeps_its_tangential_velocity() {
+        // A film particle pulled back into the skin at a dt: no impact, no tangential cut.
+        let mut world = world_on_floor(&[Vec3::new(0.0, 0.01, 0.0)]);
+        {
+            let mut a = world.resource_mut::<FluidArrays>();
+            a.position[0] = Vec3A::new(0.0, 0.001, 0.0);
+            a.velocity[0] = Vec3A::new(0.3, -0.1, 0.0);
+        }
+        run_system(&mut world, resolve_wall_collisions);
+        let a = world.resource::<FluidArrays>();
+        assert_eq!(a.velocity[0], Vec3A::new(0.3, 0.0, 0.0));
     }
 
     #[test]
