@@ -36,7 +36,9 @@ fn drip_line_washes_a_stripe_and_deposits_at_the_foot() {
         .get::<rainstain_dirt::DirtVolume>(wall)
         .unwrap()
         .clone();
-    let report = run_checked(world, 1.6);
+    // 2.2 s: with the wall drag (water slides at ~0.3 m/s, not freely) the first water reaches
+    // the foot after about a second.
+    let report = run_checked(world, 2.2);
 
     let region = |v: &rainstain_dirt::DirtVolume, lo: Vec3, hi: Vec3| {
         let c = v.channel(INSOLUBLE).unwrap();

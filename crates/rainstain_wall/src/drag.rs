@@ -13,7 +13,7 @@
 //!
 //! Implicit, it never reverses the velocity, and its fixed point does not depend on dt: a
 //! particle in the first layer sliding under a tangential acceleration a_t reaches
-//! `v = a_t / c` exactly (g/c ≈ 0.16 m/s down a vertical wall at c = 60 1/s), whatever the step.
+//! `v = a_t / c` exactly (g/c ≈ 0.33 m/s down a vertical wall at c = 30 1/s), whatever the step.
 //! It replaces the old per-step cut of the tangential velocity in the collision, which acted as
 //! a damping of `friction/dt` and so halved the terminal speed when dt halved. The normal
 //! component is untouched: pressure, adhesion and the collision own it.

@@ -41,7 +41,7 @@ impl Default for WallParams {
             adhesion_k_w: 1000.0,
             wall_viscosity_mu: 0.5,
             collision_skin_spacing: 0.25,
-            wall_drag_per_s: 60.0,
+            wall_drag_per_s: 30.0,
             impact_friction: 0.1,
             impact_speed_m_s: 0.5,
             collision_iterations: 4,

@@ -21,7 +21,7 @@ pub const BOX_RAIN: &str = r#"(
     resolution: (sdf_nodes: 24),
     sph: (spacing_m: 0.02, support_radius_m: 0.04,
           time_step: Adaptive(cfl: 0.4, max_dt_s: 0.002), max_particles: 20000),
-    wall: (boundary: WallWeights, adhesion_k_w: 1000.0, drag_per_s: 60.0, impact_friction: 0.1),
+    wall: (boundary: WallWeights, adhesion_k_w: 1000.0, drag_per_s: 30.0, impact_friction: 0.1),
     objects: [(name: "box", shape: Box(min: [-0.1, 0.0, -0.1], max: [0.1, 0.2, 0.1]))],
     ground: (height_m: 0.0),
     emitters: [

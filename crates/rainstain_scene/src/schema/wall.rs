@@ -16,7 +16,7 @@ pub struct Wall {
     /// The wall's tangential drag c, 1/s, >= 0: within h of an object the velocity along its
     /// surface is divided by `1 + c w(d) dt` each step (implicit; w = 1 in the first layer,
     /// 0 at h), so water there slides under an acceleration a at about `a / c` whatever the
-    /// time step (g / c = 0.16 m/s down a vertical wall at the default). Default `60.0`.
+    /// time step (g / c = 0.33 m/s down a vertical wall at the default). Default `30.0`.
     pub drag_per_s: f32,
     /// Fraction of the tangential velocity removed when a particle hits an object or the ground
     /// (comes in faster than 0.5 m/s; slower contacts lose only their inward velocity).
@@ -29,7 +29,7 @@ impl Default for Wall {
         Self {
             boundary: BoundaryMethod::default(),
             adhesion_k_w: 1000.0,
-            drag_per_s: 60.0,
+            drag_per_s: 30.0,
             impact_friction: 0.1,
         }
     }
