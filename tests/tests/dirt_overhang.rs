@@ -46,7 +46,9 @@ fn underside_of_an_overhang_is_stained_like_its_top() {
         40.0,
         1.0,
     );
-    let report = run_checked(world, 1.6);
+    // 2.6 s: with the wall drag the water needs about a second to reach the underside, which
+    // then gathers stain for as long as the top did before.
+    let report = run_checked(world, 2.6);
     let v = world.get::<DirtVolume>(sphere).unwrap();
     let top = band(v, centre, radius, 0.2, 0.8);
     let under = band(v, centre, radius, -0.8, -0.2);
