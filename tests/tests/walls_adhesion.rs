@@ -201,7 +201,8 @@ fn sphere_leave_angles(k_w: f32, t: f64) -> (f32, f32) {
 
 #[test]
 fn water_follows_a_sphere_further_round_with_strong_adhesion() {
-    let t = 0.5;
+    // 1 s: the wall drag (0.33 m/s down a wall) lets the water get round in about that time.
+    let t = 1.0;
     let (weak_med, weak_p90) = sphere_leave_angles(100.0, t);
     let (strong_med, strong_p90) = sphere_leave_angles(10000.0, t);
     eprintln!(
