@@ -55,6 +55,7 @@ pub mod contacts;
 pub mod density;
 pub mod drag;
 pub mod friction;
+pub mod leaks;
 pub mod params;
 pub mod plugin;
 pub mod pressure;

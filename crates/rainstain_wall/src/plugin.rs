@@ -29,9 +29,12 @@ impl Plugin for WallCollisionPlugin {
             SimStep,
             (
                 compute_wall_contacts.in_set(GridSet::Boundary),
-                (apply_wall_drag, resolve_wall_collisions)
+                // Before the domain clamp: the leak check reads the step's path as v dt. The
+                // drag acts on the velocity after it.
+                (resolve_wall_collisions, apply_wall_drag)
                     .chain()
-                    .in_set(IntegrateSet::Constrain),
+                    .in_set(IntegrateSet::Constrain)
+                    .before(rainstain_sph::domain::constrain_to_domain),
             ),
         );
     }

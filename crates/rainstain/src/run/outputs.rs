@@ -42,7 +42,7 @@ impl OutputPlan {
     /// Writes the end outputs of the run (renders, meshes, volumes, `scene.ron`) and returns
     /// the names of the files written.
     pub fn write_end(&self, end: Vec<ObjectVolume>) -> Result<Vec<String>, RunError> {
-        let surfaces = dirty_surfaces(end)?;
+        let surfaces = dirty_surfaces(end, self.scene.outputs.dense_mesh)?;
         let files = write_outputs(&self.scene, &self.dir, &surfaces, &self.palette)?;
         // The scene as run, so `rainstain render` can rebuild the meshes.
         let scene_path = self.dir.join("scene.ron");
@@ -64,7 +64,7 @@ impl OutputPlan {
     /// A time-lapse frame: the first camera's view of the dirt now, as
     /// `timelapse/<camera>_<milliseconds>.png`.
     pub fn write_timelapse_frame(&self, world: &mut World, time_s: f64) -> Result<(), RunError> {
-        let surfaces = dirty_surfaces(object_volumes(world))?;
+        let surfaces = dirty_surfaces(object_volumes(world), false)?;
         if surfaces.is_empty() {
             return Ok(());
         }
@@ -97,13 +97,13 @@ impl OutputPlan {
 }
 
 /// The mesh objects' dirty surfaces, for rendering and export (walls without a mesh have none).
-fn dirty_surfaces(volumes: Vec<ObjectVolume>) -> Result<Vec<DirtySurface>, RunError> {
+fn dirty_surfaces(volumes: Vec<ObjectVolume>, dense: bool) -> Result<Vec<DirtySurface>, RunError> {
     let mut surfaces = Vec::new();
     for (name, mesh, volume) in volumes {
         if let Some(mesh) = mesh {
             let mut m = (*mesh).clone();
             m.name = name;
-            surfaces.push(dirty_surface(&m, volume)?);
+            surfaces.push(dirty_surface(&m, volume, dense)?);
         }
     }
     Ok(surfaces)

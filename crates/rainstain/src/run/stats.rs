@@ -75,6 +75,8 @@ pub struct RunStats {
     pub penetrations_corrected: u64,
     /// Particles inside any object at the end (should be 0).
     pub particles_inside_at_end: usize,
+    /// Particles whose step went through a wall, caught and put back (should be 0).
+    pub particles_through_walls: u64,
     /// A NaN, infinity or blow-up stopped the run.
     pub nan_detected: bool,
     /// The run was interrupted before the scene's duration.
@@ -150,6 +152,7 @@ pub fn collect_stats(world: &mut World, scene: &rainstain_scene::Scene, run: &Ru
         particles_left_domain: counters.left_domain,
         penetrations_corrected: wall_stats.penetrations_corrected,
         particles_inside_at_end: inside,
+        particles_through_walls: wall_stats.particles_through_walls,
         nan_detected: run.sim_failed || world.resource::<SimHealth>().error.is_some(),
         interrupted: run.interrupted,
         particle_ceiling_reached: world.resource::<ParticleLimit>().reached,
