@@ -235,7 +235,8 @@ fn checked_params(scene: &Scene) -> Result<(SphParams, WallParams), BuildError> 
         .map_err(|e| field_err(format!("sph.{}", e.field), e.to_string()))?;
     let wall_params = WallParams {
         adhesion_k_w: scene.wall.adhesion_k_w,
-        collision_friction: scene.wall.friction,
+        wall_drag_per_s: scene.wall.drag_per_s,
+        impact_friction: scene.wall.impact_friction,
         ..Default::default()
     };
     wall_params
