@@ -230,9 +230,10 @@ impl Scene {
 
     fn check_wall(&self, c: &mut Checker) {
         c.non_negative("wall.adhesion_k_w", self.wall.adhesion_k_w);
-        let f = self.wall.friction;
+        c.non_negative("wall.drag_per_s", self.wall.drag_per_s);
+        let f = self.wall.impact_friction;
         if f.is_finite() && !(0.0..=1.0).contains(&f) {
-            c.fail("wall.friction", format!("must be in 0 ..= 1, got {f}"));
+            c.fail("wall.impact_friction", format!("must be in 0 ..= 1, got {f}"));
         }
     }
 
@@ -387,6 +388,8 @@ impl Scene {
         let f = |name: &str| format!("{at}.{name}");
         let d = &self.domain;
         match e {
+            // Its registered kind validates it when the app is built.
+            Emitter::Plugin(p) => check_plugin_kind(c, &f("kind"), p),
             Emitter::Rain(r) => {
                 self.check_timing(c, at, "start_s", e);
                 c.ordered(&f("area_min"), &r.area_min, &r.area_max);
@@ -513,6 +516,8 @@ impl Scene {
                     c.positive(&f("concentration_kg_m3"), d.concentration_kg_m3);
                     c.positive(&f("transfer_per_s"), d.transfer_per_s);
                 }
+                // Its registered kind validates it when the app is built.
+                DirtModel::Plugin(p) => check_plugin_kind(c, &f("kind"), p),
             }
         }
         match self.evaporation {
@@ -615,5 +620,15 @@ mod tests {
             lo,
             hi
         ));
+    }
+}
+
+/// A plugin section names its kind.
+fn check_plugin_kind(c: &mut Checker, field: &str, p: &crate::PluginSection) {
+    if p.kind.trim().is_empty() {
+        c.fail(
+            field,
+            "names no kind: expected the name a plugin registers, e.g. `kind: \"sprinkler\"`",
+        );
     }
 }

@@ -8,13 +8,14 @@ use crate::adhesion::apply_wall_adhesion;
 use crate::collision::{WallStats, resolve_wall_collisions};
 use crate::contacts::{WallContacts, compute_wall_contacts};
 use crate::density::{add_wall_density, update_wall_tables};
+use crate::drag::apply_wall_drag;
 use crate::friction::apply_wall_friction;
 use crate::params::WallParams;
 use crate::pressure::apply_wall_pressure;
 use crate::tables::WallTables;
 
-/// Wall contacts (distance and normal per particle, in `GridSet::Boundary`) and the collision
-/// (in `IntegrateSet::Constrain`). Every boundary method needs it: it is what keeps particles
+/// Wall contacts (distance and normal per particle, in `GridSet::Boundary`), the wall drag and
+/// the collision (in `IntegrateSet::Constrain`). Every boundary method needs it: it is what keeps particles
 /// out of objects.
 #[derive(Default)]
 pub struct WallCollisionPlugin;
@@ -28,8 +29,10 @@ impl Plugin for WallCollisionPlugin {
             SimStep,
             (
                 compute_wall_contacts.in_set(GridSet::Boundary),
-                // Before the domain clamp: the leak check reads the step's path as v dt.
-                resolve_wall_collisions
+                // Before the domain clamp: the leak check reads the step's path as v dt. The
+                // drag acts on the velocity after it.
+                (resolve_wall_collisions, apply_wall_drag)
+                    .chain()
                     .in_set(IntegrateSet::Constrain)
                     .before(rainstain_sph::domain::constrain_to_domain),
             ),
