@@ -6,7 +6,11 @@
 //! moved along the normal to the skin, `x ← x + (skin − d) n`; the SDF is sampled again and the
 //! move repeated (up to [`WallParams::collision_iterations`] times) because at a corner the
 //! first move can land inside the neighbouring face or another wall. Then the velocity loses its
-//! component into the wall (and, optionally, a fraction of its tangential part).
+//! component into the wall. Only a real impact, an inward speed above
+//! [`WallParams::impact_speed_m_s`], also loses [`WallParams::impact_friction`] of its tangential
+//! part: a film pulled back in by adhesion or gravity every step comes in at `a dt`, under the
+//! threshold, so the cut stays an event per impact and does not turn into a damping of
+//! `friction/dt` (the slow drag of a film is [`crate::drag`]'s, as a rate).
 //!
 //! Before that, the path of the step is checked ([`crate::leaks`]): a particle whose step went
 //! through a wall (crossed it whole, or ended past its middle, where the push out would exit on the
@@ -48,6 +52,14 @@ enum Outcome {
     Inside,
 }
 
+/// The tangential cut of a real impact: `friction` of the tangential velocity is removed when a
+/// particle comes in faster than `speed_m_s`.
+#[derive(Clone, Copy, Debug)]
+struct Impact {
+    speed_m_s: f32,
+    friction: f32,
+}
+
 /// Moves `x` out of the walls and removes the inward velocity; returns what happened and whether
 /// it is resolved. `first` is the nearest wall's `(distance, normal)` at `x`.
 #[inline]
@@ -55,7 +67,7 @@ fn collide(
     sdfs: &[SharedSdf],
     skin: f32,
     iterations: u32,
-    friction: f32,
+    impact: Impact,
     first: (f32, Vec3),
     x: &mut Vec3A,
     v: &mut Vec3A,
@@ -87,8 +99,9 @@ fn collide(
     let vn = v.dot(nn);
     if vn < 0.0 {
         *v -= nn * vn;
-        let vt = *v;
-        *v = vt * (1.0 - friction);
+        if -vn > impact.speed_m_s {
+            *v *= 1.0 - impact.friction;
+        }
     }
     // Resolved unless still inside (d < 0); within the skin but outside counts as fine.
     (outcome, d >= 0.0 || !d.is_finite())
@@ -111,7 +124,10 @@ pub fn resolve_wall_collisions(
     }
     let skin = params.spacing_m * wall_params.collision_skin_spacing.clamp(0.0, 1.0);
     let iterations = wall_params.collision_iterations.clamp(1, 64);
-    let friction = wall_params.collision_friction.clamp(0.0, 1.0);
+    let impact = Impact {
+        speed_m_s: wall_params.impact_speed_m_s.max(0.0),
+        friction: wall_params.impact_friction.clamp(0.0, 1.0),
+    };
     let dt = clock.dt_s;
     let check = PathCheck {
         min_step_m: 0.25 * params.spacing_m,
@@ -145,7 +161,7 @@ pub fn resolve_wall_collisions(
                 first = (d, n);
                 leaked = true;
             }
-            let (o, ok) = collide(&sdfs, skin, iterations, friction, first, x, v);
+            let (o, ok) = collide(&sdfs, skin, iterations, impact, first, x, v);
             (
                 (o == Outcome::Inside) as u64,
                 (o == Outcome::Skin) as u64,
@@ -198,10 +214,26 @@ mod tests {
             "{:?}",
             a.position[0]
         );
-        assert_eq!(a.velocity[0], Vec3A::new(1.0, 0.0, 0.0));
+        // An impact (2 m/s inward): the inward part goes, and impact_friction of the rest.
+        let keep = 1.0 - WallParams::default().impact_friction;
+        assert_eq!(a.velocity[0], Vec3A::new(keep, 0.0, 0.0));
         let s = *world.resource::<WallStats>();
         assert_eq!(s.penetrations_corrected, 1);
         assert_eq!(s.unresolved, 0);
+    }
+
+    #[test]
+    fn a_slow_contact_keeps_its_tangential_velocity() {
+        // A film particle pulled back into the skin at a dt: no impact, no tangential cut.
+        let mut world = world_on_floor(&[Vec3::new(0.0, 0.01, 0.0)]);
+        {
+            let mut a = world.resource_mut::<FluidArrays>();
+            a.position[0] = Vec3A::new(0.0, 0.001, 0.0);
+            a.velocity[0] = Vec3A::new(0.3, -0.1, 0.0);
+        }
+        run_system(&mut world, resolve_wall_collisions);
+        let a = world.resource::<FluidArrays>();
+        assert_eq!(a.velocity[0], Vec3A::new(0.3, 0.0, 0.0));
     }
 
     #[test]
