@@ -61,6 +61,7 @@ mod image;
 mod masks;
 mod obj;
 mod palette;
+mod particles;
 mod ply;
 mod png_out;
 mod raster;
@@ -77,6 +78,7 @@ pub use font::{GLYPH_PX, draw_text, text_size};
 pub use gltf::{GlbImage, GlbObject, encode_glb, gltf_attribute_name, write_glb};
 pub use image::RgbImage;
 pub use palette::{DirtPalette, ResolvedPalette, Saturation};
+pub use particles::{ParticleFrame, write_particle_frame_ply};
 pub use ply::{ply_property_name, write_mesh_ply, write_points_ply};
 pub use png_out::{
     SheetStyle, comparison_sheet, encode_png, write_comparison_png, write_png, write_png_to,

@@ -81,16 +81,30 @@ impl OutputPlan {
         Ok(())
     }
 
-    /// The particles now, as `particles/step_<n>.ply`.
+    /// The particles now, as `particles/step_<n>.ply`: time, step, and per particle position,
+    /// velocity, density and id (see `rainstain_output::write_particle_frame_ply`).
     pub fn write_particles(&self, world: &World, step: u64) -> Result<(), RunError> {
         let a = world.resource::<FluidArrays>();
-        let points: Vec<glam::Vec3> = a.position.iter().map(|p| glam::Vec3::from(*p)).collect();
+        let time_s = world.resource::<rainstain_sph::SimClock>().time_s;
+        let positions: Vec<glam::Vec3> = a.position.iter().map(|p| glam::Vec3::from(*p)).collect();
+        let velocities: Vec<glam::Vec3> = a.velocity.iter().map(|v| glam::Vec3::from(*v)).collect();
+        let ids: Vec<(u32, u32)> = a
+            .entity
+            .iter()
+            .map(|e| (e.index_u32(), e.generation().to_bits()))
+            .collect();
         let sub = self.dir.join("particles");
         super::make_dir(&sub)?;
-        rainstain_output::write_points_ply(
+        rainstain_output::write_particle_frame_ply(
             &sub.join(format!("step_{step:07}.ply")),
-            &points,
-            None,
+            &rainstain_output::ParticleFrame {
+                time_s,
+                step,
+                positions: &positions,
+                velocities: &velocities,
+                densities: &a.density,
+                ids: &ids,
+            },
         )?;
         Ok(())
     }
