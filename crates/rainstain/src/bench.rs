@@ -2,6 +2,9 @@
 //!
 //! The scene matches the salva3d and SPlisHSPlasH peer runs: spacing 0.02 m, h = 0.04 m, a
 //! cubic column in the (x, z)-min corner of a tank four columns long and one column deep.
+//! [`scene`] times any scene's steps instead, stage by stage.
+
+pub mod scene;
 
 use std::time::Instant;
 

@@ -12,7 +12,7 @@ use std::time::Instant;
 use bevy_ecs::prelude::*;
 use rainstain_dirt::DirtVolume;
 use rainstain_scene::Scene;
-use rainstain_sph::{FluidArrays, SimClock};
+use rainstain_sph::{FluidArrays, SimClock, StageTimings};
 
 pub use cadence::{Cadence, Cadences};
 pub use outputs::OutputPlan;
@@ -127,6 +127,8 @@ struct Bookkeeping {
     start: Instant,
     before: RunBook,
     particle_steps: f64,
+    /// Wall seconds in steps and the outputs between them (this process's part of the run).
+    step_wall_s: f64,
     after_first: Option<Vec<ObjectVolume>>,
 }
 
@@ -136,6 +138,7 @@ impl Bookkeeping {
             start: Instant::now(),
             before: resume.book,
             particle_steps: resume.book.particle_steps,
+            step_wall_s: 0.0,
             after_first: saved_start(world, resume)?,
         })
     }
@@ -145,6 +148,15 @@ impl Bookkeeping {
         self.particle_steps += world.resource::<FluidArrays>().len() as f64;
         if self.after_first.is_none() {
             self.after_first = Some(object_volumes(world));
+        }
+    }
+
+    /// Books the wall time of a step that started at `step_start` and whose outputs started
+    /// at `outputs_start` (the outputs' part goes to the `outputs` stage).
+    fn time_step(&mut self, world: &mut World, step_start: Instant, outputs_start: Instant) {
+        self.step_wall_s += step_start.elapsed().as_secs_f64();
+        if let Some(mut timings) = world.get_resource_mut::<StageTimings>() {
+            timings.seconds.outputs += outputs_start.elapsed().as_secs_f64();
         }
     }
 
@@ -254,13 +266,16 @@ fn drive(
         {
             break Stop::Interrupted;
         }
+        let step_start = Instant::now();
         if let Err(e) = rainstain_sph::step(world) {
             break Stop::Failed(e);
         }
         book.after_step(world);
+        let outputs_start = Instant::now();
         if let Some(d) = write_due(world, &plan, &mut cadences, &book, duration)? {
             checkpoint_dir = Some(d);
         }
+        book.time_step(world, step_start, outputs_start);
         progress.maybe(world, duration, &book);
     };
     if matches!(stop, Stop::Interrupted) {
@@ -289,6 +304,7 @@ fn finish(
         &RunOutcome {
             wall_s,
             particle_steps: book.particle_steps,
+            step_wall_s: book.step_wall_s,
             sim_failed: matches!(stop, Stop::Failed(_)),
             interrupted: matches!(stop, Stop::Interrupted),
             resumed_from_step,

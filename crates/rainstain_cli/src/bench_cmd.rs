@@ -38,6 +38,17 @@ pub struct BenchArgs {
     /// SDF nodes along the longest side for `--which sdf`.
     #[arg(long, default_value_t = 128)]
     pub sdf_nodes: u32,
+    /// Times this scene's steps (walls, dirt and all) instead of `--which`: one JSON line per
+    /// run with the per-stage breakdown, plus a median line when --repeat > 1.
+    #[arg(long, value_name = "SCENE.ron")]
+    pub scene: Option<std::path::PathBuf>,
+    /// With --scene: overrides a scene field, as `rainstain run --set` (repeatable).
+    #[arg(long = "set", value_name = "PATH=VALUE", requires = "scene")]
+    pub sets: Vec<String>,
+    /// With --scene: time the steps covering this much simulated time (seconds) instead of
+    /// --steps.
+    #[arg(long, value_name = "SECONDS", requires = "scene")]
+    pub sim_time: Option<f64>,
 }
 
 /// The benchmarks of `rainstain bench`.
@@ -126,7 +137,7 @@ fn bench_boundary() -> Result<(), String> {
 
 /// Prints one line to stdout; a closed pipe (`rainstain bench | head -1`) ends the output
 /// quietly instead of panicking.
-fn print_line(line: &str) -> Result<(), String> {
+pub fn print_line(line: &str) -> Result<(), String> {
     use std::io::Write;
     match writeln!(std::io::stdout(), "{line}") {
         Ok(()) => Ok(()),
@@ -137,6 +148,9 @@ fn print_line(line: &str) -> Result<(), String> {
 
 /// Runs the chosen benchmarks and prints JSON lines.
 pub fn run(args: &BenchArgs) -> Result<(), String> {
+    if let Some(path) = &args.scene {
+        return crate::bench_scene_cmd::run(path, args);
+    }
     if matches!(args.which, Which::Sdf | Which::All) {
         bench_sdf(args)?;
     }

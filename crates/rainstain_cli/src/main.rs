@@ -2,6 +2,7 @@
 
 mod allocator;
 mod bench_cmd;
+mod bench_scene_cmd;
 mod render_cmd;
 mod run_cmd;
 

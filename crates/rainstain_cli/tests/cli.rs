@@ -76,6 +76,28 @@ fn default_scene_writes_every_output_and_can_be_rerendered() {
         assert!(stats.get(key).is_some(), "stats.json lacks {key}");
     }
     assert!(stats["particles_emitted"].as_u64().unwrap() > 0);
+    // Where the step time went: every stage present and spent (the time-lapse frames are
+    // outputs), their sum within the steps' time, which is within the run's.
+    let step_wall_s = stats["step_wall_s"].as_f64().unwrap();
+    let mut stage_sum = 0.0;
+    for stage in [
+        "emit",
+        "grid",
+        "density",
+        "forces",
+        "integrate",
+        "dirt",
+        "outputs",
+    ] {
+        let s = stats["stage_wall_s"][stage].as_f64();
+        assert!(s.is_some_and(|s| s > 0.0), "stage {stage}: {s:?}");
+        stage_sum += s.unwrap();
+    }
+    assert!(
+        stage_sum <= step_wall_s,
+        "stages {stage_sum} s > steps {step_wall_s} s"
+    );
+    assert!(step_wall_s <= stats["wall_s"].as_f64().unwrap());
     assert_eq!(stats["particles_inside_at_end"].as_u64(), Some(0));
     assert_eq!(stats["nan_detected"].as_bool(), Some(false));
     for kind in ["insoluble", "soluble"] {

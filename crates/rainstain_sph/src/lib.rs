@@ -6,6 +6,9 @@
 //! [`FluidArrays`] sorted by cell, so that the neighbour loops of the density and force stages
 //! run over contiguous memory with rayon; the integrate stage writes the results back.
 //!
+//! [`StageTimings`] gathers the wall time of each stage (timer systems between the stages; the
+//! simulation never reads it).
+//!
 //! Results do not depend on the number of threads: every per-particle sum is computed by one
 //! thread in a fixed neighbour order, and the schedule runs its systems in a fixed order.
 //!
@@ -46,6 +49,7 @@ pub mod pressure;
 pub mod schedule;
 pub mod stats;
 pub mod testing;
+pub mod timing;
 pub mod viscosity;
 pub mod wall_table;
 
@@ -59,6 +63,7 @@ pub use kernels::Kernels;
 pub use params::{EquationOfState, ParamError, SphParams, TimeStepMode};
 pub use plugin::{SphPlugin, run_sim_step, step};
 pub use schedule::{DensitySet, ForceSet, GridSet, IntegrateSet, SimSet, SimStep};
+pub use timing::{StageSeconds, StageTimings};
 
 /// The names most users need.
 pub mod prelude {

@@ -18,6 +18,7 @@ use crate::integrate::{advance_clock, advance_particles, choose_time_step};
 use crate::params::SphParams;
 use crate::pressure::apply_pressure_force;
 use crate::schedule::{DensitySet, ForceSet, GridSet, IntegrateSet, SimSet, SimStep};
+use crate::timing::{StageTimings, end_stage_timer, end_step_timer, start_step_timer};
 use crate::viscosity::apply_viscosity_force;
 
 /// The SPH core: Müller 2003 density, pressure, viscosity, gravity, symplectic Euler, the
@@ -37,7 +38,8 @@ impl Plugin for SphPlugin {
             .init_resource::<ParticleLimit>()
             .init_resource::<PendingRemovals>()
             .init_resource::<DomainWallTable>()
-            .init_resource::<SimHealth>();
+            .init_resource::<SimHealth>()
+            .init_resource::<StageTimings>();
         app.init_schedule(SimStep);
         app.edit_schedule(SimStep, |schedule| {
             configure_step_schedule(schedule);
@@ -101,10 +103,11 @@ pub fn configure_step_schedule(schedule: &mut Schedule) {
     );
 }
 
-/// Adds the core's systems to a step schedule (already configured by [`configure_step_schedule`]).
+/// Adds the core's systems to a step schedule (already configured by [`configure_step_schedule`]),
+/// with the stage timers of [`StageTimings`].
 pub fn add_core_systems(schedule: &mut Schedule) {
+    add_stage_timers(schedule);
     schedule.add_systems((
-        ApplyDeferred.after(SimSet::Emit).before(SimSet::Grid),
         gather_and_sort.in_set(GridSet::Sort),
         compute_fluid_density.in_set(DensitySet::Fluid),
         add_domain_wall_density.in_set(DensitySet::Boundary),
@@ -123,6 +126,30 @@ pub fn add_core_systems(schedule: &mut Schedule) {
             .in_set(IntegrateSet::Remove),
         advance_clock.in_set(SimSet::Clock),
     ));
+}
+
+/// The timers between the chained stages (see [`crate::timing`]). The emit stage's commands are
+/// applied before its timer stops, so spawning counts as emitting.
+fn add_stage_timers(schedule: &mut Schedule) {
+    schedule.add_systems((
+        start_step_timer.before(SimSet::Emit),
+        (ApplyDeferred, end_stage_timer(SimSet::Emit))
+            .chain()
+            .after(SimSet::Emit)
+            .before(SimSet::Grid),
+        end_step_timer.after(SimSet::Clock),
+    ));
+    let later = [
+        SimSet::Grid,
+        SimSet::Density,
+        SimSet::Forces,
+        SimSet::Integrate,
+        SimSet::Dirt,
+        SimSet::Clock,
+    ];
+    for pair in later.windows(2) {
+        schedule.add_systems(end_stage_timer(pair[0]).after(pair[0]).before(pair[1]));
+    }
 }
 
 /// Runs one [`SimStep`] on `world` and reports the first error of the run, if any.

@@ -7,7 +7,9 @@ use std::sync::Arc;
 use bevy_ecs::prelude::*;
 use rainstain_dirt::{DirtLedger, DirtVolume};
 use rainstain_mesh::TriMesh;
-use rainstain_sph::{ParticleCounters, ParticleLimit, SimClock, SimHealth};
+use rainstain_sph::{
+    ParticleCounters, ParticleLimit, SimClock, SimHealth, StageSeconds, StageTimings,
+};
 use rainstain_wall::{Wall, WallStats, particles_inside};
 use serde::Serialize;
 
@@ -63,6 +65,12 @@ pub struct RunStats {
     pub wall_s: f64,
     /// Σ particles over steps / wall_s.
     pub particle_steps_per_s: f64,
+    /// Wall-clock seconds spent in the steps and in the outputs written between them (no
+    /// scene build, no end outputs); for a resumed run, the part since the resume.
+    pub step_wall_s: f64,
+    /// Of `step_wall_s`, per stage (emit, grid, density, forces, integrate, dirt, outputs),
+    /// seconds; the rest is the clock stage and bookkeeping between stages.
+    pub stage_wall_s: StageSeconds,
     /// Particles spawned.
     pub particles_emitted: u64,
     /// Most particles alive at once.
@@ -110,6 +118,8 @@ pub struct RunOutcome<'a> {
     pub wall_s: f64,
     /// Σ particles over the steps.
     pub particle_steps: f64,
+    /// Wall-clock seconds in steps and the outputs between them.
+    pub step_wall_s: f64,
     /// Stopped by a NaN or blow-up.
     pub sim_failed: bool,
     /// Stopped by an interrupt.
@@ -144,6 +154,11 @@ pub fn collect_stats(world: &mut World, scene: &rainstain_scene::Scene, run: &Ru
         } else {
             0.0
         },
+        step_wall_s: run.step_wall_s,
+        stage_wall_s: world
+            .get_resource::<StageTimings>()
+            .map(|t| t.seconds)
+            .unwrap_or_default(),
         particles_emitted: counters.emitted,
         particles_max: counters.alive_max,
         particles_removed: counters.left_domain + counters.removed_other,
