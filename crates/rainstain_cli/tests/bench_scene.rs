@@ -100,7 +100,7 @@ fn bench_scene_refuses_a_missing_scene_and_a_bad_sim_time() {
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("/nonexistent/scene.ron"));
-    let o = bench_tiny_dam_break(&["--sim-time", "-1"]);
+    let o = bench_tiny_dam_break(&["--sim-time", "0"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--sim-time"));
 }
