@@ -11,7 +11,7 @@ use std::time::Instant;
 use bevy_app::App;
 use glam::Vec3;
 use rainstain_emit::BlockEmitter;
-use rainstain_sph::SimError;
+use rainstain_sph::{SimError, StageSeconds, StageTimings};
 use rainstain_sph::prelude::*;
 use rainstain_sph::stats::density_error;
 use serde::Serialize;
@@ -79,6 +79,8 @@ pub struct DamBreakReport {
     pub bytes_per_particle: Option<f64>,
     /// Of which the hot arrays (FluidArrays) and the grid with its neighbour lists.
     pub arrays_and_grid_bytes_per_particle: f64,
+    /// Of `wall_s`, per stage, seconds (the same breakdown as `bench --scene`).
+    pub stage_wall_s: StageSeconds,
 }
 
 /// Builds the dam-break app: the column, the tank (floor and side walls, open top).
@@ -116,6 +118,7 @@ pub fn run_dam_break(config: &DamBreakConfig) -> Result<DamBreakReport, SimError
     }
     let t0 = world.resource::<SimClock>().time_s;
     let mut max_err = 0.0f32;
+    let timings_before = world.resource::<StageTimings>().seconds;
     let start = Instant::now();
     for _ in 0..config.steps {
         rainstain_sph::step(world)?;
@@ -124,6 +127,10 @@ pub fn run_dam_break(config: &DamBreakConfig) -> Result<DamBreakReport, SimError
         max_err = max_err.max(e.max);
     }
     let wall_s = start.elapsed().as_secs_f64();
+    let stage_wall_s = world
+        .resource::<StageTimings>()
+        .seconds
+        .since(&timings_before);
     let rss_after = crate::memory::resident_bytes();
     let sim_time_s = world.resource::<SimClock>().time_s - t0;
     let particles = world.resource::<FluidArrays>().len();
@@ -132,6 +139,7 @@ pub fn run_dam_break(config: &DamBreakConfig) -> Result<DamBreakReport, SimError
     let own_bytes = grid.heap_bytes() + world.resource::<FluidArrays>().heap_bytes();
     Ok(DamBreakReport {
         arrays_and_grid_bytes_per_particle: own_bytes as f64 / particles.max(1) as f64,
+        stage_wall_s,
         particles,
         steps: config.steps,
         sim_time_s,

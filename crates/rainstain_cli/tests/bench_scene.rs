@@ -104,3 +104,37 @@ fn bench_scene_refuses_a_missing_scene_and_a_bad_sim_time() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--sim-time"));
 }
+
+#[test]
+fn the_core_bench_keeps_its_fields_and_gains_the_breakdown() {
+    let o = Command::new(env!("CARGO_BIN_EXE_rainstain"))
+        .args(["bench", "--side", "6", "--steps", "3", "--repeat", "1"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8(o.stdout).unwrap();
+    let run: serde_json::Value = serde_json::from_str(stdout.lines().next().unwrap()).unwrap();
+    for key in [
+        "particles",
+        "steps",
+        "sim_time_s",
+        "wall_s",
+        "particle_steps_per_s",
+        "wall_s_per_sim_s",
+        "mean_dt_s",
+        "mean_neighbours",
+        "max_density_error",
+        "mean_density_error",
+        "threads",
+        "bytes_per_particle",
+        "arrays_and_grid_bytes_per_particle",
+    ] {
+        assert!(run.get(key).is_some(), "bench lacks {key}: {run}");
+    }
+    assert_eq!(run["particles"].as_u64(), Some(216));
+    let sum: f64 = STAGES
+        .iter()
+        .map(|s| run["stage_wall_s"][s].as_f64().unwrap())
+        .sum();
+    assert!(sum > 0.0 && sum <= run["wall_s"].as_f64().unwrap(), "{run}");
+}
