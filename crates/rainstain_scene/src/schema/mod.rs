@@ -8,6 +8,7 @@ mod dirt;
 mod emitter;
 mod object;
 mod output;
+mod plugin;
 mod sph;
 mod wall;
 
@@ -18,6 +19,7 @@ pub use object::{
     Transform,
 };
 pub use output::{Camera, Outputs};
+pub use plugin::PluginSection;
 pub use sph::{Eos, Sph, TimeStep};
 pub use wall::{BoundaryMethod, Wall};
 
@@ -46,7 +48,7 @@ pub struct Scene {
     pub resolution: Resolution,
     /// The fluid (SPH) parameters.
     pub sph: Sph,
-    /// How the fluid meets the objects: boundary method, adhesion, friction.
+    /// How the fluid meets the objects: boundary method, adhesion, drag, impact friction.
     pub wall: Wall,
     /// The static objects rain falls on. Default: none.
     pub objects: Vec<Object>,
