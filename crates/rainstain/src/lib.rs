@@ -17,6 +17,36 @@
 //! rainstain::step(app.world_mut()).unwrap();
 //! assert_eq!(app.world().resource::<ParticleCounters>().emitted, 125);
 //! ```
+//!
+//! [`build_app`] builds the same app from a scene file; [`run::run_scene`] runs it and writes
+//! the outputs; [`checkpoint`] saves and resumes it.
+//!
+//! # Where to add a kind
+//!
+//! * **An emitter**: a component implementing [`rainstain_emit::Emitter`] (how many particles
+//!   a step wants, and where they start) in its own crate, added with
+//!   `EmitterPlugin::<MyEmitter>` (the one generic emit system runs it). To reach it from scene
+//!   files (`Plugin(kind: "my_emitter", params: (...))`), `--set` and checkpoints, add one line
+//!   to a [`Registry`] (`.emitter::<MySection, MyEmitter>("my_emitter", MySection::build)`)
+//!   and build with [`build_app_with`] / [`run::run_scene_with`]. Example:
+//!   `examples/src/sprinkler.rs`, registered in `examples/src/registry.rs`, run from
+//!   `examples/scenes/moss_sprinkler.ron` by `examples/examples/scene_plugins.rs`.
+//! * **A dirt model**: a plugin that registers its kind (`rainstain_dirt::register_kind`) and
+//!   adds systems to `DirtSet::Transfer`, reading `DirtContacts` and booking what it adds in
+//!   the `DirtLedger`; register it with `Registry::dirt_model`. Example: `examples/src/moss.rs`
+//!   (the built-in ones: `plugins/dirt_insoluble`, `plugins/dirt_soluble`).
+//! * **A boundary method**: a plugin that adds the wall's density in `DensitySet::Boundary` and
+//!   its forces in `ForceSet::Boundary`, used in place of `rainstain_wall::WallWeightsPlugin`
+//!   (the collision stays `WallCollisionPlugin`'s). Example: `plugins/boundary_particles`,
+//!   chosen by the scene field `wall.boundary` in `scene_build::build_app_with`.
+//! * **An output format**: a writer in `rainstain_output` (atomic writes through
+//!   `write_atomically`), called from `export::write_outputs` for the end outputs, or from
+//!   [`run::OutputPlan`] for outputs written during the run, with its switch in the scene's
+//!   `outputs` section (`rainstain_scene::Outputs`, documented in `scenes/reference.ron`).
+//!
+//! The run loop's pieces: [`run`] (the loop, stop conditions), `run::Cadences` (when
+//! checkpoints, time-lapse and particle frames are due), [`run::OutputPlan`] (what is written,
+//! fixed once from the scene) and `run::RunStats` (`stats.json`).
 
 pub mod bench;
 pub mod checkpoint;

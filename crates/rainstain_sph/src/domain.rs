@@ -1,12 +1,14 @@
 //! The domain box: particles that leave it are removed and counted; faces marked as walls hold
 //! them in instead.
 //!
-//! A wall face here is the simplest wall that holds a fluid at rest: within half a spacing of the
-//! face a particle feels a damped spring pushing it back (a penalty force, frictionless), and
-//! one that still ends a step past the face is put back on it with its outward velocity removed.
-//! The face adds no density of its own, so particles next to it are under-dense and the fluid
-//! settles a little closer to the wall; the wall-weight boundary of `rainstain_wall` adds the
-//! missing density for objects (and can be used for the domain box too).
+//! A wall face is a plane wall with Harada's wall weights, each face on its own (so a corner
+//! gets both faces' share): it adds its density Z_rho(d) in the density stage
+//! ([`add_domain_wall_density`]) and its pressure force (p/ρ²)·Z_press(d) in the force stage
+//! ([`apply_domain_wall_force`]), with a damped penalty spring within half a spacing as a
+//! backstop (frictionless); a particle that still ends a step past the face is put back on it
+//! with its outward velocity removed ([`constrain_to_domain`]). The tables are the same as the
+//! object walls' ([`WallTables`]). Do not also add the domain box as a `Wall` object: its
+//! density would count twice.
 
 use bevy_ecs::prelude::*;
 use glam::{Vec3, Vec3A};

@@ -97,6 +97,76 @@ mod tests {
         assert_eq!(k.spiky_grad(h), 0.0);
     }
 
+    /// W_spiky(r) = 15/(π h⁶)(h − r)³ (Müller 2003), the kernel whose gradient the code uses.
+    fn spiky(h: f64, r: f64) -> f64 {
+        if r >= h {
+            return 0.0;
+        }
+        15.0 / (std::f64::consts::PI * h.powi(6)) * (h - r).powi(3)
+    }
+
+    /// W_visc(r) = 15/(2π h³)(−r³/(2h³) + r²/h² + h/(2r) − 1), the kernel whose Laplacian the
+    /// code uses.
+    fn visc(h: f64, r: f64) -> f64 {
+        if r >= h {
+            return 0.0;
+        }
+        15.0 / (2.0 * std::f64::consts::PI * h.powi(3))
+            * (-r.powi(3) / (2.0 * h.powi(3)) + r * r / (h * h) + h / (2.0 * r) - 1.0)
+    }
+
+    #[test]
+    fn spiky_and_viscosity_kernels_are_normalised() {
+        let h = 0.04f32;
+        let spiky_total = integrate_radial(h, |r| spiky(h as f64, r as f64));
+        assert!((spiky_total - 1.0).abs() < 1e-3, "∫W_spiky = {spiky_total}");
+        let visc_total = integrate_radial(h, |r| visc(h as f64, r as f64));
+        assert!((visc_total - 1.0).abs() < 1e-3, "∫W_visc = {visc_total}");
+    }
+
+    #[test]
+    fn the_coded_spiky_gradient_integrates_to_a_normalised_kernel() {
+        // Integrating by parts (W(h) = 0): ∫_ball W dV = ∫_0^h (4π r³ / 3) |dW/dr| dr, so the
+        // coded gradient's coefficient alone must give 1.
+        let k = Kernels::new(0.04);
+        let n = 20_000;
+        let dr = k.h as f64 / n as f64;
+        let total: f64 = (0..n)
+            .map(|i| {
+                let r = (i as f64 + 0.5) * dr;
+                4.0 / 3.0 * std::f64::consts::PI * r.powi(3) * k.spiky_grad(r as f32) as f64 * dr
+            })
+            .sum();
+        assert!((total - 1.0).abs() < 1e-3, "∫W_spiky from its gradient = {total}");
+    }
+
+    #[test]
+    fn spiky_gradient_matches_finite_differences() {
+        let h = 0.04f64;
+        let k = Kernels::new(h as f32);
+        for r in [0.002, 0.01, 0.02, 0.03, 0.039] {
+            let e = 1e-6;
+            let fd = -(spiky(h, r + e) - spiky(h, r - e)) / (2.0 * e);
+            let coded = k.spiky_grad(r as f32) as f64;
+            assert!((coded - fd).abs() <= 1e-4 * fd.abs().max(1.0), "r = {r}: {coded} vs {fd}");
+        }
+    }
+
+    #[test]
+    fn viscosity_laplacian_matches_finite_differences() {
+        // ∇²W = W'' + 2 W' / r for a radial function.
+        let h = 0.04f64;
+        let k = Kernels::new(h as f32);
+        for r in [0.008, 0.015, 0.02, 0.03, 0.038] {
+            let e = 1e-5;
+            let d1 = (visc(h, r + e) - visc(h, r - e)) / (2.0 * e);
+            let d2 = (visc(h, r + e) - 2.0 * visc(h, r) + visc(h, r - e)) / (e * e);
+            let fd = d2 + 2.0 * d1 / r;
+            let coded = k.visc_laplacian(r as f32) as f64;
+            assert!((coded - fd).abs() <= 1e-3 * coded.abs(), "r = {r}: {coded} vs {fd}");
+        }
+    }
+
     #[test]
     fn viscosity_laplacian_is_positive_inside_support() {
         let k = Kernels::new(0.04);

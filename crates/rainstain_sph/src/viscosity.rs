@@ -50,10 +50,6 @@ mod tests {
         let params = SphParams::default();
         let pts = [Vec3::ZERO, Vec3::new(0.015, 0.0, 0.0)];
         let mut world = world_with_particles(params.clone(), &pts, Vec3::ZERO);
-        {
-            let mut a = world.resource_mut::<FluidArrays>();
-            let _ = &mut a;
-        }
         run_until_density(&mut world);
         {
             let mut a = world.resource_mut::<FluidArrays>();

@@ -19,6 +19,12 @@
 //! and [`WallWeightsPlugin`] (tables, density and forces), so another boundary method can
 //! replace the wall weights and keep the collision.
 //!
+//! **Adding a boundary method**: a plugin with a density system in `DensitySet::Boundary` and
+//! force systems in `ForceSet::Boundary`, added with
+//! `WallPlugin.build().disable::<WallWeightsPlugin>().add(MyMethod)`; the example is
+//! `plugins/boundary_particles` (boundary particles, Akinci 2012), which a scene selects with
+//! `wall.boundary: BoundaryParticles` (`rainstain::scene_build`).
+//!
 //! ```
 //! use bevy_app::App;
 //! use glam::Vec3;
