@@ -195,6 +195,9 @@ pub fn build_app(scene: &Scene) -> Result<App, BuildError> {
     app.insert_resource(dirt_volume_settings(scene, sdf_cell, params.support_radius_m));
     insert_dirt_model_params(&mut app, scene, &params);
     app.insert_resource(evaporation(scene));
+    if let rainstain_scene::SurfaceTension::Akinci { gamma } = scene.sph.surface_tension {
+        app.insert_resource(rainstain_surface_tension::SurfaceTensionParams { gamma });
+    }
     app.add_plugins(plugins_for(scene));
     app.finish();
     app.cleanup();
@@ -258,6 +261,9 @@ fn plugins_for(scene: &Scene) -> PluginGroupBuilder {
         plugins = plugins
             .disable::<WallWeightsPlugin>()
             .add(rainstain_boundary_particles::BoundaryParticlesPlugin);
+    }
+    if let rainstain_scene::SurfaceTension::Akinci { .. } = scene.sph.surface_tension {
+        plugins = plugins.add(rainstain_surface_tension::SurfaceTensionPlugin);
     }
     if insoluble_section(scene).is_none() {
         plugins = plugins.disable::<InsolubleDirtPlugin>();

@@ -158,6 +158,9 @@ impl Scene {
             );
         }
         c.positive("sph.rest_density_kg_m3", s.rest_density_kg_m3);
+        if let crate::SurfaceTension::Akinci { gamma } = s.surface_tension {
+            c.non_negative("sph.surface_tension.gamma", gamma);
+        }
         if let Some(m) = s.particle_mass_kg {
             c.positive("sph.particle_mass_kg", m);
         }

@@ -9,6 +9,7 @@ mod emitter;
 mod object;
 mod output;
 mod sph;
+mod surface_tension;
 mod wall;
 
 pub use dirt::{DirtModel, Evaporation, InsolubleDirt, SolubleDirt};
@@ -19,6 +20,7 @@ pub use object::{
 };
 pub use output::{Camera, Outputs};
 pub use sph::{Eos, Sph, TimeStep};
+pub use surface_tension::SurfaceTension;
 pub use wall::{BoundaryMethod, Wall};
 
 use std::path::PathBuf;

@@ -40,6 +40,8 @@ pub struct Sph {
     /// Particle budget: emitters stop emitting when this many particles are alive. Must be > 0.
     /// Default `200000`.
     pub max_particles: usize,
+    /// Cohesion and surface tension: `Off` (default) or `Akinci(gamma: 0.1)`.
+    pub surface_tension: super::SurfaceTension,
 }
 
 impl Default for Sph {
@@ -55,6 +57,7 @@ impl Default for Sph {
             gravity_m_s2: [0.0, -9.81, 0.0],
             time_step: TimeStep::default(),
             max_particles: 200_000,
+            surface_tension: super::SurfaceTension::Off,
         }
     }
 }
