@@ -8,6 +8,7 @@ mod dirt;
 mod emitter;
 mod object;
 mod output;
+mod plugin;
 mod sph;
 mod surface_tension;
 mod wall;
@@ -19,6 +20,7 @@ pub use object::{
     Transform,
 };
 pub use output::{Camera, Outputs};
+pub use plugin::PluginSection;
 pub use sph::{Eos, Sph, TimeStep};
 pub use surface_tension::SurfaceTension;
 pub use wall::{BoundaryMethod, Wall};
