@@ -26,7 +26,7 @@
 //! millimetres do). σ grows linearly with γ.
 //!
 //! Swap it like the boundary methods: `RainstainPlugins.build().add(SurfaceTensionPlugin)`
-//! (the scene field `sph.surface_tension: Akinci(gamma: 1.0)` does this), leave it out, or add
+//! (the scene field `sph.surface_tension: Akinci(gamma: 0.1)` does this), leave it out, or add
 //! another model in its place.
 //!
 //! ```
