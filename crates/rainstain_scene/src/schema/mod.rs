@@ -10,6 +10,7 @@ mod object;
 mod output;
 mod plugin;
 mod sph;
+mod surface_tension;
 mod wall;
 
 pub use dirt::{DirtModel, Evaporation, InsolubleDirt, SolubleDirt};
@@ -21,6 +22,7 @@ pub use object::{
 pub use output::{Camera, Outputs};
 pub use plugin::PluginSection;
 pub use sph::{Eos, Sph, TimeStep};
+pub use surface_tension::SurfaceTension;
 pub use wall::{BoundaryMethod, Wall};
 
 use std::path::PathBuf;
