@@ -27,10 +27,16 @@ fn main() {
     }
     let registry = example_registry();
     for kind in registry.emitter_kinds() {
-        println!("emitter kind `{}`, defaults {}", kind.name, kind.defaults_ron);
+        println!(
+            "emitter kind `{}`, defaults {}",
+            kind.name, kind.defaults_ron
+        );
     }
     for kind in registry.dirt_model_kinds() {
-        println!("dirt model kind `{}`, defaults {}", kind.name, kind.defaults_ron);
+        println!(
+            "dirt model kind `{}`, defaults {}",
+            kind.name, kind.defaults_ron
+        );
     }
     let result = Scene::from_path(&scene_path).and_then(|mut scene| {
         for s in &sets {

@@ -161,7 +161,10 @@ impl SprinklerSection {
     /// names the first bad field.
     pub fn build(self, _seed: u64) -> Result<SpiralSprinkler, String> {
         if !self.position.iter().all(|v| v.is_finite()) {
-            return Err(format!("`position` = {:?}: expected finite metres", self.position));
+            return Err(format!(
+                "`position` = {:?}: expected finite metres",
+                self.position
+            ));
         }
         if self.arms == 0 {
             return Err("`arms` = 0: expected at least one nozzle".into());
@@ -173,7 +176,10 @@ impl SprinklerSection {
             ));
         }
         if !(self.speed_m_s.is_finite() && self.speed_m_s >= 0.0) {
-            return Err(format!("`speed_m_s` = {}: expected m/s >= 0", self.speed_m_s));
+            return Err(format!(
+                "`speed_m_s` = {}: expected m/s >= 0",
+                self.speed_m_s
+            ));
         }
         if !(self.turns_per_s.is_finite() && self.elevation_deg.is_finite()) {
             return Err("`turns_per_s` and `elevation_deg` must be finite".into());

@@ -50,7 +50,10 @@ fn the_scene_runs_both_kinds_and_resumes_bit_identically() {
     assert!(emitted > 100, "the sprinkler sprays: {emitted} drops");
     let ledger = world.resource::<rainstain_dirt::DirtLedger>().clone();
     let moss = ledger.by_name(MOSS).expect("the moss kind is registered");
-    assert!(moss.on_surface_kg > 0.0, "moss grows on the wet slab: {moss:?}");
+    assert!(
+        moss.on_surface_kg > 0.0,
+        "moss grows on the wet slab: {moss:?}"
+    );
     assert!(moss.conservation_error < 1e-9, "{moss:?}");
     let expected = state_text(world, &scene);
 
@@ -70,12 +73,17 @@ fn the_scene_runs_both_kinds_and_resumes_bit_identically() {
         "the checkpoint saves the sprinkler: {:?}",
         read.state.emitters
     );
-    let mut resumed = read.restore_with(&registry).expect("the checkpoint restores");
+    let mut resumed = read
+        .restore_with(&registry)
+        .expect("the checkpoint restores");
     let world = resumed.world_mut();
     run_until(world, end);
     let got = state_text(world, &scene);
     let _ = std::fs::remove_dir_all(&dir);
-    assert!(got == expected, "the resumed run differs from the whole run");
+    assert!(
+        got == expected,
+        "the resumed run differs from the whole run"
+    );
 }
 
 #[test]
@@ -96,7 +104,9 @@ fn a_checkpoint_refuses_an_emitter_no_registered_kind_saves() {
 
 #[test]
 fn unknown_kinds_are_errors_naming_the_field() {
-    let err = build_app(&scene()).err().expect("the standard registry has no sprinkler");
+    let err = build_app(&scene())
+        .err()
+        .expect("the standard registry has no sprinkler");
     let text = err.to_string();
     assert!(
         text.contains("dirt.0.kind") && text.contains("`moss`"),
@@ -104,12 +114,16 @@ fn unknown_kinds_are_errors_naming_the_field() {
     );
     let mut bad = scene();
     bad.apply_override("emitters.0.params.arms=0").unwrap();
-    let err = build_app_with(&bad, &example_registry()).err().expect("0 arms is refused");
+    let err = build_app_with(&bad, &example_registry())
+        .err()
+        .expect("0 arms is refused");
     assert!(err.to_string().contains("emitters.0.params"), "{err}");
     let mut typo = scene();
     typo.apply_override("emitters.0.params=(rate_drop_per_s: 5.0)")
         .unwrap_or_else(|e| panic!("{e}"));
-    let err = build_app_with(&typo, &example_registry()).err().expect("a misspelt field is refused");
+    let err = build_app_with(&typo, &example_registry())
+        .err()
+        .expect("a misspelt field is refused");
     assert!(err.to_string().contains("rate_drop_per_s"), "{err}");
 }
 

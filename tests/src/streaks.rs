@@ -43,7 +43,11 @@ pub fn sill_windows(scene: &Scene, meshes: &[TriMesh]) -> Vec<SillWindow> {
                 for r in 0..rows {
                     let bottom = r as f32 * floor_h + 0.5 * (floor_h - f.window_height_m);
                     let under = bottom - f.sill_thickness_m;
-                    let floor = if r == 0 { 0.0 } else { r as f32 * floor_h + ledge_half };
+                    let floor = if r == 0 {
+                        0.0
+                    } else {
+                        r as f32 * floor_h + ledge_half
+                    };
                     let height = BELOW_SILL_M.min(under - floor - 0.01);
                     for c in 0..cols {
                         let cx = -0.5 * f.width_m + (c as f32 + 0.5) * col_w;
@@ -92,7 +96,9 @@ pub fn figure(volume: &DirtVolume, window: &FaceWindow) -> StreakFigure {
     let Some(ch) = volume.channel_index(rainstain_dirt::INSOLUBLE) else {
         return StreakFigure::default();
     };
-    streak_figure(window, |p| volume.surface_density_kg_m2(ch, p, window.normal))
+    streak_figure(window, |p| {
+        volume.surface_density_kg_m2(ch, p, window.normal)
+    })
 }
 
 /// Gives a volume read from an older run (without an area channel) the area of `mesh`, so

@@ -56,5 +56,8 @@ fn rain_on_a_sill_draws_streaks_on_the_wall_below() {
     );
     assert!(washed > 0.02, "the rain washes the sill: {washed}");
     assert!(f.cv >= 0.2, "a pattern, not an even wall: {f}");
-    assert!(f.anisotropy() > 1.1, "longer along the fall line than across: {f}");
+    assert!(
+        f.anisotropy() > 1.1,
+        "longer along the fall line than across: {f}"
+    );
 }

@@ -57,7 +57,11 @@ fn check(what: &str, points: &[Vec3]) {
     assert!(on > 0.9 && on_half > 0.9, "the water left the wall");
     // It slides (not stuck) but far below free fall (3 m/s after 0.3 s).
     assert!(v > 0.02 && v < 1.0, "terminal speed {v} m/s");
-    assert!(change <= 0.05, "terminal speed changes by {:.1} %", change * 100.0);
+    assert!(
+        change <= 0.05,
+        "terminal speed changes by {:.1} %",
+        change * 100.0
+    );
 }
 
 #[test]

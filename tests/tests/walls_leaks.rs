@@ -21,12 +21,24 @@ fn tank_boxes() -> Vec<(Vec3, Vec3)> {
     let (lo, hi) = INNER;
     let t = 2.0 * S;
     vec![
-        (Vec3::new(lo.x - t, lo.y - t, lo.z - t), Vec3::new(hi.x + t, lo.y, hi.z + t)),
-        (Vec3::new(lo.x - t, lo.y, lo.z - t), Vec3::new(lo.x, hi.y, hi.z + t)),
-        (Vec3::new(hi.x, lo.y, lo.z - t), Vec3::new(hi.x + t, hi.y, hi.z + t)),
+        (
+            Vec3::new(lo.x - t, lo.y - t, lo.z - t),
+            Vec3::new(hi.x + t, lo.y, hi.z + t),
+        ),
+        (
+            Vec3::new(lo.x - t, lo.y, lo.z - t),
+            Vec3::new(lo.x, hi.y, hi.z + t),
+        ),
+        (
+            Vec3::new(hi.x, lo.y, lo.z - t),
+            Vec3::new(hi.x + t, hi.y, hi.z + t),
+        ),
         (Vec3::new(lo.x, lo.y, lo.z - t), Vec3::new(hi.x, hi.y, lo.z)),
         (Vec3::new(lo.x, lo.y, hi.z), Vec3::new(hi.x, hi.y, hi.z + t)),
-        (Vec3::new(lo.x - t, hi.y, lo.z - t), Vec3::new(hi.x + t, hi.y + t, hi.z + t)),
+        (
+            Vec3::new(lo.x - t, hi.y, lo.z - t),
+            Vec3::new(hi.x + t, hi.y + t, hi.z + t),
+        ),
     ]
 }
 
@@ -139,5 +151,8 @@ fn a_jet_too_fast_for_the_step_is_caught_at_the_walls() {
     // The counter catches them and puts the particles back inside.
     let r = jet_into_tank(&default_sdf, 40.0, 300);
     report("jet at 40 m/s", &r);
-    assert!(r.stats.particles_through_walls > 0, "the walls were crossed");
+    assert!(
+        r.stats.particles_through_walls > 0,
+        "the walls were crossed"
+    );
 }

@@ -23,7 +23,10 @@ fn sphericity(points: &[Vec3], spacing: f32) -> f32 {
         let phi = k as f32 * 2.399_963;
         let r = (1.0 - z * z).sqrt();
         let u = Vec3::new(r * phi.cos(), r * phi.sin(), z);
-        let extent = points.iter().map(|p| (*p - c).dot(u)).fold(f32::MIN, f32::max);
+        let extent = points
+            .iter()
+            .map(|p| (*p - c).dot(u))
+            .fold(f32::MIN, f32::max);
         lo = lo.min(extent + 0.5 * spacing);
         hi = hi.max(extent + 0.5 * spacing);
     }

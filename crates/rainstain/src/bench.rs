@@ -11,9 +11,9 @@ use std::time::Instant;
 use bevy_app::App;
 use glam::Vec3;
 use rainstain_emit::BlockEmitter;
-use rainstain_sph::{SimError, StageSeconds, StageTimings};
 use rainstain_sph::prelude::*;
 use rainstain_sph::stats::density_error;
+use rainstain_sph::{SimError, StageSeconds, StageTimings};
 use serde::Serialize;
 
 /// What to run.

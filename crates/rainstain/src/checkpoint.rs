@@ -378,10 +378,11 @@ impl Checkpoint {
 
     /// [`restore`](Self::restore) with the kinds of `registry` (the one the run was built with).
     pub fn restore_with(&self, registry: &Registry) -> Result<App, CheckpointError> {
-        let mut app = build_app_with(&self.scene, registry).map_err(|source| CheckpointError::Build {
-            path: self.dir.join(SCENE_FILE),
-            source,
-        })?;
+        let mut app =
+            build_app_with(&self.scene, registry).map_err(|source| CheckpointError::Build {
+                path: self.dir.join(SCENE_FILE),
+                source,
+            })?;
         self.apply(app.world_mut())?;
         Ok(app)
     }

@@ -124,7 +124,9 @@ pub fn output_stem(scene: &Scene, object: &str) -> String {
     let default_name = rainstain_scene::Object::default().name;
     let from_file = scene.objects.iter().find_map(|o| match &o.shape {
         rainstain_scene::Shape::Mesh(m) if o.name == object && o.name == default_name => {
-            Path::new(&m.path).file_stem().map(|s| s.to_string_lossy().into_owned())
+            Path::new(&m.path)
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
         }
         _ => None,
     });
@@ -300,7 +302,15 @@ pub fn write_outputs(
             written.push(path);
         }
         let textures = if o.uv_texture {
-            Some(write_textures(dir, &stem, &mesh, s, palette, o.texture_px, &mut written)?)
+            Some(write_textures(
+                dir,
+                &stem,
+                &mesh,
+                s,
+                palette,
+                o.texture_px,
+                &mut written,
+            )?)
         } else {
             None
         };
@@ -316,7 +326,10 @@ pub fn write_outputs(
             .iter()
             .map(|(m, _, _, t)| {
                 let masks = t.as_ref().map_or(Vec::new(), |t| {
-                    t.masks.iter().map(|(c, _)| format!("{} {c} mask", m.name)).collect()
+                    t.masks
+                        .iter()
+                        .map(|(c, _)| format!("{} {c} mask", m.name))
+                        .collect()
                 });
                 (format!("{} dirt preview", m.name), masks)
             })
@@ -337,16 +350,18 @@ pub fn write_outputs(
         let objects: Vec<GlbObject> = exported
             .iter()
             .zip(names.iter().zip(&masks))
-            .map(|((m, channels, colours, t), ((preview_name, _), masks))| GlbObject {
-                mesh: m,
-                colours,
-                channels,
-                preview: t.as_ref().map(|t| GlbImage {
-                    name: preview_name,
-                    png: &t.preview,
-                }),
-                masks,
-            })
+            .map(
+                |((m, channels, colours, t), ((preview_name, _), masks))| GlbObject {
+                    mesh: m,
+                    colours,
+                    channels,
+                    preview: t.as_ref().map(|t| GlbImage {
+                        name: preview_name,
+                        png: &t.preview,
+                    }),
+                    masks,
+                },
+            )
             .collect();
         let path = dir.join("dirt.glb");
         write_glb(&path, &objects)?;
@@ -369,7 +384,11 @@ mod tests {
         let full = f64::from(d.base_kg_m2 + d.floor_kg_m2);
         let r = palette.resolve(&[], &[]);
         let lum = |c: Vec3| c.x + c.y + c.z;
-        let (clean, dusty, piled) = (r.colour(0.0, 0.0), r.colour(full, 0.0), r.colour(3.0 * full, 0.0));
+        let (clean, dusty, piled) = (
+            r.colour(0.0, 0.0),
+            r.colour(full, 0.0),
+            r.colour(3.0 * full, 0.0),
+        );
         // Full dust is clearly darker than clean, and deposits above it still darken further.
         assert!(lum(dusty) < 0.8 * lum(clean), "{dusty} vs {clean}");
         assert!(lum(piled) < 0.85 * lum(dusty), "{piled} vs {dusty}");

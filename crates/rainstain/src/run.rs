@@ -348,10 +348,7 @@ fn finish(
 }
 
 /// The start volumes of a resumed run, with the names and meshes of the rebuilt app.
-fn saved_start(
-    world: &mut World,
-    resume: &Resume,
-) -> Result<Option<Vec<ObjectVolume>>, RunError> {
+fn saved_start(world: &mut World, resume: &Resume) -> Result<Option<Vec<ObjectVolume>>, RunError> {
     if resume.start_volumes.is_empty() {
         return Ok(None);
     }

@@ -201,7 +201,11 @@ pub fn build_app_with(scene: &Scene, registry: &Registry) -> Result<App, BuildEr
         max_particles: scene.sph.max_particles,
         reached: false,
     });
-    app.insert_resource(dirt_volume_settings(scene, sdf_cell, params.support_radius_m));
+    app.insert_resource(dirt_volume_settings(
+        scene,
+        sdf_cell,
+        params.support_radius_m,
+    ));
     insert_dirt_model_params(&mut app, scene, &params);
     app.insert_resource(evaporation(scene));
     if let rainstain_scene::SurfaceTension::Akinci { gamma } = scene.sph.surface_tension {
@@ -396,7 +400,11 @@ fn evaporation(scene: &Scene) -> Evaporation {
 
 /// The registered dirt models the scene names, and the plugins of the registered emitter
 /// kinds it uses (once per kind).
-fn add_registered_kinds(app: &mut App, scene: &Scene, registry: &Registry) -> Result<(), BuildError> {
+fn add_registered_kinds(
+    app: &mut App,
+    scene: &Scene,
+    registry: &Registry,
+) -> Result<(), BuildError> {
     for (i, d) in scene.dirt.iter().enumerate() {
         if let DirtModel::Plugin(p) = d {
             let kind = registry

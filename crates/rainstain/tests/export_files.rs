@@ -30,7 +30,11 @@ fn dusty_volume(mesh: &TriMesh, voxel_m: f32) -> DirtVolume {
             for i in 0..(n - j) {
                 let q = a + e1 * (i as f32 + 1.0 / 3.0) + e2 * (j as f32 + 1.0 / 3.0);
                 let up = f64::from(normal.y.max(0.0)).powi(2);
-                let streak = if (0.0..0.05).contains(&q.x) { 0.01 } else { 0.0 };
+                let streak = if (0.0..0.05).contains(&q.x) {
+                    0.01
+                } else {
+                    0.0
+                };
                 v.deposit_at(c, q, (0.05 * up + streak) * share);
             }
         }
@@ -59,7 +63,11 @@ fn khronos_validator(glb: &Path) -> Option<serde_json::Value> {
         );
         return None;
     }
-    let out = match Command::new("node").arg(tool.join("validate.mjs")).arg(glb).output() {
+    let out = match Command::new("node")
+        .arg(tool.join("validate.mjs"))
+        .arg(glb)
+        .output()
+    {
         Ok(o) => o,
         Err(e) => {
             eprintln!("SKIPPED the Khronos glTF validator: node does not run ({e})");
@@ -77,7 +85,12 @@ fn check_glb(glb: &Path, expect_texture: bool) -> usize {
     let vertices = reader.read_positions().unwrap().count();
     assert!(reader.read_normals().is_some());
     let has_uv = reader.read_tex_coords(0).is_some();
-    let base = doc.materials().next().unwrap().pbr_metallic_roughness().base_color_texture();
+    let base = doc
+        .materials()
+        .next()
+        .unwrap()
+        .pbr_metallic_roughness()
+        .base_color_texture();
     assert_eq!(has_uv, expect_texture);
     assert_eq!(base.is_some(), expect_texture, "base colour texture");
     assert_eq!(images.is_empty(), !expect_texture);
@@ -103,19 +116,38 @@ fn the_default_facade_exports_its_own_topology_compactly() {
     // The facade has no UVs of its own: it gets automatic ones, and the textures.
     let vertices = check_glb(&glb, true);
     // The input's triangles, with at most three corners each (welded: far fewer).
-    eprintln!("facade: {vertices} vertices, {} triangles", mesh.triangles.len());
+    eprintln!(
+        "facade: {vertices} vertices, {} triangles",
+        mesh.triangles.len()
+    );
     assert!(vertices <= 3 * mesh.triangles.len(), "{vertices} vertices");
-    for f in ["facade_mask_insoluble.png", "facade_mask_insoluble.exr", "facade_masks.json", "facade_uv.obj", "facade_dirt_texture.png"] {
-        assert!(files.contains(&dir.path().join(f)), "{f} missing from {files:?}");
+    for f in [
+        "facade_mask_insoluble.png",
+        "facade_mask_insoluble.exr",
+        "facade_masks.json",
+        "facade_uv.obj",
+        "facade_dirt_texture.png",
+    ] {
+        assert!(
+            files.contains(&dir.path().join(f)),
+            "{f} missing from {files:?}"
+        );
     }
     let sidecar: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(dir.path().join("facade_masks.json")).unwrap()).unwrap();
+        serde_json::from_slice(&std::fs::read(dir.path().join("facade_masks.json")).unwrap())
+            .unwrap();
     let ins = &sidecar["channels"]["insoluble"];
-    let (full, max) = (ins["full_scale_kg_m2"].as_f64().unwrap(), ins["max_kg_m2"].as_f64().unwrap());
+    let (full, max) = (
+        ins["full_scale_kg_m2"].as_f64().unwrap(),
+        ins["max_kg_m2"].as_f64().unwrap(),
+    );
     // Nothing clips, and the scale is the maximum rounded up to two digits. (The maximum is
     // under the up faces' 0.05 kg/m²: in the coarse volume the thin sills share their voxels
     // with their vertical faces, which dilutes the density read there.)
-    assert!(full >= max && full <= 1.1 * max && max > 0.01, "{full} {max}");
+    assert!(
+        full >= max && full <= 1.1 * max && max > 0.01,
+        "{full} {max}"
+    );
 }
 
 #[test]
@@ -151,6 +183,12 @@ fn spot_keeps_its_uvs_and_gets_a_texture() {
     let vertices = check_glb(&dir.path().join("dirt.glb"), true);
     // Welded: one vertex per distinct (position, UV) corner, plus the copies that keep
     // creases sharper than 40° crisp (5 % here).
-    eprintln!("spot: {vertices} vertices for {} (position, UV) pairs", mesh.positions.len());
-    assert!(vertices * 10 <= mesh.positions.len() * 11, "{vertices} vertices");
+    eprintln!(
+        "spot: {vertices} vertices for {} (position, UV) pairs",
+        mesh.positions.len()
+    );
+    assert!(
+        vertices * 10 <= mesh.positions.len() * 11,
+        "{vertices} vertices"
+    );
 }

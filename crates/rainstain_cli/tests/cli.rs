@@ -247,7 +247,13 @@ fn meshes_with_uvs_get_a_baked_dirt_texture() {
     // The sphere has UVs, the incline gets automatic ones: both get their textures.
     let tex = std::fs::read(out.join("ball_dirt_texture.png")).unwrap();
     assert_eq!(&tex[1..4], b"PNG");
-    for f in ["slope_dirt_texture.png", "slope_mask_insoluble.png", "slope_mask_insoluble.exr", "slope_uv.obj", "slope_dirt.ply"] {
+    for f in [
+        "slope_dirt_texture.png",
+        "slope_mask_insoluble.png",
+        "slope_mask_insoluble.exr",
+        "slope_uv.obj",
+        "slope_dirt.ply",
+    ] {
         assert!(out.join(f).exists(), "{f}");
     }
 }

@@ -253,7 +253,10 @@ mod tests {
             ))
             .id();
         let heights = [0.004f32, 0.009, 0.015];
-        let ps: Vec<Entity> = heights.iter().map(|_| w.spawn(SurfaceContact::default()).id()).collect();
+        let ps: Vec<Entity> = heights
+            .iter()
+            .map(|_| w.spawn(SurfaceContact::default()).id())
+            .collect();
         let mut arrays = FluidArrays::default();
         for (&e, &y) in ps.iter().zip(&heights) {
             arrays.entity.push(e);
@@ -264,7 +267,11 @@ mod tests {
         w.run_system_once(update_contacts).unwrap();
         let out = w.resource::<DirtContacts>();
         assert_eq!(out.contacts.len(), 2, "{:?}", out.contacts);
-        assert!(out.contacts.iter().all(|c| c.wall == wall && c.event == ContactEvent::Touching));
+        assert!(
+            out.contacts
+                .iter()
+                .all(|c| c.wall == wall && c.event == ContactEvent::Touching)
+        );
         assert_eq!(out.footprint_width_m, 0.01);
         let c = out.contacts[0];
         assert!((c.surface_point - Vec3::ZERO).length() < 1e-6);

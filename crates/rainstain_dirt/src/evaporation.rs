@@ -98,8 +98,8 @@ mod tests {
         w.insert_resource(Evaporation::default());
         w.insert_resource(DirtLedger::default());
         w.insert_resource(PendingRemovals::default());
-        let mut v = DirtVolume::around_box(Vec3::splat(-0.05), Vec3::splat(0.05), 0.0, 0.0025)
-            .unwrap();
+        let mut v =
+            DirtVolume::around_box(Vec3::splat(-0.05), Vec3::splat(0.05), 0.0, 0.0025).unwrap();
         v.ensure_channel(crate::INSOLUBLE);
         let wall = w.spawn(v).id();
         let mut dirt = CarriedDirt::default();
@@ -124,7 +124,11 @@ mod tests {
             footprint_width_m: 0.01,
         });
         w.run_system_once(evaporate_resting).unwrap();
-        assert_eq!(w.resource::<PendingRemovals>().other, vec![particle], "queued for removal");
+        assert_eq!(
+            w.resource::<PendingRemovals>().other,
+            vec![particle],
+            "queued for removal"
+        );
         assert_eq!(w.get::<CarriedDirt>(particle).unwrap().total_kg(), 0.0);
         let v = w.get::<DirtVolume>(wall).unwrap();
         let c = v.channel_index(crate::INSOLUBLE).unwrap();
@@ -133,6 +137,9 @@ mod tests {
         // Spread over a patch about one spacing wide, not dumped in one voxel.
         let touched = v.channels[c].amount_kg.iter().filter(|&&m| m > 0.0).count();
         let biggest = v.channels[c].amount_kg.iter().copied().fold(0.0, f64::max);
-        assert!(touched >= 16 && biggest < 0.2e-6, "{touched} voxels, largest {biggest:e}");
+        assert!(
+            touched >= 16 && biggest < 0.2e-6,
+            "{touched} voxels, largest {biggest:e}"
+        );
     }
 }

@@ -42,8 +42,16 @@ impl Footprint {
             n.any_orthonormal_vector()
         };
         let across = n.cross(t);
-        let w = if width_m.is_finite() { width_m.max(0.0) } else { 0.0 };
-        let cell = if cell_m.is_finite() && cell_m > 0.0 { cell_m } else { w.max(1e-3) };
+        let w = if width_m.is_finite() {
+            width_m.max(0.0)
+        } else {
+            0.0
+        };
+        let cell = if cell_m.is_finite() && cell_m > 0.0 {
+            cell_m
+        } else {
+            w.max(1e-3)
+        };
         if w <= 0.0 || !from.is_finite() || !to.is_finite() {
             self.points.push((to, 1.0));
             return;
@@ -135,7 +143,11 @@ impl DirtVolume {
         if !(kg.is_finite() && kg > 0.0) || channel >= self.channels.len() {
             return 0.0;
         }
-        let areas: Vec<f64> = footprint.points.iter().map(|&(p, g)| g * self.area_at(p)).collect();
+        let areas: Vec<f64> = footprint
+            .points
+            .iter()
+            .map(|&(p, g)| g * self.area_at(p))
+            .collect();
         let sum: f64 = areas.iter().sum();
         let weights: Vec<f64> = if sum > 0.0 {
             areas.iter().map(|a| a / sum).collect()
@@ -171,15 +183,27 @@ mod tests {
 
     #[test]
     fn weights_sum_to_one_and_points_lie_in_the_tangent_plane() {
-        let f = Footprint::swept(Vec3::ZERO, Vec3::new(0.0, -0.02, 0.001), Vec3::Z, 0.01, 0.0025);
+        let f = Footprint::swept(
+            Vec3::ZERO,
+            Vec3::new(0.0, -0.02, 0.001),
+            Vec3::Z,
+            0.01,
+            0.0025,
+        );
         let sum: f64 = f.points.iter().map(|p| p.1).sum();
         assert!((sum - 1.0).abs() < 1e-12);
         assert!(f.points.iter().all(|(p, w)| *w >= 0.0 && p.z.abs() < 1e-6));
         // Along the fall line from y = 0.005 (half a width above) to y = −0.025.
-        let (lo, hi) = f.points.iter().fold((f32::MAX, f32::MIN), |(a, b), (p, _)| {
-            (a.min(p.y), b.max(p.y))
-        });
-        assert!(lo > -0.025 && lo < -0.02 && hi < 0.005 && hi > 0.0, "{lo} {hi}");
+        let (lo, hi) = f
+            .points
+            .iter()
+            .fold((f32::MAX, f32::MIN), |(a, b), (p, _)| {
+                (a.min(p.y), b.max(p.y))
+            });
+        assert!(
+            lo > -0.025 && lo < -0.02 && hi < 0.005 && hi > 0.0,
+            "{lo} {hi}"
+        );
         // Across: within half a width.
         assert!(f.points.iter().all(|(p, _)| p.x.abs() <= 0.005));
     }

@@ -61,11 +61,11 @@ pub use evaporation::{Evaporation, evaporate_resting};
 pub use footprint::Footprint;
 pub use kinds::{DirtKind, DirtKinds, INSOLUBLE, MAX_DIRT_KINDS, SOLUBLE};
 pub use ledger::{ConservationError, DirtLedger, KindLedger, update_ledger};
-pub use plugin::{
-    DirtPlugin, DirtSet, DirtVolumeSettings, attach_volumes, insert_missing_components,
-    register_kind, splat_surface_areas, sync_channels, SurfaceAreaSplatted,
-};
 pub use mesh_samples::{SurfaceSample, surface_samples};
+pub use plugin::{
+    DirtPlugin, DirtSet, DirtVolumeSettings, SurfaceAreaSplatted, attach_volumes,
+    insert_missing_components, register_kind, splat_surface_areas, sync_channels,
+};
 pub use removal::book_removed_particles;
 pub use streaks::{FaceWindow, StreakFigure, streak_figure};
 pub use surface::surface_point;

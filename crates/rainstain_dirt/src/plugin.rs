@@ -13,8 +13,8 @@ use crate::contact::{ContactParams, DirtContacts, SurfaceContact, update_contact
 use crate::evaporation::{Evaporation, evaporate_resting};
 use crate::kinds::{DirtKind, DirtKinds};
 use crate::ledger::{DirtLedger, update_ledger};
-use crate::removal::book_removed_particles;
 use crate::mesh_samples::surface_samples;
+use crate::removal::book_removed_particles;
 use crate::surface::surface_point;
 use crate::volume::DirtVolume;
 

@@ -257,7 +257,11 @@ mod tests {
         // Dashes 2 cm long, 1.6 cm apart across: what main made below the facade sills.
         let dash = |p: Vec3| {
             let (i, j) = ((p.x / 0.016).floor() as i64, (p.y / 0.02).floor() as i64);
-            if (i * 7 + j * 3).rem_euclid(5) < 2 { 1.0 } else { 0.0 }
+            if (i * 7 + j * 3).rem_euclid(5) < 2 {
+                1.0
+            } else {
+                0.0
+            }
         };
         let f = streak_figure(&window(), dash);
         assert!(f.anisotropy() < 2.0, "{f}");

@@ -253,7 +253,6 @@ impl DirtVolume {
     }
 }
 
-
 /// The name of the channel holding the surface area splatted into each voxel, m² (see
 /// [`DirtVolume::splat_surface_area`]). Not a dirt kind: the ledger never counts it.
 pub const AREA_CHANNEL: &str = "area_m2";
@@ -285,7 +284,10 @@ impl DirtVolume {
         let Some(a) = self.channel_index(AREA_CHANNEL) else {
             return self.sample(channel, point) / face;
         };
-        let (dirt, area) = (&self.channels[channel].amount_kg, &self.channels[a].amount_kg);
+        let (dirt, area) = (
+            &self.channels[channel].amount_kg,
+            &self.channels[a].amount_kg,
+        );
         let (mut m, mut s) = (0.0, 0.0);
         for (i, w) in self.trilinear_stencil(point) {
             m += w * dirt[i];
@@ -343,7 +345,10 @@ mod tests {
         let sampled = v.sample(c, q);
         let rest = v.take_at(c, q, 1.0);
         // One take gets at most what was sampled there (the stencil's weighted content).
-        assert!(rest > 0.0 && rest <= sampled * (1.0 + 1e-12), "{rest} > {sampled}");
+        assert!(
+            rest > 0.0 && rest <= sampled * (1.0 + 1e-12),
+            "{rest} > {sampled}"
+        );
         assert!(v.channels[c].amount_kg.iter().all(|&m| m >= 0.0));
         assert!((before - v.total_kg(c) - got - rest).abs() < 1e-18);
         assert_eq!(v.take_at(c, Vec3::splat(f32::NAN), 1.0), 0.0);

@@ -94,9 +94,8 @@ impl Builder {
     /// Appends a buffer view and an accessor over it; returns the accessor index.
     fn accessor(&mut self, bytes: &[u8], count: usize, ty: &str, comp: u32, target: u32) -> usize {
         let view = self.view(bytes, Some(target));
-        self.accessors.push(
-            json!({"bufferView": view, "componentType": comp, "count": count, "type": ty}),
-        );
+        self.accessors
+            .push(json!({"bufferView": view, "componentType": comp, "count": count, "type": ty}));
         self.accessors.len() - 1
     }
 
@@ -105,9 +104,8 @@ impl Builder {
         let view = self.view(image.png, None);
         self.images
             .push(json!({"name": image.name, "bufferView": view, "mimeType": "image/png"}));
-        self.textures.push(
-            json!({"name": image.name, "source": self.images.len() - 1, "sampler": 0}),
-        );
+        self.textures
+            .push(json!({"name": image.name, "source": self.images.len() - 1, "sampler": 0}));
         self.textures.len() - 1
     }
 }
@@ -216,10 +214,27 @@ pub fn encode_glb(objects: &[GlbObject<'_>]) -> Result<Vec<u8>, OutputError> {
                 .flatten()
                 .flat_map(|&i| (i as u16).to_le_bytes())
                 .collect();
-            b.accessor(&idx, m.triangles.len() * 3, "SCALAR", UNSIGNED_SHORT, ELEMENT_ARRAY_BUFFER)
+            b.accessor(
+                &idx,
+                m.triangles.len() * 3,
+                "SCALAR",
+                UNSIGNED_SHORT,
+                ELEMENT_ARRAY_BUFFER,
+            )
         } else {
-            let idx: Vec<u8> = m.triangles.iter().flatten().flat_map(|i| i.to_le_bytes()).collect();
-            b.accessor(&idx, m.triangles.len() * 3, "SCALAR", UNSIGNED_INT, ELEMENT_ARRAY_BUFFER)
+            let idx: Vec<u8> = m
+                .triangles
+                .iter()
+                .flatten()
+                .flat_map(|i| i.to_le_bytes())
+                .collect();
+            b.accessor(
+                &idx,
+                m.triangles.len() * 3,
+                "SCALAR",
+                UNSIGNED_INT,
+                ELEMENT_ARRAY_BUFFER,
+            )
         };
         let name = if m.name.is_empty() {
             format!("object{k}")

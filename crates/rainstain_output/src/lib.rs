@@ -77,6 +77,8 @@ pub use error::OutputError;
 pub use font::{GLYPH_PX, draw_text, text_size};
 pub use gltf::{GlbImage, GlbObject, encode_glb, gltf_attribute_name, write_glb};
 pub use image::RgbImage;
+pub use masks::{MaskMapping, encode_mask_exr, encode_mask_png, mask_mapping};
+pub use obj::write_mesh_obj;
 pub use palette::{DirtPalette, ResolvedPalette, Saturation};
 pub use particles::{ParticleFrame, write_particle_frame_ply};
 pub use ply::{ply_property_name, write_mesh_ply, write_points_ply};
@@ -87,8 +89,6 @@ pub use raster::{Background, MAX_SIDE_PX, Object, RenderOptions, render, render_
 pub use sampling::{
     DirtField, VertexChannel, sample_vertex_dirt, surface_density_kg_m2, validate_volume,
 };
-pub use masks::{MaskMapping, encode_mask_exr, encode_mask_png, mask_mapping};
-pub use obj::write_mesh_obj;
 pub use unwrap::{CHART_CONE_DEG, auto_uvs};
 pub use uv_bake::{BakeOptions, UvBake, bake_uv, write_dirt_texture_png};
 pub use volume_io::{

@@ -134,7 +134,11 @@ mod tests {
     fn the_png_is_linear_16_bit_and_the_sidecar_says_how() {
         let b = bake();
         let m = mask_mapping(&b, "insoluble").unwrap();
-        assert!((m.full_scale_kg_m2 - 0.047).abs() < 1e-12, "{}", m.full_scale_kg_m2);
+        assert!(
+            (m.full_scale_kg_m2 - 0.047).abs() < 1e-12,
+            "{}",
+            m.full_scale_kg_m2
+        );
         assert!((m.max_kg_m2 - 0.047).abs() < 1e-7);
         let png = encode_mask_png(&b, &m).unwrap();
         let mut dec = png::Decoder::new(Cursor::new(png)).read_info().unwrap();

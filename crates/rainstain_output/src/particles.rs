@@ -51,7 +51,11 @@ pub fn write_particle_frame_ply(path: &Path, frame: &ParticleFrame<'_>) -> Resul
     header += "property uint id\nproperty uint generation\nend_header\n";
     let mut body = Vec::with_capacity(n * 36);
     for i in 0..n {
-        for v in frame.positions[i].to_array().into_iter().chain(frame.velocities[i].to_array()) {
+        for v in frame.positions[i]
+            .to_array()
+            .into_iter()
+            .chain(frame.velocities[i].to_array())
+        {
             body.extend_from_slice(&v.to_le_bytes());
         }
         body.extend_from_slice(&frame.densities[i].to_le_bytes());
@@ -90,6 +94,9 @@ mod tests {
         let f = |o: usize| f32::from_le_bytes(b[end + o..end + o + 4].try_into().unwrap());
         assert_eq!(f(16), -4.0);
         assert_eq!(f(24), 1000.0);
-        assert_eq!(u32::from_le_bytes(b[end + 28..end + 32].try_into().unwrap()), 7);
+        assert_eq!(
+            u32::from_le_bytes(b[end + 28..end + 32].try_into().unwrap()),
+            7
+        );
     }
 }

@@ -107,7 +107,11 @@ pub fn surface_density_kg_m2(field: &DirtField, channel: usize, point: Vec3, nor
         return 0.0;
     }
     // The physics store's own reading (issue 12): what the dirt models wash and deposit by.
-    if field.volume.channel_index(rainstain_dirt::AREA_CHANNEL).is_some() {
+    if field
+        .volume
+        .channel_index(rainstain_dirt::AREA_CHANNEL)
+        .is_some()
+    {
         return field.volume.surface_density_kg_m2(channel, point, normal);
     }
     let v = &field.volume;
@@ -208,20 +212,36 @@ mod tests {
         let cell = 0.8 / n as f32;
         for i in 0..n {
             for j in 0..n {
-                let p = Vec3::new(0.1 + (i as f32 + 0.5) * cell, 0.3, 0.1 + (j as f32 + 0.5) * cell);
+                let p = Vec3::new(
+                    0.1 + (i as f32 + 0.5) * cell,
+                    0.3,
+                    0.1 + (j as f32 + 0.5) * cell,
+                );
                 v.deposit_at(c, p, 0.05 * f64::from(cell * cell));
             }
         }
         let field = DirtField::new(v, &mesh).unwrap();
-        for p in [Vec3::new(0.5, 0.3, 0.5), Vec3::new(0.2, 0.3, 0.73), Vec3::new(0.1, 0.3, 0.1)] {
+        for p in [
+            Vec3::new(0.5, 0.3, 0.5),
+            Vec3::new(0.2, 0.3, 0.73),
+            Vec3::new(0.1, 0.3, 0.1),
+        ] {
             let d = surface_density_kg_m2(&field, c, p, Vec3::Y);
             assert!((d - 0.05).abs() < 0.05 * 0.02, "{p}: {d} kg/m²");
         }
         // Far from the surface there is nothing.
-        assert_eq!(surface_density_kg_m2(&field, c, Vec3::new(0.5, 0.95, 0.5), Vec3::Y), 0.0);
+        assert_eq!(
+            surface_density_kg_m2(&field, c, Vec3::new(0.5, 0.95, 0.5), Vec3::Y),
+            0.0
+        );
         let at_vertices = sample_vertex_dirt(&field, &mesh);
         assert_eq!(at_vertices[0].name, "insoluble");
-        assert!(at_vertices[0].kg_m2.iter().all(|&d| (d - 0.05).abs() < 1e-3));
+        assert!(
+            at_vertices[0]
+                .kg_m2
+                .iter()
+                .all(|&d| (d - 0.05).abs() < 1e-3)
+        );
     }
 
     #[test]

@@ -90,14 +90,22 @@ fn grow_charts(mesh: &TriMesh) -> Vec<Vec<u32>> {
         .iter()
         .map(|p| {
             let next = class.len() as u32;
-            *class.entry((*p + Vec3::ZERO).to_array().map(f32::to_bits)).or_insert(next)
+            *class
+                .entry((*p + Vec3::ZERO).to_array().map(f32::to_bits))
+                .or_insert(next)
         })
         .collect();
     let mut by_edge: HashMap<[u32; 2], Vec<u32>> = HashMap::new();
     for (t, tri) in mesh.triangles.iter().enumerate() {
         for k in 0..3 {
-            let (a, b) = (pos_class[tri[k] as usize], pos_class[tri[(k + 1) % 3] as usize]);
-            by_edge.entry([a.min(b), a.max(b)]).or_default().push(t as u32);
+            let (a, b) = (
+                pos_class[tri[k] as usize],
+                pos_class[tri[(k + 1) % 3] as usize],
+            );
+            by_edge
+                .entry([a.min(b), a.max(b)])
+                .or_default()
+                .push(t as u32);
         }
     }
     let normal = |t: usize| {
@@ -120,9 +128,13 @@ fn grow_charts(mesh: &TriMesh) -> Vec<Vec<u32>> {
             next += 1;
             let tri = mesh.triangles[t];
             for k in 0..3 {
-                let (a, b) = (pos_class[tri[k] as usize], pos_class[tri[(k + 1) % 3] as usize]);
+                let (a, b) = (
+                    pos_class[tri[k] as usize],
+                    pos_class[tri[(k + 1) % 3] as usize],
+                );
                 for &u in &by_edge[&[a.min(b), a.max(b)]] {
-                    if chart_of[u as usize] == u32::MAX && normal(u as usize).dot(seed_n) >= cos_cone
+                    if chart_of[u as usize] == u32::MAX
+                        && normal(u as usize).dot(seed_n) >= cos_cone
                     {
                         chart_of[u as usize] = id;
                         members.push(u);
@@ -176,7 +188,13 @@ fn project(mesh: &TriMesh, chart: &[u32]) -> Projected {
 /// the largest that fits; returns each chart's (top-left corner in texels, scale).
 fn pack(charts: &[Projected], side: f32, padding: f32) -> Option<Vec<(Vec2, f32)>> {
     let mut order: Vec<usize> = (0..charts.len()).collect();
-    order.sort_by(|&a, &b| charts[b].size.y.total_cmp(&charts[a].size.y).then(a.cmp(&b)));
+    order.sort_by(|&a, &b| {
+        charts[b]
+            .size
+            .y
+            .total_cmp(&charts[a].size.y)
+            .then(a.cmp(&b))
+    });
     let try_scale = |scale: f32| -> Option<Vec<(Vec2, f32)>> {
         let mut placed = vec![(Vec2::ZERO, scale); charts.len()];
         let (mut x, mut y, mut shelf) = (0.0f32, 0.0f32, 0.0f32);
@@ -231,7 +249,11 @@ mod tests {
             let p = t.map(|i| uvs[i as usize] * side as f32);
             let area = (p[1] - p[0]).perp_dot(p[2] - p[0]);
             let lo = p[0].min(p[1]).min(p[2]).floor().max(Vec2::ZERO);
-            let hi = p[0].max(p[1]).max(p[2]).ceil().min(Vec2::splat(side as f32));
+            let hi = p[0]
+                .max(p[1])
+                .max(p[2])
+                .ceil()
+                .min(Vec2::splat(side as f32));
             for y in lo.y as usize..hi.y as usize {
                 for x in lo.x as usize..hi.x as usize {
                     let c = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
@@ -254,7 +276,10 @@ mod tests {
         assert_eq!(m.positions.len(), 24);
         assert_eq!(open_edge_count(&m), 0);
         let uvs = m.uvs.as_ref().unwrap();
-        assert!(uvs.iter().all(|uv| (0.0..=1.0).contains(&uv.x) && (0.0..=1.0).contains(&uv.y)));
+        assert!(
+            uvs.iter()
+                .all(|uv| (0.0..=1.0).contains(&uv.x) && (0.0..=1.0).contains(&uv.y))
+        );
         let uv_area = |t: &[u32; 3]| {
             let [a, b, c] = t.map(|i| uvs[i as usize]);
             0.5 * (b - a).perp_dot(c - a)
@@ -263,7 +288,9 @@ mod tests {
         let density: Vec<f32> = (0..m.triangles.len())
             .map(|t| uv_area(&m.triangles[t]) / (0.5 * m.double_area(t) as f32))
             .collect();
-        let (lo, hi) = density.iter().fold((f32::MAX, 0f32), |(l, h), &d| (l.min(d), h.max(d)));
+        let (lo, hi) = density
+            .iter()
+            .fold((f32::MAX, 0f32), |(l, h), &d| (l.min(d), h.max(d)));
         assert!(lo > 0.0 && hi / lo < 1.05, "{lo} .. {hi}");
         let total: f32 = m.triangles.iter().map(uv_area).sum();
         assert!(total > 0.3, "the charts fill {total} of the square");

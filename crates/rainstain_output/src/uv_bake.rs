@@ -260,7 +260,8 @@ mod tests {
                 Vec2::new(0.0, 1.0),
             ]),
         };
-        let mut vol = DirtVolume::covering(Vec3::new(-0.1, -0.1, 0.2), Vec3::new(1.1, 1.1, 0.5), 0.06);
+        let mut vol =
+            DirtVolume::covering(Vec3::new(-0.1, -0.1, 0.2), Vec3::new(1.1, 1.1, 0.5), 0.06);
         let c = vol.ensure_channel("insoluble");
         let n = 300;
         let cell = 1.0 / n as f32;
@@ -288,7 +289,10 @@ mod tests {
         for x in [3usize, 20, 40, 60] {
             let metres = (x as f32 + 0.5) / 64.0;
             let got = f64::from(ins[32 * 128 + x]);
-            assert!((got - dust(metres)).abs() < 0.05 * dust(metres), "x {x}: {got}");
+            assert!(
+                (got - dust(metres)).abs() < 0.05 * dust(metres),
+                "x {x}: {got}"
+            );
         }
         // Texture and vertex samples agree within 5 %: the texel under each corner.
         let at_vertices = sample_vertex_dirt(&field, &mesh);
@@ -296,7 +300,10 @@ mod tests {
             let x = ((uv.x * 128.0) as usize).min(63);
             let y = (((1.0 - uv.y) * 64.0) as usize).min(63);
             let (t, vtx) = (f64::from(ins[y * 128 + x]), at_vertices[0].kg_m2[v]);
-            assert!((t - vtx).abs() < 0.05 * vtx, "vertex {v}: texture {t}, vertex {vtx}");
+            assert!(
+                (t - vtx).abs() < 0.05 * vtx,
+                "vertex {v}: texture {t}, vertex {vtx}"
+            );
         }
         // The gutter is filled a few texels past the island, the rest reads 0.
         assert!(!bake.covered[32 * 128 + 65]);
@@ -304,7 +311,13 @@ mod tests {
         assert_eq!(ins[32 * 128 + 100], 0.0);
         // The preview is darker where there is more dust.
         let img = bake.preview(&DirtPalette::default());
-        let lum = |x| img.get(x, 32).unwrap().iter().map(|&c| c as u32).sum::<u32>();
+        let lum = |x| {
+            img.get(x, 32)
+                .unwrap()
+                .iter()
+                .map(|&c| c as u32)
+                .sum::<u32>()
+        };
         assert!(lum(3) > lum(60) + 20, "{} {}", lum(3), lum(60));
     }
 

@@ -4,8 +4,8 @@ use glam::{Vec2, Vec3};
 use rainstain_dirt::DirtVolume;
 use rainstain_mesh::TriMesh;
 use rainstain_output::{
-    Background, BakeOptions, Camera, DirtPalette, RenderOptions, RgbImage, Saturation, SheetStyle,
-    DirtField, VertexChannel, bake_uv, comparison_sheet, render, render_with, write_png,
+    Background, BakeOptions, Camera, DirtField, DirtPalette, RenderOptions, RgbImage, Saturation,
+    SheetStyle, VertexChannel, bake_uv, comparison_sheet, render, render_with, write_png,
 };
 
 /// An axis-aligned box with 24 vertices (flat faces), CCW seen from outside.

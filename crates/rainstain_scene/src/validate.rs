@@ -236,7 +236,10 @@ impl Scene {
         c.non_negative("wall.drag_per_s", self.wall.drag_per_s);
         let f = self.wall.impact_friction;
         if f.is_finite() && !(0.0..=1.0).contains(&f) {
-            c.fail("wall.impact_friction", format!("must be in 0 ..= 1, got {f}"));
+            c.fail(
+                "wall.impact_friction",
+                format!("must be in 0 ..= 1, got {f}"),
+            );
         }
     }
 

@@ -194,7 +194,11 @@ fn fixed_time_step_bounds() {
 fn wall() {
     rejects(&["wall.adhesion_k_w=-1"], "wall.adhesion_k_w", ">= 0");
     accepts(&["wall.adhesion_k_w=0"]);
-    rejects(&["wall.impact_friction=1.5"], "wall.impact_friction", "0 ..= 1");
+    rejects(
+        &["wall.impact_friction=1.5"],
+        "wall.impact_friction",
+        "0 ..= 1",
+    );
 }
 
 #[test]
@@ -419,7 +423,11 @@ fn cameras_and_outputs() {
     );
     accepts(&["cameras=[(), (name: \"top\", eye: [0, 3, 0.01])]"]);
     rejects(&["outputs.image_px=8"], "outputs.image_px", "16 ..= 16384");
-    rejects(&["outputs.texture_px=100"], "outputs.texture_px", "512 ..= 8192");
+    rejects(
+        &["outputs.texture_px=100"],
+        "outputs.texture_px",
+        "512 ..= 8192",
+    );
     rejects(
         &["outputs.particles_every_steps=0"],
         "outputs.particles_every_steps",

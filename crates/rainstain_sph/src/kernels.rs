@@ -137,7 +137,10 @@ mod tests {
                 4.0 / 3.0 * std::f64::consts::PI * r.powi(3) * k.spiky_grad(r as f32) as f64 * dr
             })
             .sum();
-        assert!((total - 1.0).abs() < 1e-3, "∫W_spiky from its gradient = {total}");
+        assert!(
+            (total - 1.0).abs() < 1e-3,
+            "∫W_spiky from its gradient = {total}"
+        );
     }
 
     #[test]
@@ -148,7 +151,10 @@ mod tests {
             let e = 1e-6;
             let fd = -(spiky(h, r + e) - spiky(h, r - e)) / (2.0 * e);
             let coded = k.spiky_grad(r as f32) as f64;
-            assert!((coded - fd).abs() <= 1e-4 * fd.abs().max(1.0), "r = {r}: {coded} vs {fd}");
+            assert!(
+                (coded - fd).abs() <= 1e-4 * fd.abs().max(1.0),
+                "r = {r}: {coded} vs {fd}"
+            );
         }
     }
 
@@ -163,7 +169,10 @@ mod tests {
             let d2 = (visc(h, r + e) - 2.0 * visc(h, r) + visc(h, r - e)) / (e * e);
             let fd = d2 + 2.0 * d1 / r;
             let coded = k.visc_laplacian(r as f32) as f64;
-            assert!((coded - fd).abs() <= 1e-3 * coded.abs(), "r = {r}: {coded} vs {fd}");
+            assert!(
+                (coded - fd).abs() <= 1e-3 * coded.abs(),
+                "r = {r}: {coded} vs {fd}"
+            );
         }
     }
 

@@ -145,7 +145,12 @@ mod tests {
         let back = run(&w, Vec3A::new(-0.01, 0.0, 0.0), Vec3A::new(0.03, 0.0, 0.0)).unwrap();
         assert!(back.x <= 0.0 && back.x > -0.002, "{back:?}");
         // Ending inside past the middle: the push out would exit at x = 0.02.
-        let back = run(&w, Vec3A::new(-0.005, 0.0, 0.0), Vec3A::new(0.015, 0.0, 0.0)).unwrap();
+        let back = run(
+            &w,
+            Vec3A::new(-0.005, 0.0, 0.0),
+            Vec3A::new(0.015, 0.0, 0.0),
+        )
+        .unwrap();
         assert!(back.x <= 0.0 && back.x > -0.002, "{back:?}");
     }
 
@@ -159,12 +164,20 @@ mod tests {
         );
         // Ends inside before the middle: the collision's push goes back the way it came.
         assert_eq!(
-            run(&w, Vec3A::new(-0.005, 0.0, 0.0), Vec3A::new(0.004, 0.0, 0.0)),
+            run(
+                &w,
+                Vec3A::new(-0.005, 0.0, 0.0),
+                Vec3A::new(0.004, 0.0, 0.0)
+            ),
             None
         );
         // Along the face, at the skin.
         assert_eq!(
-            run(&w, Vec3A::new(-0.0025, 0.0, 0.0), Vec3A::new(-0.0025, 0.0, 0.01)),
+            run(
+                &w,
+                Vec3A::new(-0.0025, 0.0, 0.0),
+                Vec3A::new(-0.0025, 0.0, 0.01)
+            ),
             None
         );
     }

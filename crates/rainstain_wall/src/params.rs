@@ -91,13 +91,21 @@ impl WallParams {
             );
         }
         if !(self.wall_drag_per_s.is_finite() && self.wall_drag_per_s >= 0.0) {
-            return err("wall_drag_per_s", self.wall_drag_per_s, "a finite number ≥ 0");
+            return err(
+                "wall_drag_per_s",
+                self.wall_drag_per_s,
+                "a finite number ≥ 0",
+            );
         }
         if !(self.impact_friction >= 0.0 && self.impact_friction <= 1.0) {
             return err("impact_friction", self.impact_friction, "in [0, 1]");
         }
         if !(self.impact_speed_m_s.is_finite() && self.impact_speed_m_s >= 0.0) {
-            return err("impact_speed_m_s", self.impact_speed_m_s, "a finite number ≥ 0");
+            return err(
+                "impact_speed_m_s",
+                self.impact_speed_m_s,
+                "a finite number ≥ 0",
+            );
         }
         if self.collision_iterations == 0 || self.collision_iterations > 64 {
             return err(

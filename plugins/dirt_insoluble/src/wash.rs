@@ -34,8 +34,8 @@ impl InsolubleParams {
         let v = f64::from(tangential_speed_m_s.max(0.0));
         let w = f64::from(width_m.max(0.0));
         let room = (self.capacity_kg.max(0.0) - held_kg).max(0.0);
-        let pickup = (self.wash_per_m.max(0.0) * v * density_kg_m2.max(0.0) * w * w * dt_s)
-            .min(room);
+        let pickup =
+            (self.wash_per_m.max(0.0) * v * density_kg_m2.max(0.0) * w * w * dt_s).min(room);
         let vd = f64::from(self.deposit_speed_m_s).max(1e-9);
         let rate = self.deposit_rate_per_s.max(0.0) / (1.0 + (v / vd).powi(2));
         let deposit = held_kg.max(0.0) * (1.0 - (-rate * dt_s).exp());
@@ -112,13 +112,17 @@ mod tests {
         kinds.register(INSOLUBLE);
         w.insert_resource(kinds);
         w.insert_resource(InsolubleParams::default());
-        let mut v = DirtVolume::around_box(Vec3::splat(-0.05), Vec3::splat(0.05), 0.0, 0.0025)
-            .unwrap();
+        let mut v =
+            DirtVolume::around_box(Vec3::splat(-0.05), Vec3::splat(0.05), 0.0, 0.0025).unwrap();
         let ch = v.ensure_channel(INSOLUBLE);
         let mut area = Vec::new();
         for i in 0..80 {
             for k in 0..80 {
-                let p = Vec3::new(-0.05 + (i as f32 + 0.5) * 0.00125, 0.0, -0.05 + (k as f32 + 0.5) * 0.00125);
+                let p = Vec3::new(
+                    -0.05 + (i as f32 + 0.5) * 0.00125,
+                    0.0,
+                    -0.05 + (k as f32 + 0.5) * 0.00125,
+                );
                 area.push((p, 0.00125f64 * 0.00125));
                 v.deposit_at(ch, p, 0.05 * 0.00125 * 0.00125);
             }
@@ -154,7 +158,10 @@ mod tests {
 
     fn totals(w: &World, p: Entity, wall: Entity) -> (f64, f64) {
         let v = w.get::<DirtVolume>(wall).unwrap();
-        (w.get::<CarriedDirt>(p).unwrap().get(DirtKind(0)), v.channel_total_kg(INSOLUBLE))
+        (
+            w.get::<CarriedDirt>(p).unwrap().get(DirtKind(0)),
+            v.channel_total_kg(INSOLUBLE),
+        )
     }
 
     #[test]
@@ -163,8 +170,13 @@ mod tests {
         let (_, before) = totals(&w, p, wall);
         w.run_system_once(wash_and_deposit).unwrap();
         let (held, after) = totals(&w, p, wall);
-        let want = InsolubleParams::default().exchange(0.0, 0.5, 0.05, 0.01, 1e-3).pickup_kg;
-        assert!((held - want).abs() < 0.05 * want, "picked {held:e}, law {want:e}");
+        let want = InsolubleParams::default()
+            .exchange(0.0, 0.5, 0.05, 0.01, 1e-3)
+            .pickup_kg;
+        assert!(
+            (held - want).abs() < 0.05 * want,
+            "picked {held:e}, law {want:e}"
+        );
         assert!((before - after - held).abs() < 1e-15);
     }
 
@@ -181,7 +193,10 @@ mod tests {
             1e-6 - held
         };
         let (slow, fast) = (settle(0.01), settle(1.0));
-        assert!(slow > 5.0 * fast && fast > 0.0, "slow {slow:e} fast {fast:e}");
+        assert!(
+            slow > 5.0 * fast && fast > 0.0,
+            "slow {slow:e} fast {fast:e}"
+        );
     }
 
     #[test]

@@ -2,8 +2,7 @@
 
 use bevy_ecs::prelude::*;
 use rainstain_dirt::{
-    CarriedDirt, ContactEvent, DirtContacts, DirtKinds, DirtLedger, DirtVolume, Footprint,
-    SOLUBLE,
+    CarriedDirt, ContactEvent, DirtContacts, DirtKinds, DirtLedger, DirtVolume, Footprint, SOLUBLE,
 };
 use rainstain_sph::{FluidParticle, SphParams};
 

@@ -8,8 +8,8 @@ use bevy_ecs::prelude::*;
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
-use crate::rate::validate_finite;
 use crate::emitter::{EmitStep, Emitter, add_emitter};
+use crate::rate::validate_finite;
 
 /// An emitter entity that fills `[min, max]` with particles at the rest spacing, once: on the
 /// first step that reaches `at_s`.

@@ -7,8 +7,8 @@ use glam::Vec3;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::rate::{EmissionState, EmitWindow, validate_finite, validate_rate, validate_times};
 use crate::emitter::{EmitStep, Emitter, add_emitter};
+use crate::rate::{EmissionState, EmitWindow, validate_finite, validate_rate, validate_times};
 
 /// Drops released at `rate_drops_per_s` (along the whole segment) at uniformly random points of
 /// the segment `from`–`to`, each with velocity `velocity_m_s`. Drops start exactly on the segment.
@@ -128,9 +128,9 @@ impl Plugin for DripLineEmitterPlugin {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_util::*;
     #[allow(unused_imports)]
     use rainstain_sph::prelude::*;
-    use crate::test_util::*;
 
     fn gutter(rate: f32) -> DripLineEmitter {
         DripLineEmitter::new(

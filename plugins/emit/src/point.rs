@@ -6,8 +6,8 @@ use glam::Vec3;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::rate::{EmissionState, EmitWindow, validate_finite, validate_rate, validate_times};
 use crate::emitter::{EmitStep, Emitter, add_emitter};
+use crate::rate::{EmissionState, EmitWindow, validate_finite, validate_rate, validate_times};
 
 /// Drops at `rate_drops_per_s` from `position`, each with velocity `velocity_m_s`.
 ///
@@ -153,9 +153,9 @@ impl Plugin for PointEmitterPlugin {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_util::*;
     #[allow(unused_imports)]
     use rainstain_sph::prelude::*;
-    use crate::test_util::*;
 
     fn tap(rate: f32) -> PointEmitter {
         PointEmitter::new(

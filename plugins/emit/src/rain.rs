@@ -7,10 +7,10 @@ use glam::{Vec2, Vec3};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
+use crate::emitter::{EmitStep, Emitter, add_emitter};
 use crate::rate::{
     EmissionState, EmitWindow, mm_per_hour_to_particles_per_s, validate_finite, validate_times,
 };
-use crate::emitter::{EmitStep, Emitter, add_emitter};
 
 /// How much rain falls.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -243,10 +243,10 @@ impl Plugin for RainEmitterPlugin {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[allow(unused_imports)]
-    use rainstain_sph::prelude::*;
     use crate::rate::particle_volume_m3;
     use crate::test_util::*;
+    #[allow(unused_imports)]
+    use rainstain_sph::prelude::*;
 
     /// 1000 drops/s over the unit square at 1 m.
     fn rain(seed: u64) -> RainEmitter {

@@ -41,7 +41,9 @@ fn main() {
         ensure_area(&mut volume, &meshes[w.object]);
         let f = figure(&volume, &w.window);
         if std::env::args().any(|a| a == "--png") {
-            let ch = volume.channel_index(rainstain::dirt::INSOLUBLE).unwrap_or(0);
+            let ch = volume
+                .channel_index(rainstain::dirt::INSOLUBLE)
+                .unwrap_or(0);
             let (cols, rows) = w.window.grid();
             let mut img = rainstain::output::RgbImage::filled(cols as u32, rows as u32, [0, 0, 0]);
             for r in 0..rows {

@@ -14,7 +14,9 @@ pub struct Cadence {
 impl Cadence {
     /// `None` unless `every_s` is finite and > 0.
     pub fn new(every_s: Option<f32>, now_s: f64) -> Option<Self> {
-        let every_s = every_s.map(f64::from).filter(|&e| e.is_finite() && e > 0.0)?;
+        let every_s = every_s
+            .map(f64::from)
+            .filter(|&e| e.is_finite() && e > 0.0)?;
         Some(Self {
             every_s,
             next_s: next_multiple(now_s, every_s),

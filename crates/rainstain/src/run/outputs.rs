@@ -10,7 +10,9 @@ use rainstain_sph::FluidArrays;
 
 use super::RunError;
 use super::stats::{ObjectVolume, object_volumes};
-use crate::export::{DirtySurface, dirty_surface, file_stem, palette_for, render_views, write_outputs};
+use crate::export::{
+    DirtySurface, dirty_surface, file_stem, palette_for, render_views, write_outputs,
+};
 use crate::saved_scene::scene_as_run;
 
 /// The outputs of one run: where they go, the scene they describe (with the run's cadence

@@ -137,7 +137,11 @@ pub struct RunOutcome<'a> {
 }
 
 /// The statistics of the run in `world` (without the list of files, which the outputs add).
-pub fn collect_stats(world: &mut World, scene: &rainstain_scene::Scene, run: &RunOutcome) -> RunStats {
+pub fn collect_stats(
+    world: &mut World,
+    scene: &rainstain_scene::Scene,
+    run: &RunOutcome,
+) -> RunStats {
     let clock = *world.resource::<SimClock>();
     let counters = *world.resource::<ParticleCounters>();
     let wall_stats = world
