@@ -1,4 +1,5 @@
-//! Integrate stage, before the collision: the wall's tangential drag, as a rate.
+//! Integrate stage, right after the collision (which reads the step's path as v·dt): the
+//! wall's tangential drag, as a rate.
 //!
 //! Water sliding on a wall is held back by the contact line and the thin boundary layer, which
 //! the particle resolution cannot resolve. We model it as a drag on the velocity *along* the wall
@@ -8,7 +9,7 @@
 //!
 //! ```text
 //! w(d) = clamp((h − d) / (h − s/2), 0, 1)          (s the spacing, d the distance to the wall)
-//! v_t ← v_t / (1 + c w(d) dt)                      (implicit, after v ← v + a dt)
+//! v_t ← v_t / (1 + c w(d) dt)                      (implicit, after v ← v + a dt and the collision)
 //! ```
 //!
 //! Implicit, it never reverses the velocity, and its fixed point does not depend on dt: a
