@@ -6,10 +6,11 @@ use glam::Vec3;
 use rainstain_dirt::DirtVolume;
 use rainstain_mesh::TriMesh;
 use rainstain_output::{
-    BakeOptions, Camera, DEFAULT_CREASE_DEG, DirtField, DirtPalette, GlbImage, GlbObject,
-    OutputError, RgbImage, VertexChannel, auto_uvs, bake_uv, encode_mask_exr, encode_mask_png,
-    encode_png, mask_mapping, render, sample_vertex_dirt, weld_for_export, write_atomically,
-    write_glb, write_mesh_obj, write_mesh_ply, write_volume,
+    BakeOptions, Camera, DEFAULT_CREASE_DEG, DirtField, DirtPalette, Drawable, GlbImage,
+    GlbObject, OutputError, Paint, RenderOptions, RgbImage, Texture, UvBake, VertexChannel,
+    auto_uvs, bake_uv, encode_mask_exr, encode_mask_png, encode_png, mask_mapping,
+    render_drawables, sample_vertex_dirt, weld_for_export, write_atomically, write_glb,
+    write_mesh_obj, write_mesh_ply, write_volume,
 };
 use rainstain_scene::Scene;
 
@@ -24,11 +25,6 @@ pub struct DirtySurface {
     pub mesh: TriMesh,
     /// Dirt per vertex of `mesh` in kg/m², one entry per channel.
     pub channels: Vec<VertexChannel>,
-    /// A fine, crack-free refinement of `mesh` (edges at most one dirt voxel) that the built-in
-    /// renderer draws, so per-vertex colours resolve the dirt pattern.
-    pub render_mesh: TriMesh,
-    /// Dirt per vertex of `render_mesh`, kg/m².
-    pub render_channels: Vec<VertexChannel>,
     /// The dirt, readable at any surface point.
     pub field: DirtField,
 }
@@ -47,22 +43,40 @@ pub fn dirty_surface(
     let voxel = volume.voxel_size_m;
     let field = DirtField::new(volume, mesh)?;
     let welded = weld_for_export(mesh, DEFAULT_CREASE_DEG);
-    let render_mesh = refine(&welded, voxel, MAX_REFINED_TRIANGLES);
-    let render_channels = sample_vertex_dirt(&field, &render_mesh);
-    let (mesh, channels) = if dense {
-        (render_mesh.clone(), render_channels.clone())
+    let mesh = if dense {
+        refine(&welded, voxel, MAX_REFINED_TRIANGLES)
     } else {
-        let c = sample_vertex_dirt(&field, &welded);
-        (welded, c)
+        welded
     };
+    let channels = sample_vertex_dirt(&field, &mesh);
     Ok(DirtySurface {
         name: mesh.name.clone(),
         mesh,
         channels,
-        render_mesh,
-        render_channels,
         field,
     })
+}
+
+/// A surface in UV space: the mesh its textures fit (its own UVs, or automatic ones) and its
+/// dirt baked there at `outputs.texture_px`. The renderer draws this, so the pictures show the
+/// dirt at the resolution of the files.
+pub struct PaintedSurface {
+    /// The mesh with UVs.
+    pub mesh: TriMesh,
+    /// Its dirt per texel, kg/m².
+    pub bake: UvBake,
+}
+
+/// `s` unwrapped (when it has no UVs) and baked at `texture_px`² texels.
+pub fn paint_surface(s: &DirtySurface, texture_px: u32) -> Result<PaintedSurface, OutputError> {
+    let mesh = auto_uvs(&s.mesh, texture_px, GUTTER_TEXELS)?;
+    let options = BakeOptions {
+        width: texture_px,
+        height: texture_px,
+        dilate_texels: GUTTER_TEXELS,
+    };
+    let bake = bake_uv(&mesh, &s.field, &options)?;
+    Ok(PaintedSurface { mesh, bake })
 }
 
 /// How many times the dust of a fully up-facing face the insoluble colour saturates at: the
@@ -148,41 +162,64 @@ pub fn file_stem(name: &str) -> String {
     if s.is_empty() { "object".into() } else { s }
 }
 
-/// Renders every camera; returns (camera name, image). Only the scene's objects are drawn: the
-/// ground slab has a dirt volume (water dries on it) and is exported, but is not in the picture.
+/// Whether `s` is one of the scene's objects (drawn), not the ground slab: the ground has a dirt
+/// volume (water dries on it) and is exported, but is not in the picture.
+fn is_drawn(scene: &Scene, s: &DirtySurface) -> bool {
+    scene.objects.iter().any(|o| o.name == s.name)
+}
+
+/// Renders every camera; returns (camera name, image). Each drawn surface is unwrapped and
+/// baked at `outputs.texture_px` first (see [`render_painted`]).
 pub fn render_views(
     scene: &Scene,
     surfaces: &[DirtySurface],
     palette: &DirtPalette,
 ) -> Result<Vec<(String, RgbImage)>, OutputError> {
-    let drawn: Vec<&DirtySurface> = surfaces
+    let painted = surfaces
         .iter()
-        .filter(|s| scene.objects.iter().any(|o| o.name == s.name))
-        .collect();
-    let surfaces = drawn.as_slice();
-    let colours: Vec<Vec<Vec3>> = surfaces
+        .filter(|s| is_drawn(scene, s))
+        .map(|s| paint_surface(s, scene.outputs.texture_px))
+        .collect::<Result<Vec<_>, _>>()?;
+    render_painted(scene, &painted.iter().collect::<Vec<_>>(), palette)
+}
+
+/// Renders every camera of `scene` over the painted surfaces, each textured with its bake
+/// coloured as its `_dirt_texture.png` preview; returns (camera name, image).
+pub fn render_painted(
+    scene: &Scene,
+    painted: &[&PaintedSurface],
+    palette: &DirtPalette,
+) -> Result<Vec<(String, RgbImage)>, OutputError> {
+    if painted.is_empty() {
+        return Ok(Vec::new());
+    }
+    let textures = painted
         .iter()
-        .map(|s| palette.vertex_colours(&s.render_channels, s.render_mesh.positions.len()))
-        .collect();
+        .map(|p| Texture::from_bake(&p.bake, palette))
+        .collect::<Result<Vec<_>, _>>()?;
     let mut lo = Vec3::splat(f32::INFINITY);
     let mut hi = Vec3::splat(f32::NEG_INFINITY);
-    for s in surfaces {
-        let (a, b) = s.render_mesh.bounds();
+    for p in painted {
+        let (a, b) = p.mesh.bounds();
         lo = lo.min(a);
         hi = hi.max(b);
     }
-    let objects: Vec<(&TriMesh, &[Vec3])> = surfaces
+    let objects: Vec<Drawable> = painted
         .iter()
-        .zip(&colours)
-        .map(|(s, c)| (&s.render_mesh, c.as_slice()))
+        .zip(&textures)
+        .map(|(p, t)| Drawable {
+            mesh: &p.mesh,
+            paint: Paint::Texture(t),
+        })
         .collect();
-    if objects.is_empty() {
-        return Ok(Vec::new());
-    }
     let px = scene.outputs.image_px;
+    let options = RenderOptions::default();
     let mut out = Vec::new();
     for (name, camera) in cameras(scene, (lo, hi)) {
-        out.push((name, render(&objects, &camera, px, px)?));
+        out.push((
+            name,
+            render_drawables(&objects, &camera, px, px, &options)?,
+        ));
     }
     Ok(out)
 }
@@ -201,40 +238,34 @@ struct Textures {
     masks: Vec<(String, Vec<u8>)>,
 }
 
-/// Bakes `s` into `mesh`'s UV layout and writes the preview, per channel the 16-bit PNG mask,
-/// the EXR and the sidecar JSON (`<stem>_masks.json`), and the mesh itself as OBJ.
+/// Writes the bake of `painted`: the preview, per channel the 16-bit PNG mask, the EXR and the
+/// sidecar JSON (`<stem>_masks.json`), and the mesh itself as OBJ.
 fn write_textures(
     dir: &Path,
     stem: &str,
-    mesh: &TriMesh,
-    s: &DirtySurface,
+    painted: &PaintedSurface,
     palette: &DirtPalette,
     texture_px: u32,
     written: &mut Vec<PathBuf>,
 ) -> Result<Textures, OutputError> {
-    let options = BakeOptions {
-        width: texture_px,
-        height: texture_px,
-        dilate_texels: GUTTER_TEXELS,
-    };
+    let (mesh, bake) = (&painted.mesh, &painted.bake);
     let preview_path = dir.join(format!("{stem}_dirt_texture.png"));
-    let bake = bake_uv(mesh, &s.field, &options).map_err(|e| e.at(&preview_path))?;
     let preview = encode_png(&bake.preview(palette)).map_err(|e| e.at(&preview_path))?;
     write_atomically(&preview_path, &preview)?;
     written.push(preview_path);
     let mut masks = Vec::new();
     let mut sidecar = serde_json::Map::new();
     for (name, _) in &bake.channels {
-        let Some(mapping) = mask_mapping(&bake, name) else {
+        let Some(mapping) = mask_mapping(bake, name) else {
             continue;
         };
         let clean = file_stem(name);
         let png_path = dir.join(format!("{stem}_mask_{clean}.png"));
-        let png = encode_mask_png(&bake, &mapping).map_err(|e| e.at(&png_path))?;
+        let png = encode_mask_png(bake, &mapping).map_err(|e| e.at(&png_path))?;
         write_atomically(&png_path, &png)?;
         written.push(png_path.clone());
         let exr_path = dir.join(format!("{stem}_mask_{clean}.exr"));
-        let exr = encode_mask_exr(&bake, name).map_err(|e| e.at(&exr_path))?;
+        let exr = encode_mask_exr(bake, name).map_err(|e| e.at(&exr_path))?;
         write_atomically(&exr_path, &exr)?;
         written.push(exr_path.clone());
         let mut entry = serde_json::to_value(&mapping).unwrap_or_default();
@@ -276,8 +307,24 @@ pub fn write_outputs(
 ) -> Result<Vec<PathBuf>, OutputError> {
     let mut written = Vec::new();
     let o = &scene.outputs;
-    if o.png && !surfaces.is_empty() {
-        for (name, img) in render_views(scene, surfaces, palette)? {
+    // The UV bakes, once: the renders draw them and the textures are written from them.
+    let painted: Vec<Option<PaintedSurface>> = surfaces
+        .iter()
+        .map(|s| {
+            let at = dir.join(format!("{}_dirt_texture.png", output_stem(scene, &s.name)));
+            (o.uv_texture || (o.png && is_drawn(scene, s)))
+                .then(|| paint_surface(s, o.texture_px).map_err(|e| e.at(&at)))
+                .transpose()
+        })
+        .collect::<Result<_, _>>()?;
+    if o.png {
+        let drawn: Vec<&PaintedSurface> = surfaces
+            .iter()
+            .zip(&painted)
+            .filter(|(s, _)| is_drawn(scene, s))
+            .filter_map(|(_, p)| p.as_ref())
+            .collect();
+        for (name, img) in render_painted(scene, &drawn, palette)? {
             let path = dir.join(format!("render_{}.png", file_stem(&name)));
             rainstain_output::write_png(&path, &img)?;
             written.push(path);
@@ -286,14 +333,13 @@ pub fn write_outputs(
     // Per surface: the mesh as exported (with automatic UVs when textures are asked for and
     // it has none), its per-vertex dirt and colours, and its textures.
     let mut exported: Vec<Exported> = Vec::new();
-    for s in surfaces {
+    for (s, p) in surfaces.iter().zip(&painted) {
         let stem = output_stem(scene, &s.name);
-        let (mesh, channels) = if o.uv_texture && s.mesh.uvs.is_none() {
-            let m = auto_uvs(&s.mesh, o.texture_px, GUTTER_TEXELS)?;
-            let c = sample_vertex_dirt(&s.field, &m);
-            (m, c)
-        } else {
-            (s.mesh.clone(), s.channels.clone())
+        let (mesh, channels) = match p {
+            Some(p) if o.uv_texture && s.mesh.uvs.is_none() => {
+                (p.mesh.clone(), sample_vertex_dirt(&s.field, &p.mesh))
+            }
+            _ => (s.mesh.clone(), s.channels.clone()),
         };
         let colours = palette.vertex_colours(&channels, mesh.positions.len());
         if o.ply {
@@ -301,18 +347,16 @@ pub fn write_outputs(
             write_mesh_ply(&path, &mesh, &colours, &channels)?;
             written.push(path);
         }
-        let textures = if o.uv_texture {
-            Some(write_textures(
+        let textures = match p {
+            Some(p) if o.uv_texture => Some(write_textures(
                 dir,
                 &stem,
-                &mesh,
-                s,
+                p,
                 palette,
                 o.texture_px,
                 &mut written,
-            )?)
-        } else {
-            None
+            )?),
+            _ => None,
         };
         if o.volume {
             let header = write_volume(dir, &format!("volume_{stem}"), &s.field.volume)?;
@@ -385,7 +429,7 @@ mod tests {
         for s in samples.iter().filter(|s| s.normal.y > 0.9) {
             v.deposit_at(dust, s.point, 0.05 * s.area_m2);
         }
-        let surface = dirty_surface(&cube, v, false).unwrap();
+        let surface = dirty_surface(&cube, v.clone(), true).unwrap();
         let ch = |channels: &[VertexChannel]| {
             channels
                 .iter()
@@ -394,8 +438,8 @@ mod tests {
                 .kg_m2
                 .clone()
         };
-        // The render mesh is refined to the voxel and sees 0.05 kg/m² inside the top face.
-        let (m, d) = (&surface.render_mesh, ch(&surface.render_channels));
+        // The dense remesh is refined to the voxel and sees 0.05 kg/m² inside the top face.
+        let (m, d) = (&surface.mesh, ch(&surface.channels));
         assert!(m.positions.len() > cube.positions.len());
         let inner_top: Vec<f64> = m
             .positions
@@ -417,6 +461,9 @@ mod tests {
                 .filter(|(p, _)| p.y < 1e-3)
                 .all(|(_, &k)| k < 1e-9)
         );
+        // On the input topology: one value per welded vertex, no area channel.
+        let surface = dirty_surface(&cube, v, false).unwrap();
+        assert_eq!(surface.mesh.positions.len(), 24);
         assert_eq!(surface.mesh.positions.len(), ch(&surface.channels).len());
         assert!(
             surface

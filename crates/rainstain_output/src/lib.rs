@@ -5,8 +5,10 @@
 //!   [`DirtPalette`] turns densities into colours.
 //! - [`weld_for_export`]: the input topology welded, with smooth normals below a crease angle.
 //! - [`render`]: a headless, deterministic software rasteriser (perspective [`Camera`],
-//!   per-pixel Lambert shading, 2x2 supersampling) producing an [`RgbImage`]; [`write_png`] and
-//!   [`comparison_sheet`] (tiles side by side with captions) to save it.
+//!   per-sample Lambert shading with the export's smooth normals ([`corner_normals`]), 3x3
+//!   supersampling) producing an [`RgbImage`]; [`render_drawables`] also draws [`Texture`]d
+//!   meshes, such as a dirt bake ([`Texture::from_bake`]) read bilinearly at its UVs;
+//!   [`write_png`] and [`comparison_sheet`] (tiles side by side with captions) to save it.
 //! - [`write_mesh_ply`], [`write_points_ply`] and [`write_glb`]: mesh and particle exports for
 //!   Blender, MeshLab and glTF viewers.
 //! - [`auto_uvs`]: UVs for meshes without them (xatlas); [`bake_uv`]: dirt baked into the
@@ -66,6 +68,7 @@ mod ply;
 mod png_out;
 mod raster;
 mod sampling;
+mod texture;
 mod unwrap;
 mod uv_bake;
 mod volume_io;
@@ -85,14 +88,18 @@ pub use ply::{ply_property_name, write_mesh_ply, write_points_ply};
 pub use png_out::{
     SheetStyle, comparison_sheet, encode_png, write_comparison_png, write_png, write_png_to,
 };
-pub use raster::{Background, MAX_SIDE_PX, Object, RenderOptions, render, render_with};
+pub use raster::{
+    Background, Drawable, MAX_SIDE_PX, Object, Paint, RenderOptions, render, render_drawables,
+    render_with,
+};
 pub use sampling::{
     DirtField, VertexChannel, sample_vertex_dirt, surface_density_kg_m2, validate_volume,
 };
+pub use texture::Texture;
 pub use unwrap::{CHART_CONE_DEG, auto_uvs};
 pub use uv_bake::{BakeOptions, UvBake, bake_uv, write_dirt_texture_png};
 pub use volume_io::{
     VOLUME_BYTE_ORDER, VOLUME_FORMAT, VOLUME_FORMAT_VERSION, VolumeError, VolumeHeader,
     read_volume, write_volume,
 };
-pub use weld::{DEFAULT_CREASE_DEG, open_edge_count, weld_for_export};
+pub use weld::{DEFAULT_CREASE_DEG, corner_normals, open_edge_count, weld_for_export};

@@ -7,9 +7,12 @@
 //! Every band draws its triangles in mesh order with a strict depth test, and no band shares a
 //! pixel with another, so the image does not depend on the thread count.
 //!
-//! Shading is per pixel: interpolated normals (smooth below a crease angle, faceted above, so
-//! boxes stay boxes and the bunny stays smooth), Lambert from a key light above-left of the
-//! camera plus a weak fill from the right, plus ambient. The lights are fixed relative to the
+//! Shading is per sample: the normals of the welded topology interpolated across each triangle
+//! (smooth within a smoothing group, crisp across a crease, as the exports write them:
+//! [`corner_normals`]), Lambert from a key light above-left of the camera plus a weak fill from
+//! the right, plus ambient. The surface colour is either interpolated from per-vertex colours
+//! or read from a [`Texture`] at the interpolated UV (bilinear, perspective-correct), so a
+//! dirt bake shows at its texture resolution whatever the mesh's triangle size. The lights are fixed relative to the
 //! camera, so every view is lit from the same side of the picture. Faces seen from behind are
 //! lit as if their normal were flipped (open meshes look solid from either side).
 
@@ -19,7 +22,8 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::image::{linear_to_srgb_u8, srgb_to_linear};
-use crate::{Camera, OutputError, RgbImage};
+use crate::weld::corner_normals;
+use crate::{Camera, DEFAULT_CREASE_DEG, OutputError, RgbImage, Texture};
 
 /// The background behind the objects.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -39,7 +43,8 @@ pub enum Background {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct RenderOptions {
-    /// Supersampling factor per axis (1 = none, 2 = 2x2 samples per pixel); clamped to 1..=4.
+    /// Supersampling factor per axis (1 = none, 3 = 3x3 samples per pixel, the default, so an
+    /// edge gets ten levels of coverage); clamped to 1..=4.
     pub supersample: u32,
     /// The background.
     pub background: Background,
@@ -49,15 +54,15 @@ pub struct RenderOptions {
     pub key: f32,
     /// Fill light intensity (right, from the camera side).
     pub fill: f32,
-    /// Angle between a vertex normal and a face normal above which the face is shaded flat,
-    /// degrees.
+    /// Faces meeting at more than this angle (degrees) are shaded with separate normals (the
+    /// export's smoothing groups, [`DEFAULT_CREASE_DEG`]).
     pub crease_angle_deg: f32,
 }
 
 impl Default for RenderOptions {
     fn default() -> Self {
         Self {
-            supersample: 2,
+            supersample: 3,
             background: Background::Gradient {
                 top: [0.30, 0.34, 0.40],
                 bottom: [0.60, 0.63, 0.68],
@@ -65,7 +70,7 @@ impl Default for RenderOptions {
             ambient: 0.2,
             key: 0.85,
             fill: 0.25,
-            crease_angle_deg: 50.0,
+            crease_angle_deg: DEFAULT_CREASE_DEG,
         }
     }
 }
@@ -76,6 +81,24 @@ pub const MAX_SIDE_PX: u32 = 16384;
 
 /// One object to draw: a mesh and one sRGB colour (0..1) per vertex.
 pub type Object<'a> = (&'a TriMesh, &'a [Vec3]);
+
+/// Where a drawn surface takes its colour from.
+#[derive(Clone, Copy, Debug)]
+pub enum Paint<'a> {
+    /// One sRGB colour (0..1) per vertex, interpolated.
+    Vertex(&'a [Vec3]),
+    /// A texture read at the mesh's UVs (the mesh must have one UV per vertex).
+    Texture(&'a Texture),
+}
+
+/// One object to draw: a mesh and its paint.
+#[derive(Clone, Copy, Debug)]
+pub struct Drawable<'a> {
+    /// The mesh, drawn with its own triangles.
+    pub mesh: &'a TriMesh,
+    /// Its colour.
+    pub paint: Paint<'a>,
+}
 
 /// Renders `objects` as seen by `camera` into a `width` x `height` image with the default
 /// [`RenderOptions`].
@@ -88,6 +111,24 @@ pub fn render(
     render_with(objects, camera, width, height, &RenderOptions::default())
 }
 
+/// Renders vertex-coloured `objects` with explicit options.
+pub fn render_with(
+    objects: &[Object<'_>],
+    camera: &Camera,
+    width: u32,
+    height: u32,
+    options: &RenderOptions,
+) -> Result<RgbImage, OutputError> {
+    let drawables: Vec<Drawable> = objects
+        .iter()
+        .map(|&(mesh, colours)| Drawable {
+            mesh,
+            paint: Paint::Vertex(colours),
+        })
+        .collect();
+    render_drawables(&drawables, camera, width, height, options)
+}
+
 /// A vertex after projection: screen position in supersampled pixels (y down), the inverse of
 /// its camera depth, and its attributes pre-multiplied by that inverse depth for perspective-
 /// correct interpolation.
@@ -96,17 +137,25 @@ struct ScreenVertex {
     p: Vec2,
     inv_d: f32,
     n_over_d: Vec3,
-    c_over_d: Vec3,
+    a_over_d: Vec3,
 }
 
-/// A vertex in camera space before projection (x right, y up, d forward, metres).
+/// A projected triangle and the index of its object's paint.
+#[derive(Clone, Copy, Debug)]
+struct ScreenTri {
+    v: [ScreenVertex; 3],
+    object: u32,
+}
+
+/// A vertex in camera space before projection (x right, y up, d forward, metres); `a` is its
+/// linear colour or, on a textured object, its UV in `a.x, a.y`.
 #[derive(Clone, Copy, Debug)]
 struct CamVertex {
     x: f32,
     y: f32,
     d: f32,
     n: Vec3,
-    c: Vec3,
+    a: Vec3,
 }
 
 impl CamVertex {
@@ -116,7 +165,7 @@ impl CamVertex {
             y: a.y + (b.y - a.y) * t,
             d: a.d + (b.d - a.d) * t,
             n: a.n.lerp(b.n, t),
-            c: a.c.lerp(b.c, t),
+            a: a.a.lerp(b.a, t),
         }
     }
 }
@@ -124,9 +173,9 @@ impl CamVertex {
 /// Rows of output pixels per band (each band is one rayon task).
 const BAND_ROWS: u32 = 16;
 
-/// Renders `objects` with explicit options.
-pub fn render_with(
-    objects: &[Object<'_>],
+/// Renders `objects` (vertex-coloured or textured) with explicit options.
+pub fn render_drawables(
+    objects: &[Drawable<'_>],
     camera: &Camera,
     width: u32,
     height: u32,
@@ -138,15 +187,14 @@ pub fn render_with(
             "image size {width}x{height} (supersampled x{ss}) is not within 1..={MAX_SIDE_PX} px"
         )));
     }
-    for (k, (mesh, colours)) in objects.iter().enumerate() {
-        validate_object(k, mesh, colours)?;
+    for (k, o) in objects.iter().enumerate() {
+        validate_object(k, o)?;
     }
     let (right, up, forward) = camera.basis()?;
     let (sw, sh) = (width * ss, height * ss);
     let tan_half = (camera.fov_y_deg * 0.5).to_radians().tan();
     let aspect = width as f32 / height as f32;
     let near = (camera.target - camera.eye).length() * 1e-4;
-    let cos_crease = options.crease_angle_deg.to_radians().cos();
 
     let project = |v: &CamVertex| {
         let inv_d = 1.0 / v.d;
@@ -157,24 +205,33 @@ pub fn render_with(
             ),
             inv_d,
             n_over_d: v.n * inv_d,
-            c_over_d: v.c * inv_d,
+            a_over_d: v.a * inv_d,
         }
     };
 
     // Screen-space triangles of all objects, in object then mesh order.
-    let mut tris: Vec<[ScreenVertex; 3]> = Vec::new();
-    for (mesh, colours) in objects {
-        let normals = mesh.vertex_normals();
-        let linear: Vec<Vec3> = colours
-            .iter()
-            .map(|c| {
-                Vec3::new(
-                    srgb_to_linear(c.x),
-                    srgb_to_linear(c.y),
-                    srgb_to_linear(c.z),
-                )
-            })
-            .collect();
+    let mut tris: Vec<ScreenTri> = Vec::new();
+    for (object, o) in objects.iter().enumerate() {
+        let mesh = o.mesh;
+        let normals = corner_normals(mesh, options.crease_angle_deg);
+        let attribute: Vec<Vec3> = match o.paint {
+            Paint::Vertex(colours) => colours
+                .iter()
+                .map(|c| {
+                    Vec3::new(
+                        srgb_to_linear(c.x),
+                        srgb_to_linear(c.y),
+                        srgb_to_linear(c.z),
+                    )
+                })
+                .collect(),
+            Paint::Texture(_) => mesh
+                .uvs
+                .iter()
+                .flatten()
+                .map(|uv| uv.extend(0.0))
+                .collect(),
+        };
         let cam: Vec<Vec3> = mesh
             .positions
             .iter()
@@ -183,14 +240,15 @@ pub fn render_with(
                 Vec3::new(v.dot(right), v.dot(up), v.dot(forward))
             })
             .collect();
-        let object_tris: Vec<[ScreenVertex; 3]> = mesh
+        let object_tris: Vec<ScreenTri> = mesh
             .triangles
             .par_iter()
-            .flat_map_iter(|tri| {
+            .zip(&normals)
+            .flat_map_iter(|(tri, corner_n)| {
                 let idx = tri.map(|i| i as usize);
                 let [a, b, c] = idx.map(|i| mesh.positions[i]);
                 let face = (b - a).cross(c - a);
-                let mut out: Vec<[ScreenVertex; 3]> = Vec::new();
+                let mut out: Vec<ScreenTri> = Vec::new();
                 let Some(face_n) = face.try_normalize() else {
                     return out;
                 };
@@ -203,25 +261,26 @@ pub fn render_with(
                 } else {
                     -1.0
                 };
-                let corners = idx.map(|i| {
-                    let vn = normals[i];
-                    let n = if vn.dot(face_n) >= cos_crease {
-                        vn
-                    } else {
-                        face_n
-                    };
+                let corners = [0, 1, 2].map(|k| {
+                    let i = idx[k];
+                    // A smooth normal facing away from its own face (a fold) shades flat.
+                    let vn = corner_n[k];
+                    let n = if vn.dot(face_n) > 0.0 { vn } else { face_n };
                     let q = cam[i];
                     CamVertex {
                         x: q.x,
                         y: q.y,
                         d: q.z,
                         n: n * sign,
-                        c: linear[i],
+                        a: attribute[i],
                     }
                 });
                 let poly = clip_near(&corners, near);
                 for k in 1..poly.len().saturating_sub(1) {
-                    out.push([project(&poly[0]), project(&poly[k]), project(&poly[k + 1])]);
+                    out.push(ScreenTri {
+                        v: [project(&poly[0]), project(&poly[k]), project(&poly[k + 1])],
+                        object: object as u32,
+                    });
                 }
                 out
             })
@@ -233,8 +292,8 @@ pub fn render_with(
     let band_h = (BAND_ROWS * ss) as f32;
     let n_bands = height.div_ceil(BAND_ROWS) as usize;
     let mut bins: Vec<Vec<u32>> = vec![Vec::new(); n_bands];
-    for (t, v) in tris.iter().enumerate() {
-        let (lo, hi) = bbox(v);
+    for (t, tri) in tris.iter().enumerate() {
+        let (lo, hi) = bbox(&tri.v);
         if hi.x < 0.0 || hi.y < 0.0 || lo.x >= sw as f32 || lo.y >= sh as f32 {
             continue;
         }
@@ -246,13 +305,29 @@ pub fn render_with(
     }
 
     let lights = Lights::new(options, right, up, forward);
+    let textures: Vec<Option<&Texture>> = objects
+        .iter()
+        .map(|o| match o.paint {
+            Paint::Vertex(_) => None,
+            Paint::Texture(t) => Some(t),
+        })
+        .collect();
+    let scene = BandScene {
+        tris: &tris,
+        textures: &textures,
+        lights: &lights,
+        options,
+        width,
+        height,
+        ss,
+    };
     let bands: Vec<Vec<u8>> = bins
         .par_iter()
         .enumerate()
         .map(|(b, bin)| {
             let y0 = b as u32 * BAND_ROWS;
             let rows = BAND_ROWS.min(height - y0);
-            render_band(&tris, bin, y0, rows, width, height, ss, &lights, options)
+            render_band(&scene, bin, y0, rows)
         })
         .collect();
     let mut data = Vec::with_capacity(width as usize * height as usize * 3);
@@ -266,13 +341,17 @@ pub fn render_with(
     })
 }
 
-fn validate_object(k: usize, mesh: &TriMesh, colours: &[Vec3]) -> Result<(), OutputError> {
+fn validate_object(k: usize, o: &Drawable) -> Result<(), OutputError> {
+    let mesh = o.mesh;
     let n = mesh.positions.len();
-    if colours.len() != n {
+    let (what, count) = match o.paint {
+        Paint::Vertex(colours) => ("colours", colours.len()),
+        Paint::Texture(_) => ("UVs", mesh.uvs.as_ref().map_or(0, Vec::len)),
+    };
+    if count != n {
         return Err(OutputError::Invalid(format!(
-            "object {k} ('{}') has {} colours for {n} vertices",
-            mesh.name,
-            colours.len()
+            "object {k} ('{}') has {count} {what} for {n} vertices",
+            mesh.name
         )));
     }
     if let Some(t) = mesh
@@ -367,19 +446,29 @@ fn background_linear(bg: &Background, y_frac: f32) -> Vec3 {
     }
 }
 
-/// Rasterises the triangles `bin` into output rows `y0 .. y0 + rows` and returns their bytes.
-#[allow(clippy::too_many_arguments)]
-fn render_band(
-    tris: &[[ScreenVertex; 3]],
-    bin: &[u32],
-    y0: u32,
-    rows: u32,
+/// What every band draws from.
+struct BandScene<'a> {
+    tris: &'a [ScreenTri],
+    /// Per object, its texture (`None`: vertex colours).
+    textures: &'a [Option<&'a Texture>],
+    lights: &'a Lights,
+    options: &'a RenderOptions,
     width: u32,
     height: u32,
     ss: u32,
-    lights: &Lights,
-    options: &RenderOptions,
-) -> Vec<u8> {
+}
+
+/// Rasterises the triangles `bin` into output rows `y0 .. y0 + rows` and returns their bytes.
+fn render_band(scene: &BandScene, bin: &[u32], y0: u32, rows: u32) -> Vec<u8> {
+    let BandScene {
+        tris,
+        textures,
+        lights,
+        options,
+        width,
+        height,
+        ss,
+    } = *scene;
     let sw = (width * ss) as usize;
     let sy0 = (y0 * ss) as i64;
     let srows = (rows * ss) as usize;
@@ -387,7 +476,8 @@ fn render_band(
     let mut colour = vec![Vec3::ZERO; sw * srows];
 
     for &t in bin {
-        let v = &tris[t as usize];
+        let ScreenTri { v, object } = &tris[t as usize];
+        let texture = textures[*object as usize];
         let (p0, p1, p2) = (v[0].p, v[1].p, v[2].p);
         let area = (p1 - p0).perp_dot(p2 - p0);
         if area == 0.0 || !area.is_finite() {
@@ -418,7 +508,11 @@ fn render_band(
                     continue;
                 }
                 let n = b0 * v[0].n_over_d + b1 * v[1].n_over_d + b2 * v[2].n_over_d;
-                let c = (b0 * v[0].c_over_d + b1 * v[1].c_over_d + b2 * v[2].c_over_d) / inv_d;
+                let a = (b0 * v[0].a_over_d + b1 * v[1].a_over_d + b2 * v[2].a_over_d) / inv_d;
+                let c = match texture {
+                    Some(tex) => tex.sample(a.truncate()),
+                    None => a,
+                };
                 depth[i] = inv_d;
                 colour[i] = lights.shade(n, c);
             }

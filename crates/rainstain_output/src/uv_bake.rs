@@ -64,6 +64,20 @@ impl UvBake {
 
     /// The bake coloured with `palette` (saturation percentiles over the covered texels).
     pub fn preview(&self, palette: &DirtPalette) -> RgbImage {
+        let mut data = Vec::with_capacity(self.covered.len() * 3);
+        for c in self.preview_srgb(palette) {
+            data.extend_from_slice(&srgb_to_u8(c));
+        }
+        RgbImage {
+            width: self.width,
+            height: self.height,
+            data,
+        }
+    }
+
+    /// The colours of [`UvBake::preview`] before quantisation: sRGB 0..1 per texel, rows top
+    /// to bottom.
+    pub fn preview_srgb(&self, palette: &DirtPalette) -> Vec<Vec3> {
         let none = vec![0.0f32; self.covered.len()];
         let ins = self.channel(&palette.insoluble_channel).unwrap_or(&none);
         let sol = self.channel(&palette.soluble_channel).unwrap_or(&none);
@@ -75,15 +89,10 @@ impl UvBake {
                 .collect()
         };
         let resolved = palette.resolve(&on(ins), &on(sol));
-        let mut data = Vec::with_capacity(self.covered.len() * 3);
-        for (a, b) in ins.iter().zip(sol) {
-            data.extend_from_slice(&srgb_to_u8(resolved.colour(f64::from(*a), f64::from(*b))));
-        }
-        RgbImage {
-            width: self.width,
-            height: self.height,
-            data,
-        }
+        ins.iter()
+            .zip(sol)
+            .map(|(a, b)| resolved.colour(f64::from(*a), f64::from(*b)))
+            .collect()
     }
 }
 

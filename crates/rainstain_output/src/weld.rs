@@ -83,6 +83,25 @@ pub fn weld_for_export(mesh: &TriMesh, crease_deg: f32) -> TriMesh {
     out
 }
 
+/// The normal at each corner of each triangle of `mesh` as the export shades it: the smooth
+/// normal of the welded topology (by position and smoothing group, [`weld_for_export`]),
+/// whatever UV seams split the vertices. Triangles keep their order.
+pub fn corner_normals(mesh: &TriMesh, crease_deg: f32) -> Vec<[Vec3; 3]> {
+    let bare = TriMesh {
+        name: String::new(),
+        positions: mesh.positions.clone(),
+        triangles: mesh.triangles.clone(),
+        uvs: None,
+    };
+    let welded = weld_for_export(&bare, crease_deg);
+    let normals = welded.vertex_normals();
+    welded
+        .triangles
+        .iter()
+        .map(|t| t.map(|i| normals[i as usize]))
+        .collect()
+}
+
 /// Undirected edges used by exactly one triangle once vertices are welded by position:
 /// 0 for a watertight surface, whatever its UV seams and creases.
 pub fn open_edge_count(mesh: &TriMesh) -> usize {
