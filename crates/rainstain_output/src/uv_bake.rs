@@ -173,10 +173,12 @@ pub fn bake_uv(
 
     // 2. Sample the covered texels, 3. dilate each channel into the gutter.
     use rayon::prelude::*;
+    // By name: the store may hold its area channel first, so a channel's position among the
+    // dirt channels is not its index in the volume.
     let channels = field
         .channel_names()
         .into_iter()
-        .enumerate()
+        .filter_map(|name| field.channel_index(&name).map(|c| (c, name)))
         .map(|(c, name)| {
             let mut v: Vec<Option<f32>> = point
                 .par_iter()
@@ -328,6 +330,39 @@ mod tests {
                 .sum::<u32>()
         };
         assert!(lum(3) > lum(60) + 20, "{} {}", lum(3), lum(60));
+    }
+
+    #[test]
+    fn channels_are_baked_by_name_when_the_area_channel_comes_first() {
+        // The physics store splats its surface area before any dirt lands: channel 0 is the
+        // area, so the dirt channels' indices are 1 and 2.
+        let (mesh, _) = setup();
+        let mut vol =
+            DirtVolume::covering(Vec3::new(-0.1, -0.1, 0.2), Vec3::new(1.1, 1.1, 0.5), 0.06);
+        let samples = rainstain_dirt::surface_samples(&mesh, 0.02);
+        vol.splat_surface_area(samples.iter().map(|s| (s.point, s.area_m2)));
+        let (ci, cs) = (vol.ensure_channel("insoluble"), vol.ensure_channel("soluble"));
+        assert_eq!((ci, cs), (1, 2));
+        for s in &samples {
+            vol.deposit_at(ci, s.point, 0.2 * s.area_m2);
+            vol.deposit_at(cs, s.point, 0.01 * s.area_m2);
+        }
+        let field = DirtField::new(vol, &mesh).unwrap();
+        let opts = BakeOptions {
+            width: 64,
+            height: 32,
+            dilate_texels: 2,
+        };
+        let bake = bake_uv(&mesh, &field, &opts).unwrap();
+        let names: Vec<&str> = bake.channels.iter().map(|(n, _)| n.as_str()).collect();
+        assert_eq!(names, ["insoluble", "soluble"]);
+        let centre = 16 * 64 + 16;
+        let (i, s) = (
+            bake.channel("insoluble").unwrap()[centre],
+            bake.channel("soluble").unwrap()[centre],
+        );
+        assert!((i - 0.2).abs() < 0.01, "insoluble {i} kg/m²");
+        assert!((s - 0.01).abs() < 0.0005, "soluble {s} kg/m²");
     }
 
     #[test]
