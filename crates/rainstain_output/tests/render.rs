@@ -4,8 +4,9 @@ use glam::{Vec2, Vec3};
 use rainstain_dirt::DirtVolume;
 use rainstain_mesh::TriMesh;
 use rainstain_output::{
-    Background, BakeOptions, Camera, DirtField, DirtPalette, RenderOptions, RgbImage, Saturation,
-    SheetStyle, VertexChannel, bake_uv, comparison_sheet, render, render_with, write_png,
+    Background, BakeOptions, Camera, DirtField, DirtPalette, Drawable, Paint, RenderOptions,
+    RgbImage, Saturation, SheetStyle, Texture, VertexChannel, bake_uv, comparison_sheet, render,
+    render_drawables, render_with, write_png,
 };
 
 /// An axis-aligned box with 24 vertices (flat faces), CCW seen from outside.
@@ -44,7 +45,8 @@ fn sphere(centre: Vec3, r: f32, slices: u32, stacks: u32) -> TriMesh {
     for j in 0..=stacks {
         let th = std::f32::consts::PI * j as f32 / stacks as f32;
         for i in 0..=slices {
-            let ph = std::f32::consts::TAU * i as f32 / slices as f32;
+            // The seam's two columns at exactly one position (as an OBJ's shared index gives).
+            let ph = std::f32::consts::TAU * (i % slices) as f32 / slices as f32;
             m.positions
                 .push(centre + r * Vec3::new(th.sin() * ph.sin(), th.cos(), th.sin() * ph.cos()));
             uvs.push(Vec2::new(
@@ -247,6 +249,190 @@ fn bad_input_is_an_error_and_near_clipping_does_not_panic() {
     // No objects at all: just background.
     let empty = render(&[], &cam, 8, 8).unwrap();
     assert_eq!(empty.data.len(), 8 * 8 * 3);
+}
+
+/// Options under which a pixel shows its surface colour exactly: ambient light only.
+fn unlit_options() -> RenderOptions {
+    RenderOptions {
+        ambient: 1.0,
+        key: 0.0,
+        fill: 0.0,
+        background: Background::Flat([0.0; 3]),
+        ..Default::default()
+    }
+}
+
+#[test]
+fn a_textured_quad_shows_its_texture_at_texel_resolution() {
+    // Two triangles, four vertices, and a 32x32 texture of 8x8 checker cells: vertex colours
+    // could not show one cell of it.
+    let quad = TriMesh {
+        name: "quad".into(),
+        positions: vec![
+            Vec3::new(-1.0, -1.0, 0.0),
+            Vec3::new(1.0, -1.0, 0.0),
+            Vec3::new(1.0, 1.0, 0.0),
+            Vec3::new(-1.0, 1.0, 0.0),
+        ],
+        triangles: vec![[0, 1, 2], [0, 2, 3]],
+        uvs: Some(vec![
+            Vec2::new(0.0, 0.0),
+            Vec2::new(1.0, 0.0),
+            Vec2::new(1.0, 1.0),
+            Vec2::new(0.0, 1.0),
+        ]),
+    };
+    let (dark, light) = (0.25f32, 0.75f32);
+    let cell_of = |x: u32, y: u32| (x / 4 + y / 4) % 2;
+    let texels: Vec<Vec3> = (0..32 * 32)
+        .map(|i| Vec3::splat([dark, light][cell_of(i % 32, i / 32) as usize]))
+        .collect();
+    let tex = Texture::from_srgb(32, 32, &texels).unwrap();
+    let cam = Camera {
+        eye: Vec3::new(0.0, 0.0, 3.0),
+        target: Vec3::ZERO,
+        up: Vec3::Y,
+        fov_y_deg: 40.0,
+    };
+    let px = 256u32;
+    let objects = [Drawable {
+        mesh: &quad,
+        paint: Paint::Texture(&tex),
+    }];
+    let img = render_drawables(&objects, &cam, px, px, &unlit_options()).unwrap();
+    // Pixel centre to (u, v) on the quad: the quad faces the camera, so the map is affine.
+    let half = 3.0 * 20f32.to_radians().tan();
+    let uv = |x: u32, y: u32| {
+        let wx = ((x as f32 + 0.5) / px as f32 * 2.0 - 1.0) * half;
+        let wy = (1.0 - (y as f32 + 0.5) / px as f32 * 2.0) * half;
+        ((wx + 1.0) / 2.0, (wy + 1.0) / 2.0)
+    };
+    let byte = |c: f32| (c * 255.0).round() as i32;
+    let (mut pure, mut between) = (0, 0);
+    for y in 0..px {
+        for x in 0..px {
+            let (u, v) = uv(x, y);
+            if !(0.0..=1.0).contains(&u) || !(0.0..=1.0).contains(&v) {
+                continue;
+            }
+            // Checker cell coordinates (8 cells across, rows from the top as the texels).
+            let (cu, cv) = (u * 8.0, (1.0 - v) * 8.0);
+            let margin = |c: f32| (c - c.round()).abs();
+            let got = img.get(x, y).unwrap()[0] as i32;
+            // Bilinear filtering blends the half texel (1/8 cell) round a cell border; a pixel
+            // further in shows its cell's colour exactly.
+            if margin(cu) > 0.2 && margin(cv) > 0.2 {
+                let cell = (cu as u32 + cv as u32) % 2;
+                let want = byte([dark, light][cell as usize]);
+                assert!((got - want).abs() <= 1, "pixel {x},{y}: {got}, want {want}");
+                pure += 1;
+            } else if got > byte(dark) + 2 && got < byte(light) - 2 {
+                between += 1;
+            }
+        }
+    }
+    assert!(pure > 15_000, "{pure} pixels checked");
+    assert!(between > 1_000, "{between} pixels blend across cell borders");
+}
+
+#[test]
+fn edges_are_antialiased() {
+    // A white triangle with a slanted edge on black: the edge pixels take intermediate values,
+    // many levels of them (3x3 supersampling: ten levels of coverage).
+    let tri = TriMesh {
+        name: "tri".into(),
+        positions: vec![
+            Vec3::new(-1.0, -1.0, 0.0),
+            Vec3::new(1.0, -0.6, 0.0),
+            Vec3::new(-0.8, 1.0, 0.0),
+        ],
+        triangles: vec![[0, 1, 2]],
+        uvs: None,
+    };
+    let white = vec![Vec3::ONE; 3];
+    let cam = Camera::front(Vec3::splat(-1.0), Vec3::splat(1.0));
+    let img = render_with(&[(&tri, &white)], &cam, 128, 128, &unlit_options()).unwrap();
+    let mut levels = std::collections::BTreeSet::new();
+    for y in 0..128 {
+        for x in 0..128 {
+            let g = img.get(x, y).unwrap()[0];
+            if g > 0 && g < 255 {
+                levels.insert(g);
+            }
+        }
+    }
+    assert!(levels.len() >= 6, "intermediate levels {levels:?}");
+    let hard = render_with(
+        &[(&tri, &white)],
+        &cam,
+        128,
+        128,
+        &RenderOptions {
+            supersample: 1,
+            ..unlit_options()
+        },
+    )
+    .unwrap();
+    assert!(hard.data.iter().all(|&g| g == 0 || g == 255));
+}
+
+/// The largest second difference of the grey level along the middle row, over the central
+/// two thirds of the disc.
+fn largest_curvature_of_middle_row(img: &RgbImage) -> i32 {
+    let y = img.height / 2;
+    let row: Vec<i32> = (0..img.width)
+        .map(|x| img.get(x, y).unwrap()[1] as i32)
+        .collect();
+    let lit: Vec<u32> = (0..img.width).filter(|&x| row[x as usize] > 0).collect();
+    let (a, b) = (lit[0] as usize, *lit.last().unwrap() as usize);
+    let third = (b - a) / 6;
+    ((a + third)..(b - third))
+        .map(|x| (row[x + 1] - 2 * row[x] + row[x - 1]).abs())
+        .max()
+        .unwrap()
+}
+
+#[test]
+fn a_coarse_sphere_shades_smoothly_and_a_creased_one_shows_its_faces() {
+    // 24 faces round: 15° between neighbours, steps of tens of levels when shaded flat. The
+    // UV seam (duplicated vertices at one position) must not show either.
+    // Every triangle with its own three corners (a triangle soup, as many OBJs and per-face
+    // subdivisions store a mesh): the renderer welds it as the export does.
+    let shared = sphere(Vec3::ZERO, 1.0, 24, 12);
+    let s = TriMesh {
+        name: "soup".into(),
+        positions: (0..shared.triangles.len())
+            .flat_map(|t| shared.triangle(t))
+            .collect(),
+        triangles: (0..shared.triangles.len() as u32)
+            .map(|t| [3 * t, 3 * t + 1, 3 * t + 2])
+            .collect(),
+        uvs: None,
+    };
+    let grey = vec![Vec3::splat(0.7); s.positions.len()];
+    let cam = Camera::front(Vec3::splat(-1.0), Vec3::splat(1.0));
+    let options = RenderOptions {
+        background: Background::Flat([0.0; 3]),
+        ..Default::default()
+    };
+    let smooth = render_with(&[(&s, &grey)], &cam, 200, 200, &options).unwrap();
+    let creased = render_with(
+        &[(&s, &grey)],
+        &cam,
+        200,
+        200,
+        &RenderOptions {
+            crease_angle_deg: 1.0,
+            ..options.clone()
+        },
+    )
+    .unwrap();
+    let (cs, cc) = (
+        largest_curvature_of_middle_row(&smooth),
+        largest_curvature_of_middle_row(&creased),
+    );
+    assert!(cs <= 3, "smooth sphere: second difference {cs} levels");
+    assert!(cc >= 10, "faceted sphere: second difference {cc} levels");
 }
 
 /// Writes a shaded sphere and box with a dirt gradient to the temp directory for a look.
