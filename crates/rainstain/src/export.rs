@@ -6,11 +6,11 @@ use glam::Vec3;
 use rainstain_dirt::DirtVolume;
 use rainstain_mesh::TriMesh;
 use rainstain_output::{
-    BakeOptions, Camera, DEFAULT_CREASE_DEG, DirtField, DirtPalette, Drawable, GlbImage,
-    GlbObject, OutputError, Paint, RenderOptions, RgbImage, Texture, UvBake, VertexChannel,
-    auto_uvs, bake_uv, encode_mask_exr, encode_mask_png, encode_png, mask_mapping,
-    render_drawables, sample_vertex_dirt, weld_for_export, write_atomically, write_glb,
-    write_mesh_obj, write_mesh_ply, write_volume,
+    BakeOptions, Camera, DEFAULT_CREASE_DEG, DirtField, DirtPalette, Drawable, GlbImage, GlbObject,
+    OutputError, Paint, RenderOptions, RgbImage, Texture, UvBake, VertexChannel, auto_uvs, bake_uv,
+    encode_mask_exr, encode_mask_png, encode_png, mask_mapping, render_drawables,
+    sample_vertex_dirt, weld_for_export, write_atomically, write_glb, write_mesh_obj,
+    write_mesh_ply, write_volume,
 };
 use rainstain_scene::Scene;
 
@@ -216,10 +216,7 @@ pub fn render_painted(
     let options = RenderOptions::default();
     let mut out = Vec::new();
     for (name, camera) in cameras(scene, (lo, hi)) {
-        out.push((
-            name,
-            render_drawables(&objects, &camera, px, px, &options)?,
-        ));
+        out.push((name, render_drawables(&objects, &camera, px, px, &options)?));
     }
     Ok(out)
 }

@@ -225,12 +225,7 @@ pub fn render_drawables(
                     )
                 })
                 .collect(),
-            Paint::Texture(_) => mesh
-                .uvs
-                .iter()
-                .flatten()
-                .map(|uv| uv.extend(0.0))
-                .collect(),
+            Paint::Texture(_) => mesh.uvs.iter().flatten().map(|uv| uv.extend(0.0)).collect(),
         };
         let cam: Vec<Vec3> = mesh
             .positions

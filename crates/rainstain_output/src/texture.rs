@@ -24,8 +24,7 @@ pub struct Texture {
 impl Texture {
     /// A texture from `width * height` sRGB colours (0..1), rows top to bottom.
     pub fn from_srgb(width: u32, height: u32, srgb: &[Vec3]) -> Result<Self, OutputError> {
-        if width == 0 || height == 0 || srgb.len() as u64 != u64::from(width) * u64::from(height)
-        {
+        if width == 0 || height == 0 || srgb.len() as u64 != u64::from(width) * u64::from(height) {
             return Err(OutputError::Invalid(format!(
                 "texture {width}x{height} given {} texels",
                 srgb.len()
@@ -33,7 +32,13 @@ impl Texture {
         }
         let linear = srgb
             .iter()
-            .map(|c| Vec3::new(srgb_to_linear(c.x), srgb_to_linear(c.y), srgb_to_linear(c.z)))
+            .map(|c| {
+                Vec3::new(
+                    srgb_to_linear(c.x),
+                    srgb_to_linear(c.y),
+                    srgb_to_linear(c.z),
+                )
+            })
             .collect();
         Ok(Self {
             width,

@@ -341,7 +341,10 @@ mod tests {
             DirtVolume::covering(Vec3::new(-0.1, -0.1, 0.2), Vec3::new(1.1, 1.1, 0.5), 0.06);
         let samples = rainstain_dirt::surface_samples(&mesh, 0.02);
         vol.splat_surface_area(samples.iter().map(|s| (s.point, s.area_m2)));
-        let (ci, cs) = (vol.ensure_channel("insoluble"), vol.ensure_channel("soluble"));
+        let (ci, cs) = (
+            vol.ensure_channel("insoluble"),
+            vol.ensure_channel("soluble"),
+        );
         assert_eq!((ci, cs), (1, 2));
         for s in &samples {
             vol.deposit_at(ci, s.point, 0.2 * s.area_m2);

@@ -332,7 +332,10 @@ fn a_textured_quad_shows_its_texture_at_texel_resolution() {
         }
     }
     assert!(pure > 15_000, "{pure} pixels checked");
-    assert!(between > 1_000, "{between} pixels blend across cell borders");
+    assert!(
+        between > 1_000,
+        "{between} pixels blend across cell borders"
+    );
 }
 
 #[test]
