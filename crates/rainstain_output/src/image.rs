@@ -74,6 +74,15 @@ pub(crate) fn srgb_to_linear(c: f32) -> f32 {
     }
 }
 
+/// An sRGB-encoded 0..1 colour to linear light, per channel.
+pub(crate) fn srgb_to_linear_rgb(c: glam::Vec3) -> glam::Vec3 {
+    glam::Vec3::new(
+        srgb_to_linear(c.x),
+        srgb_to_linear(c.y),
+        srgb_to_linear(c.z),
+    )
+}
+
 /// Linear light to an sRGB-encoded byte.
 pub(crate) fn linear_to_srgb_u8(c: f32) -> u8 {
     let c = if c.is_finite() {

@@ -21,7 +21,7 @@ use rainstain_mesh::TriMesh;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::image::{linear_to_srgb_u8, srgb_to_linear};
+use crate::image::{linear_to_srgb_u8, srgb_to_linear, srgb_to_linear_rgb};
 use crate::weld::corner_normals;
 use crate::{Camera, DEFAULT_CREASE_DEG, OutputError, RgbImage, Texture};
 
@@ -215,16 +215,7 @@ pub fn render_drawables(
         let mesh = o.mesh;
         let normals = corner_normals(mesh, options.crease_angle_deg);
         let attribute: Vec<Vec3> = match o.paint {
-            Paint::Vertex(colours) => colours
-                .iter()
-                .map(|c| {
-                    Vec3::new(
-                        srgb_to_linear(c.x),
-                        srgb_to_linear(c.y),
-                        srgb_to_linear(c.z),
-                    )
-                })
-                .collect(),
+            Paint::Vertex(colours) => colours.iter().map(|&c| srgb_to_linear_rgb(c)).collect(),
             Paint::Texture(_) => mesh.uvs.iter().flatten().map(|uv| uv.extend(0.0)).collect(),
         };
         let cam: Vec<Vec3> = mesh

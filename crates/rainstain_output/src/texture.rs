@@ -10,8 +10,9 @@
 
 use glam::{Vec2, Vec3};
 
-use crate::image::srgb_to_linear;
+use crate::image::srgb_to_linear_rgb;
 use crate::{DirtPalette, OutputError, UvBake};
+use rayon::prelude::*;
 
 /// An RGB texture held in linear light, rows top to bottom.
 #[derive(Clone, Debug, PartialEq)]
@@ -30,16 +31,7 @@ impl Texture {
                 srgb.len()
             )));
         }
-        let linear = srgb
-            .iter()
-            .map(|c| {
-                Vec3::new(
-                    srgb_to_linear(c.x),
-                    srgb_to_linear(c.y),
-                    srgb_to_linear(c.z),
-                )
-            })
-            .collect();
+        let linear = srgb.par_iter().map(|&c| srgb_to_linear_rgb(c)).collect();
         Ok(Self {
             width,
             height,

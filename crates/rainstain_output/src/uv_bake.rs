@@ -14,6 +14,7 @@ use std::path::Path;
 
 use glam::{Vec2, Vec3};
 use rainstain_mesh::TriMesh;
+use rayon::prelude::*;
 
 use crate::image::srgb_to_u8;
 use crate::sampling::{DirtField, surface_density_kg_m2};
@@ -89,7 +90,7 @@ impl UvBake {
                 .collect()
         };
         let resolved = palette.resolve(&on(ins), &on(sol));
-        ins.iter()
+        ins.par_iter()
             .zip(sol)
             .map(|(a, b)| resolved.colour(f64::from(*a), f64::from(*b)))
             .collect()
@@ -172,7 +173,7 @@ pub fn bake_uv(
     let covered: Vec<bool> = point.iter().map(Option::is_some).collect();
 
     // 2. Sample the covered texels, 3. dilate each channel into the gutter.
-    use rayon::prelude::*;
+    let rings = dilation_rings(&covered, wu, hu, options.dilate_texels);
     // By name: the store may hold its area channel first, so a channel's position among the
     // dirt channels is not its index in the volume.
     let channels = field
@@ -180,12 +181,12 @@ pub fn bake_uv(
         .into_iter()
         .filter_map(|name| field.channel_index(&name).map(|c| (c, name)))
         .map(|(c, name)| {
-            let mut v: Vec<Option<f32>> = point
+            let mut v: Vec<f32> = point
                 .par_iter()
-                .map(|pt| pt.map(|(q, m)| surface_density_kg_m2(field, c, q, m) as f32))
+                .map(|pt| pt.map_or(0.0, |(q, m)| surface_density_kg_m2(field, c, q, m) as f32))
                 .collect();
-            dilate(&mut v, wu, hu, options.dilate_texels);
-            (name, v.into_iter().map(|x| x.unwrap_or(0.0)).collect())
+            dilate(&mut v, wu, &rings);
+            (name, v)
         })
         .collect();
     Ok(UvBake {
@@ -196,34 +197,74 @@ pub fn bake_uv(
     })
 }
 
-/// Fills `rings` rings of empty texels round the filled ones, each ring averaging the already
-/// filled 8-neighbours (in a fixed order, so the result is deterministic).
-fn dilate(values: &mut [Option<f32>], w: usize, h: usize, rings: u32) {
-    for _ in 0..rings {
-        let prev = values.to_vec();
-        let mut changed = false;
-        for y in 0..h {
-            for x in 0..w {
-                if prev[y * w + x].is_some() {
-                    continue;
-                }
-                let (mut sum, mut cnt) = (0.0f32, 0u32);
-                for ny in y.saturating_sub(1)..(y + 2).min(h) {
-                    for nx in x.saturating_sub(1)..(x + 2).min(w) {
-                        if let Some(c) = prev[ny * w + nx] {
-                            sum += c;
-                            cnt += 1;
-                        }
-                    }
-                }
-                if cnt > 0 {
-                    values[y * w + x] = Some(sum / cnt as f32);
-                    changed = true;
+/// The texels each ring of gutter dilation fills, with the neighbours (filled before that ring)
+/// each averages: ring by ring, `(texel, neighbour bits)` with bit `3 * dy + dx` for the
+/// neighbour at `(x + dx - 1, y + dy - 1)`. It depends on the coverage only, so it is worked
+/// out once for every channel, and only round the islands' borders.
+fn dilation_rings(covered: &[bool], w: usize, h: usize, rings: u32) -> Vec<Vec<(u32, u16)>> {
+    let mut filled = covered.to_vec();
+    let neighbour_bits = |filled: &[bool], i: usize| -> u16 {
+        let (x, y) = (i % w, i / w);
+        let mut bits = 0u16;
+        for dy in 0..3 {
+            for dx in 0..3 {
+                let (nx, ny) = ((x + dx).wrapping_sub(1), (y + dy).wrapping_sub(1));
+                if nx < w && ny < h && filled[ny * w + nx] {
+                    bits |= 1 << (3 * dy + dx);
                 }
             }
         }
-        if !changed {
+        bits
+    };
+    let mut out: Vec<Vec<(u32, u16)>> = Vec::new();
+    // The first ring's candidates: every empty texel (a full scan, once).
+    let mut candidates: Vec<usize> = (0..w * h).filter(|&i| !filled[i]).collect();
+    for _ in 0..rings {
+        let ring: Vec<(u32, u16)> = candidates
+            .iter()
+            .filter(|&&i| !filled[i])
+            .map(|&i| (i as u32, neighbour_bits(&filled, i)))
+            .filter(|&(_, bits)| bits != 0)
+            .collect();
+        if ring.is_empty() {
             break;
+        }
+        for &(i, _) in &ring {
+            filled[i as usize] = true;
+        }
+        // Next ring: the empty neighbours of this one, in texel order.
+        candidates = ring
+            .iter()
+            .flat_map(|&(i, _)| {
+                let (x, y) = (i as usize % w, i as usize / w);
+                (0..9).filter_map(move |k| {
+                    let (nx, ny) = ((x + k % 3).wrapping_sub(1), (y + k / 3).wrapping_sub(1));
+                    (nx < w && ny < h).then_some(ny * w + nx)
+                })
+            })
+            .filter(|&j| !filled[j])
+            .collect();
+        candidates.sort_unstable();
+        candidates.dedup();
+        out.push(ring);
+    }
+    out
+}
+
+/// Fills the gutter of one channel by `rings` (see [`dilation_rings`]): each texel of a ring
+/// takes the mean of its neighbours filled before it, summed in row order.
+fn dilate(values: &mut [f32], w: usize, rings: &[Vec<(u32, u16)>]) {
+    for ring in rings {
+        for &(i, bits) in ring {
+            let (x, y) = (i as usize % w, i as usize / w);
+            let (mut sum, mut cnt) = (0.0f32, 0u32);
+            for k in 0..9 {
+                if bits & (1 << k) != 0 {
+                    sum += values[(y + k / 3 - 1) * w + (x + k % 3 - 1)];
+                    cnt += 1;
+                }
+            }
+            values[i as usize] = sum / cnt as f32;
         }
     }
 }
@@ -366,6 +407,58 @@ mod tests {
         );
         assert!((i - 0.2).abs() < 0.01, "insoluble {i} kg/m²");
         assert!((s - 0.01).abs() < 0.0005, "soluble {s} kg/m²");
+    }
+
+    /// Gutter dilation by its definition: every ring scans the whole image and fills each empty
+    /// texel with the mean of its neighbours filled before the ring.
+    fn dilate_by_full_scans(values: &mut [Option<f32>], w: usize, h: usize, rings: u32) {
+        for _ in 0..rings {
+            let prev = values.to_vec();
+            for y in 0..h {
+                for x in 0..w {
+                    if prev[y * w + x].is_some() {
+                        continue;
+                    }
+                    let (mut sum, mut cnt) = (0.0f32, 0u32);
+                    for ny in y.saturating_sub(1)..(y + 2).min(h) {
+                        for nx in x.saturating_sub(1)..(x + 2).min(w) {
+                            if let Some(c) = prev[ny * w + nx] {
+                                sum += c;
+                                cnt += 1;
+                            }
+                        }
+                    }
+                    if cnt > 0 {
+                        values[y * w + x] = Some(sum / cnt as f32);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn dilation_round_the_borders_equals_full_scans() {
+        // Two islands (one touching the image edge) with ragged borders and a hole.
+        let (w, h) = (40usize, 30usize);
+        let covered: Vec<bool> = (0..w * h)
+            .map(|i| {
+                let (x, y) = ((i % w) as i32, (i / w) as i32);
+                let a = (x - 10).pow(2) + (y - 12).pow(2) < 40 + (x * 7 + y * 3) % 11;
+                let b = x > 28 && y < 9 && (x + y) % 5 != 0;
+                a || b
+            })
+            .collect();
+        let value = |i: usize| ((i * 37) % 101) as f32 * 0.01;
+        let mut reference: Vec<Option<f32>> =
+            (0..w * h).map(|i| covered[i].then(|| value(i))).collect();
+        dilate_by_full_scans(&mut reference, w, h, 5);
+        let mut fast: Vec<f32> = (0..w * h)
+            .map(|i| if covered[i] { value(i) } else { 0.0 })
+            .collect();
+        dilate(&mut fast, w, &dilation_rings(&covered, w, h, 5));
+        let want: Vec<f32> = reference.iter().map(|v| v.unwrap_or(0.0)).collect();
+        assert_eq!(fast, want);
+        assert!(want.iter().filter(|&&v| v == 0.0).count() > 100);
     }
 
     #[test]
