@@ -65,10 +65,17 @@ pub struct PaintedSurface {
     pub mesh: TriMesh,
     /// Its dirt per texel, kg/m².
     pub bake: UvBake,
+    /// The bake coloured with the run's palette: the `_dirt_texture.png` preview.
+    pub preview: RgbImage,
 }
 
-/// `s` unwrapped (when it has no UVs) and baked at `texture_px`² texels.
-pub fn paint_surface(s: &DirtySurface, texture_px: u32) -> Result<PaintedSurface, OutputError> {
+/// `s` unwrapped (when it has no UVs), baked at `texture_px`² texels and coloured with
+/// `palette`.
+pub fn paint_surface(
+    s: &DirtySurface,
+    texture_px: u32,
+    palette: &DirtPalette,
+) -> Result<PaintedSurface, OutputError> {
     let mesh = auto_uvs(&s.mesh, texture_px, GUTTER_TEXELS)?;
     let options = BakeOptions {
         width: texture_px,
@@ -76,7 +83,12 @@ pub fn paint_surface(s: &DirtySurface, texture_px: u32) -> Result<PaintedSurface
         dilate_texels: GUTTER_TEXELS,
     };
     let bake = bake_uv(&mesh, &s.field, &options)?;
-    Ok(PaintedSurface { mesh, bake })
+    let preview = bake.preview(palette);
+    Ok(PaintedSurface {
+        mesh,
+        bake,
+        preview,
+    })
 }
 
 /// How many times the dust of a fully up-facing face the insoluble colour saturates at: the
@@ -178,24 +190,23 @@ pub fn render_views(
     let painted = surfaces
         .iter()
         .filter(|s| is_drawn(scene, s))
-        .map(|s| paint_surface(s, scene.outputs.texture_px))
+        .map(|s| paint_surface(s, scene.outputs.texture_px, palette))
         .collect::<Result<Vec<_>, _>>()?;
-    render_painted(scene, &painted.iter().collect::<Vec<_>>(), palette)
+    render_painted(scene, &painted.iter().collect::<Vec<_>>())
 }
 
-/// Renders every camera of `scene` over the painted surfaces, each textured with its bake
-/// coloured as its `_dirt_texture.png` preview; returns (camera name, image).
+/// Renders every camera of `scene` over the painted surfaces, each textured with its
+/// `_dirt_texture.png` preview; returns (camera name, image).
 pub fn render_painted(
     scene: &Scene,
     painted: &[&PaintedSurface],
-    palette: &DirtPalette,
 ) -> Result<Vec<(String, RgbImage)>, OutputError> {
     if painted.is_empty() {
         return Ok(Vec::new());
     }
     let textures = painted
         .iter()
-        .map(|p| Texture::from_bake(&p.bake, palette))
+        .map(|p| Texture::from_image(&p.preview))
         .collect::<Result<Vec<_>, _>>()?;
     let mut lo = Vec3::splat(f32::INFINITY);
     let mut hi = Vec3::splat(f32::NEG_INFINITY);
@@ -241,13 +252,12 @@ fn write_textures(
     dir: &Path,
     stem: &str,
     painted: &PaintedSurface,
-    palette: &DirtPalette,
     texture_px: u32,
     written: &mut Vec<PathBuf>,
 ) -> Result<Textures, OutputError> {
     let (mesh, bake) = (&painted.mesh, &painted.bake);
     let preview_path = dir.join(format!("{stem}_dirt_texture.png"));
-    let preview = encode_png(&bake.preview(palette)).map_err(|e| e.at(&preview_path))?;
+    let preview = encode_png(&painted.preview).map_err(|e| e.at(&preview_path))?;
     write_atomically(&preview_path, &preview)?;
     written.push(preview_path);
     let mut masks = Vec::new();
@@ -310,7 +320,7 @@ pub fn write_outputs(
         .map(|s| {
             let at = dir.join(format!("{}_dirt_texture.png", output_stem(scene, &s.name)));
             (o.uv_texture || (o.png && is_drawn(scene, s)))
-                .then(|| paint_surface(s, o.texture_px).map_err(|e| e.at(&at)))
+                .then(|| paint_surface(s, o.texture_px, palette).map_err(|e| e.at(&at)))
                 .transpose()
         })
         .collect::<Result<_, _>>()?;
@@ -321,7 +331,7 @@ pub fn write_outputs(
             .filter(|(s, _)| is_drawn(scene, s))
             .filter_map(|(_, p)| p.as_ref())
             .collect();
-        for (name, img) in render_painted(scene, &drawn, palette)? {
+        for (name, img) in render_painted(scene, &drawn)? {
             let path = dir.join(format!("render_{}.png", file_stem(&name)));
             rainstain_output::write_png(&path, &img)?;
             written.push(path);
@@ -345,14 +355,9 @@ pub fn write_outputs(
             written.push(path);
         }
         let textures = match p {
-            Some(p) if o.uv_texture => Some(write_textures(
-                dir,
-                &stem,
-                p,
-                palette,
-                o.texture_px,
-                &mut written,
-            )?),
+            Some(p) if o.uv_texture => {
+                Some(write_textures(dir, &stem, p, o.texture_px, &mut written)?)
+            }
             _ => None,
         };
         if o.volume {

@@ -10,8 +10,8 @@
 
 use glam::{Vec2, Vec3};
 
-use crate::image::srgb_to_linear_rgb;
-use crate::{DirtPalette, OutputError, UvBake};
+use crate::image::{srgb_to_linear, srgb_to_linear_rgb};
+use crate::{DirtPalette, OutputError, RgbImage, UvBake};
 use rayon::prelude::*;
 
 /// An RGB texture held in linear light, rows top to bottom.
@@ -35,6 +35,32 @@ impl Texture {
         Ok(Self {
             width,
             height,
+            linear,
+        })
+    }
+
+    /// A texture from an 8-bit sRGB image (such as a [`UvBake::preview`], texel for texel what
+    /// its PNG holds).
+    pub fn from_image(image: &RgbImage) -> Result<Self, OutputError> {
+        if !image.is_consistent() || image.width == 0 || image.height == 0 {
+            return Err(OutputError::Invalid(format!(
+                "texture image {}x{} holds {} bytes",
+                image.width,
+                image.height,
+                image.data.len()
+            )));
+        }
+        let lut: Vec<f32> = (0..=255u8)
+            .map(|b| srgb_to_linear(f32::from(b) / 255.0))
+            .collect();
+        let linear = image
+            .data
+            .par_chunks_exact(3)
+            .map(|p| Vec3::new(lut[p[0] as usize], lut[p[1] as usize], lut[p[2] as usize]))
+            .collect();
+        Ok(Self {
+            width: image.width,
+            height: image.height,
             linear,
         })
     }
@@ -84,5 +110,12 @@ mod tests {
         // Outside clamps to the edge.
         assert_eq!(t.sample(Vec2::new(-3.0, 9.0)), Vec3::ZERO);
         assert!(Texture::from_srgb(2, 3, &srgb).is_err());
+        // From bytes: the same texture.
+        let bytes = RgbImage {
+            width: 2,
+            height: 2,
+            data: vec![0, 0, 0, 255, 255, 255, 255, 255, 255, 0, 0, 0],
+        };
+        assert_eq!(Texture::from_image(&bytes).unwrap(), t);
     }
 }
