@@ -34,7 +34,7 @@ pub struct DirtField {
     /// The volume the dirt lives in (kilograms per voxel).
     pub volume: DirtVolume,
     /// Surface area splatted per voxel, m², same layout as one channel.
-    area_m2: Vec<f64>,
+    pub(crate) area_m2: Vec<f64>,
     /// Below this splatted area (m²) a point is off the surface and reads 0.
     min_area_m2: f64,
 }

@@ -167,8 +167,9 @@ pub fn bake_uv(
     let channels = field
         .channel_names()
         .into_iter()
-        .enumerate()
+        .filter_map(|name| Some((field.volume.channel_index(&name)?, name)))
         .map(|(c, name)| {
+            // `c` indexes the store's channels, which hold the area channel as well.
             let mut v: Vec<Option<f32>> = point
                 .par_iter()
                 .map(|pt| pt.map(|(q, m)| surface_density_kg_m2(field, c, q, m) as f32))
@@ -319,6 +320,44 @@ mod tests {
                 .sum::<u32>()
         };
         assert!(lum(3) > lum(60) + 20, "{} {}", lum(3), lum(60));
+    }
+
+    #[test]
+    fn masks_read_their_own_channel_when_the_store_holds_the_area_first() {
+        // The physics store lists its area channel before the dirt kinds; each mask must still
+        // read its own kind (it once read the area channel, 1 kg/m² everywhere).
+        let (mesh, field) = setup();
+        let mut vol = field.volume.clone();
+        vol.channels.insert(
+            0,
+            rainstain_dirt::DirtChannel {
+                name: rainstain_dirt::AREA_CHANNEL.into(),
+                amount_kg: field.area_m2.clone(),
+            },
+        );
+        let sol = vol.ensure_channel("soluble");
+        assert_eq!(vol.channels[sol].amount_kg.len(), vol.voxel_count());
+        let with_area = DirtField::new(vol, &mesh).unwrap();
+        let opts = BakeOptions {
+            width: 128,
+            height: 64,
+            dilate_texels: 0,
+        };
+        let bake = bake_uv(&mesh, &with_area, &opts).unwrap();
+        let (ins, sol) = (
+            bake.channel("insoluble").unwrap(),
+            bake.channel("soluble").unwrap(),
+        );
+        assert!(bake.channel(rainstain_dirt::AREA_CHANNEL).is_none());
+        for x in [3usize, 40] {
+            let metres = (x as f32 + 0.5) / 64.0;
+            let got = f64::from(ins[32 * 128 + x]);
+            assert!(
+                (got - dust(metres)).abs() < 0.05 * dust(metres),
+                "x {x}: {got}"
+            );
+            assert_eq!(sol[32 * 128 + x], 0.0, "soluble is clean");
+        }
     }
 
     #[test]
