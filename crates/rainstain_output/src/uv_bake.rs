@@ -174,13 +174,12 @@ pub fn bake_uv(
 
     // 2. Sample the covered texels, 3. dilate each channel into the gutter.
     let rings = dilation_rings(&covered, wu, hu, options.dilate_texels);
-    // By name: the store may hold its area channel first, so a channel's position among the
-    // dirt channels is not its index in the volume.
     let channels = field
         .channel_names()
         .into_iter()
-        .filter_map(|name| field.channel_index(&name).map(|c| (c, name)))
+        .filter_map(|name| Some((field.volume.channel_index(&name)?, name)))
         .map(|(c, name)| {
+            // `c` indexes the store's channels, which hold the area channel as well.
             let mut v: Vec<f32> = point
                 .par_iter()
                 .map(|pt| pt.map_or(0.0, |(q, m)| surface_density_kg_m2(field, c, q, m) as f32))
@@ -373,42 +372,6 @@ mod tests {
         assert!(lum(3) > lum(60) + 20, "{} {}", lum(3), lum(60));
     }
 
-    #[test]
-    fn channels_are_baked_by_name_when_the_area_channel_comes_first() {
-        // The physics store splats its surface area before any dirt lands: channel 0 is the
-        // area, so the dirt channels' indices are 1 and 2.
-        let (mesh, _) = setup();
-        let mut vol =
-            DirtVolume::covering(Vec3::new(-0.1, -0.1, 0.2), Vec3::new(1.1, 1.1, 0.5), 0.06);
-        let samples = rainstain_dirt::surface_samples(&mesh, 0.02);
-        vol.splat_surface_area(samples.iter().map(|s| (s.point, s.area_m2)));
-        let (ci, cs) = (
-            vol.ensure_channel("insoluble"),
-            vol.ensure_channel("soluble"),
-        );
-        assert_eq!((ci, cs), (1, 2));
-        for s in &samples {
-            vol.deposit_at(ci, s.point, 0.2 * s.area_m2);
-            vol.deposit_at(cs, s.point, 0.01 * s.area_m2);
-        }
-        let field = DirtField::new(vol, &mesh).unwrap();
-        let opts = BakeOptions {
-            width: 64,
-            height: 32,
-            dilate_texels: 2,
-        };
-        let bake = bake_uv(&mesh, &field, &opts).unwrap();
-        let names: Vec<&str> = bake.channels.iter().map(|(n, _)| n.as_str()).collect();
-        assert_eq!(names, ["insoluble", "soluble"]);
-        let centre = 16 * 64 + 16;
-        let (i, s) = (
-            bake.channel("insoluble").unwrap()[centre],
-            bake.channel("soluble").unwrap()[centre],
-        );
-        assert!((i - 0.2).abs() < 0.01, "insoluble {i} kg/m²");
-        assert!((s - 0.01).abs() < 0.0005, "soluble {s} kg/m²");
-    }
-
     /// Gutter dilation by its definition: every ring scans the whole image and fills each empty
     /// texel with the mean of its neighbours filled before the ring.
     fn dilate_by_full_scans(values: &mut [Option<f32>], w: usize, h: usize, rings: u32) {
@@ -459,6 +422,44 @@ mod tests {
         let want: Vec<f32> = reference.iter().map(|v| v.unwrap_or(0.0)).collect();
         assert_eq!(fast, want);
         assert!(want.iter().filter(|&&v| v == 0.0).count() > 100);
+    }
+
+    #[test]
+    fn masks_read_their_own_channel_when_the_store_holds_the_area_first() {
+        // The physics store lists its area channel before the dirt kinds; each mask must still
+        // read its own kind (it once read the area channel, 1 kg/m² everywhere).
+        let (mesh, field) = setup();
+        let mut vol = field.volume.clone();
+        vol.channels.insert(
+            0,
+            rainstain_dirt::DirtChannel {
+                name: rainstain_dirt::AREA_CHANNEL.into(),
+                amount_kg: field.area_m2.clone(),
+            },
+        );
+        let sol = vol.ensure_channel("soluble");
+        assert_eq!(vol.channels[sol].amount_kg.len(), vol.voxel_count());
+        let with_area = DirtField::new(vol, &mesh).unwrap();
+        let opts = BakeOptions {
+            width: 128,
+            height: 64,
+            dilate_texels: 0,
+        };
+        let bake = bake_uv(&mesh, &with_area, &opts).unwrap();
+        let (ins, sol) = (
+            bake.channel("insoluble").unwrap(),
+            bake.channel("soluble").unwrap(),
+        );
+        assert!(bake.channel(rainstain_dirt::AREA_CHANNEL).is_none());
+        for x in [3usize, 40] {
+            let metres = (x as f32 + 0.5) / 64.0;
+            let got = f64::from(ins[32 * 128 + x]);
+            assert!(
+                (got - dust(metres)).abs() < 0.05 * dust(metres),
+                "x {x}: {got}"
+            );
+            assert_eq!(sol[32 * 128 + x], 0.0, "soluble is clean");
+        }
     }
 
     #[test]
