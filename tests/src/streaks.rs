@@ -11,6 +11,14 @@ use rainstain_scene::{Scene, Shape};
 /// How far below a sill the figure is taken, metres (STREAKS.md, issue 12).
 pub const BELOW_SILL_M: f32 = 0.3;
 
+/// The windows start this far below the sill's underside, the scene's particle spacing: water
+/// touching the underside exchanges dirt over a footprint that wide, so the band just under the
+/// sill holds the sill's own drip line (where the water hanging in the corner dries), not
+/// the wall's streaks.
+fn drip_band_m(scene: &Scene) -> f32 {
+    scene.sph.spacing_m
+}
+
 /// A window below one sill, on the face of object `object` (index into `scene.objects`).
 #[derive(Clone, Debug)]
 pub struct SillWindow {
@@ -22,9 +30,9 @@ pub struct SillWindow {
     pub window: FaceWindow,
 }
 
-/// The windows below the sills of `scene`: every sill of an untransformed `Facade` (the wall
-/// face z = 0, the sill's width, down to the ledge or ground below, at most
-/// [`BELOW_SILL_M`]), and every object named `sill*` in front of an untransformed `Box` named
+/// The windows below the sills of `scene`, each from one particle spacing under the sill (its
+/// drip band) down: every sill of an untransformed `Facade` (the wall face z = 0, the sill's
+/// width, down to the ledge or ground below, at most [`BELOW_SILL_M`]), and every object named `sill*` in front of an untransformed `Box` named
 /// `wall` (on the wall's front face, below the bounds of the sill's mesh in `meshes`, the
 /// scene's object meshes).
 pub fn sill_windows(scene: &Scene, meshes: &[TriMesh]) -> Vec<SillWindow> {
@@ -33,35 +41,33 @@ pub fn sill_windows(scene: &Scene, meshes: &[TriMesh]) -> Vec<SillWindow> {
     for (i, o) in scene.objects.iter().enumerate() {
         match &o.shape {
             Shape::Facade(f) => {
-                // The layout of `rainstain_mesh::facade` as `scene_build` parameterises it.
-                let rows = f.floors.max(1);
-                let cols = f.windows_per_floor.max(1);
-                let floor_h = (f.height_m - f.cornice_height_m) / rows as f32;
-                let col_w = f.width_m / cols as f32;
-                let half = 0.5 * f.window_width_m + 0.2 * f.window_width_m;
-                let ledge_half = 0.5 * rainstain_mesh::FacadeParams::default().ledge.x;
-                for r in 0..rows {
-                    let bottom = r as f32 * floor_h + 0.5 * (floor_h - f.window_height_m);
-                    let under = bottom - f.sill_thickness_m;
-                    let floor = if r == 0 {
-                        0.0
-                    } else {
-                        r as f32 * floor_h + ledge_half
-                    };
+                // The sills and ledges of the facade exactly as `scene_build` lays it out.
+                let layout =
+                    rainstain_mesh::facade_layout(&rainstain::scene_build::facade_params(f));
+                let ledges: Vec<_> = layout
+                    .added
+                    .iter()
+                    .filter(|b| b.name.starts_with("ledge_"))
+                    .collect();
+                for sill in layout.added.iter().filter(|b| b.name.starts_with("sill_")) {
+                    let under = sill.min.y - drip_band_m(scene);
+                    // The ledge top or the ground below the sill, whichever is higher.
+                    let floor = ledges
+                        .iter()
+                        .map(|l| l.max.y)
+                        .filter(|&y| y < under)
+                        .fold(0.0f32, f32::max);
                     let height = BELOW_SILL_M.min(under - floor - 0.01);
-                    for c in 0..cols {
-                        let cx = -0.5 * f.width_m + (c as f32 + 0.5) * col_w;
-                        out.push(SillWindow {
-                            name: format!("sill_r{r}_c{c}"),
-                            object: i,
-                            window: FaceWindow::vertical(
-                                Vec3::new(cx - half, under, 0.0),
-                                Vec3::X,
-                                2.0 * half,
-                                height,
-                            ),
-                        });
-                    }
+                    out.push(SillWindow {
+                        name: sill.name.clone(),
+                        object: i,
+                        window: FaceWindow::vertical(
+                            Vec3::new(sill.min.x, under, 0.0),
+                            Vec3::X,
+                            sill.max.x - sill.min.x,
+                            height,
+                        ),
+                    });
                 }
             }
             _ if o.name.starts_with("sill") => {
@@ -71,7 +77,7 @@ pub fn sill_windows(scene: &Scene, meshes: &[TriMesh]) -> Vec<SillWindow> {
                     continue;
                 };
                 let (lo, hi) = mesh.bounds();
-                let under = lo.y;
+                let under = lo.y - drip_band_m(scene);
                 let height = BELOW_SILL_M.min(under - wb.min[1]);
                 out.push(SillWindow {
                     name: o.name.clone(),

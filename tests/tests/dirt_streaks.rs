@@ -1,12 +1,11 @@
 //! Streaks below a sill (issue 12, STREAKS.md): `scenes/sill_wall.ron`, a plain wall with one
-//! sill under random rain with the default dirt parameters. The rain washes the sill, the 30 cm
-//! below the sill carry a pattern (coefficient of variation at least 0.2) that is longer along
-//! the fall line than across it; dust is conserved to 1e-6 every step.
-//!
-//! Not yet reached (issue 12 asks for it): an anisotropy of 8. The figure is printed; with
-//! this code it is about 1.2: the water running off the sill spreads over the top ~8 cm of the
-//! wall below and stops there and dries, so the pattern is a washed band with spots (the dust
-//! it carried) at the ends of short trails, not long streaks.
+//! sloped sill under random rain, with the default scene's SPH, wall and dirt parameters and
+//! the default wash, carry and deposit law. The rain washes the sill; the water running off its
+//! front edge clings round the underside and runs down the wall in rivulets, which wash clean
+//! paths and leave the sill's dust along them. Over the 30 cm below the sill (from one particle
+//! spacing under it: the sill's own drip band is not the wall) the pattern is at least 8 times
+//! longer along the fall line than across it, with a coefficient of variation of at least 0.2
+//! (the issue's target); dust is conserved to 1e-6 every step.
 
 use rainstain::dirt::{DirtLedger, DirtVolume, INSOLUBLE};
 use rainstain::scene::Scene;
@@ -57,7 +56,11 @@ fn rain_on_a_sill_draws_streaks_on_the_wall_below() {
     assert!(washed > 0.02, "the rain washes the sill: {washed}");
     assert!(f.cv >= 0.2, "a pattern, not an even wall: {f}");
     assert!(
-        f.anisotropy() > 1.1,
-        "longer along the fall line than across: {f}"
+        f.anisotropy() >= 8.0,
+        "streaks at least 8 times longer than wide: {f}"
+    );
+    assert!(
+        gained > 0.0,
+        "the wall below keeps some of the sill's dust: {gained:e} kg"
     );
 }

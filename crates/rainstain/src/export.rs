@@ -70,10 +70,17 @@ pub fn dirty_surface(
 /// face (the ground, a cornice top) must still read as dust, not black.
 pub const INSOLUBLE_SATURATION_OVER_FULL_DUST: f64 = 3.0;
 
+/// The insoluble colour's visibility amount, as a share of the dust a fully up-facing face
+/// starts with: the response is logarithmic from there ([`DirtPalette`]'s
+/// `insoluble_visible_kg_m2`), so streaks of a few g/m² under sills read clearly next to the
+/// sills' 50 g/m², and the nearly clean walls stay light.
+pub const INSOLUBLE_VISIBLE_OVER_FULL_DUST: f64 = 0.01;
+
 /// The palette for a scene. Insoluble dirt saturates at [`INSOLUBLE_SATURATION_OVER_FULL_DUST`]
 /// times the dust a fully up-facing face starts with (`base_kg_m2 + floor_kg_m2`), so the
-/// colour scale is physical and the same for every variant of a sweep; soluble stain has no
-/// such scale and saturates at its 99th percentile.
+/// colour scale is physical and the same for every variant of a sweep, with a logarithmic
+/// response from [`INSOLUBLE_VISIBLE_OVER_FULL_DUST`] of it; soluble stain has no such scale
+/// and saturates at its 99th percentile.
 pub fn palette_for(scene: &Scene) -> DirtPalette {
     let mut palette = DirtPalette::default();
     for model in &scene.dirt {
@@ -83,6 +90,7 @@ pub fn palette_for(scene: &Scene) -> DirtPalette {
                 palette.insoluble_saturation = rainstain_output::Saturation::AmountKg(
                     INSOLUBLE_SATURATION_OVER_FULL_DUST * full,
                 );
+                palette.insoluble_visible_kg_m2 = Some(INSOLUBLE_VISIBLE_OVER_FULL_DUST * full);
             }
         }
     }

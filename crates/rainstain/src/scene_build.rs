@@ -137,20 +137,7 @@ fn local_mesh(scene: &Scene, i: usize) -> Result<TriMesh, BuildError> {
             }
         }
         Shape::Facade(f) => {
-            let p = FacadeParams {
-                width: f.width_m,
-                height: f.height_m,
-                thickness: f.depth_m,
-                columns: f.windows_per_floor,
-                rows: f.floors,
-                window: Vec2::new(f.window_width_m, f.window_height_m),
-                window_recess: f.window_recess_m,
-                sill_depth: f.sill_depth_m,
-                sill_height: f.sill_thickness_m,
-                sill_overhang: 0.2 * f.window_width_m,
-                cornice: Vec2::new(f.cornice_height_m, f.cornice_depth_m),
-                ledge: FacadeParams::default().ledge,
-            };
+            let p = facade_params(f);
             let mut m = facade(&p);
             m.name = object.name.clone();
             m
@@ -353,6 +340,27 @@ fn build_walls(
         });
     }
     Ok((walls, sdf_cell))
+}
+
+/// The facade generator's parameters for a scene's `Facade` shape (also what tools that find
+/// the sills, such as the streak figure, lay out).
+pub fn facade_params(f: &rainstain_scene::FacadeShape) -> FacadeParams {
+    FacadeParams {
+        width: f.width_m,
+        height: f.height_m,
+        thickness: f.depth_m,
+        columns: f.windows_per_floor,
+        rows: f.floors,
+        window: Vec2::new(f.window_width_m, f.window_height_m),
+        window_recess: f.window_recess_m,
+        sill_depth: f.sill_depth_m,
+        sill_height: f.sill_thickness_m,
+        sill_slope_deg: f.sill_slope_deg,
+        window_bottom: f.window_bottom_m,
+        sill_overhang: 0.2 * f.window_width_m,
+        cornice: Vec2::new(f.cornice_height_m, f.cornice_depth_m),
+        ledge: FacadeParams::default().ledge,
+    }
 }
 
 /// Dirt voxels at least as fine as the SDF and half the support radius `h`.

@@ -31,6 +31,13 @@ pub struct FacadeParams {
     pub sill_depth: f32,
     /// Sill height (its vertical thickness).
     pub sill_height: f32,
+    /// How steeply each sill's top (and the recess floor behind it) falls towards its front
+    /// edge, degrees; 0 = flat. Real sills slope (about 10°) so that they shed water over
+    /// their front edge instead of holding it against the glass.
+    pub sill_slope_deg: f32,
+    /// Height of each window's bottom (the sill top at the glass) above its floor line,
+    /// metres; `None` centres the window in its floor band.
+    pub window_bottom: Option<f32>,
     /// Extra sill width beyond the window on each side.
     pub sill_overhang: f32,
     /// Cornice (top band) height and depth; either 0 = no cornice.
@@ -51,6 +58,8 @@ impl Default for FacadeParams {
             window_recess: 0.05,
             sill_depth: 0.12,
             sill_height: 0.05,
+            sill_slope_deg: 10.0,
+            window_bottom: None,
             sill_overhang: 0.06,
             cornice: Vec2::new(0.15, 0.2),
             ledge: Vec2::new(0.08, 0.06),
@@ -74,8 +83,7 @@ pub fn facade_layout(p: &FacadeParams) -> BoxSolid {
     let floor_h = (p.height - p.cornice.x) / rows as f32;
     let col_w = p.width / cols as f32;
     for r in 0..rows {
-        // Window bottom a bit above the floor line, centred vertically in the floor band.
-        let bottom = r as f32 * floor_h + (floor_h - p.window.y) * 0.5;
+        let bottom = r as f32 * floor_h + window_bottom(p, floor_h);
         for c in 0..cols {
             let cx = -hw + (c as f32 + 0.5) * col_w;
             let half = p.window.x * 0.5 + p.sill_overhang;
@@ -112,8 +120,43 @@ pub fn facade_layout(p: &FacadeParams) -> BoxSolid {
     s
 }
 
+/// Height of a window's bottom above its floor line: as given, or centred in the band.
+fn window_bottom(p: &FacadeParams, floor_h: f32) -> f32 {
+    p.window_bottom
+        .unwrap_or((floor_h - p.window.y) * 0.5)
+        .clamp(0.0, (floor_h - p.window.y).max(0.0))
+}
+
 /// The facade as one closed, outward mesh named `facade`: the outer surface of
-/// [`facade_layout`], with no buried or coplanar faces and vertices shared between faces.
+/// [`facade_layout`], with no buried or coplanar faces and vertices shared between faces;
+/// then each sill's top, with the recess floor behind it, tilted by `sill_slope_deg` so it
+/// falls towards the front edge.
 pub fn facade(p: &FacadeParams) -> TriMesh {
-    facade_layout(p).mesh("facade")
+    let layout = facade_layout(p);
+    let mut mesh = layout.mesh("facade");
+    let fall = p.sill_slope_deg.to_radians().tan();
+    if fall.is_finite() && fall > 0.0 {
+        for sill in layout.added.iter().filter(|b| b.name.starts_with("sill_")) {
+            tilt_sill_top(&mut mesh, sill, p.window_recess.max(0.0), fall);
+        }
+    }
+    mesh
+}
+
+/// Lowers every vertex on the plane of `sill`'s top, within its width and from the glass
+/// (`recess` behind the front face) forward, by `fall` per metre in front of the glass. The
+/// shear is a function of position alone, so faces sharing a vertex stay closed and planar
+/// faces stay planar (the wall's front face and the recess sides only move in their planes).
+fn tilt_sill_top(mesh: &mut TriMesh, sill: &NamedBox, recess: f32, fall: f32) {
+    const EPS: f32 = 1e-5;
+    let top = sill.max.y;
+    for v in &mut mesh.positions {
+        let on_top = (v.y - top).abs() < EPS
+            && v.x > sill.min.x - EPS
+            && v.x < sill.max.x + EPS
+            && v.z > -recess - EPS;
+        if on_top {
+            v.y -= fall * (v.z + recess).max(0.0);
+        }
+    }
 }

@@ -5,7 +5,7 @@ use glam::{Vec2, Vec3};
 use rainstain_mesh::{BoxSolid, FacadeParams, NamedBox, TriMesh, facade, facade_layout};
 
 /// The default scene's facade (scenes/default.ron), as `scene_build` maps it.
-fn shipped() -> FacadeParams {
+fn shipped_sloped() -> FacadeParams {
     FacadeParams {
         width: 1.2,
         height: 1.6,
@@ -16,9 +16,20 @@ fn shipped() -> FacadeParams {
         window_recess: 0.04,
         sill_depth: 0.03,
         sill_height: 0.03,
+        sill_slope_deg: 10.0,
+        window_bottom: Some(0.3),
         sill_overhang: 0.2 * 0.3,
         cornice: Vec2::new(0.05, 0.06),
         ledge: FacadeParams::default().ledge,
+    }
+}
+
+/// The shipped facade with flat sills: the box solid itself, which the layout checks below
+/// compare against (the slope is a shear of it, tested on its own).
+fn shipped() -> FacadeParams {
+    FacadeParams {
+        sill_slope_deg: 0.0,
+        ..shipped_sloped()
     }
 }
 
@@ -100,7 +111,13 @@ fn expected_volume(layout: &BoxSolid) -> f64 {
 
 #[test]
 fn shipped_and_default_facades_are_one_solid() {
-    for p in [shipped(), FacadeParams::default()] {
+    for p in [
+        shipped(),
+        FacadeParams {
+            sill_slope_deg: 0.0,
+            ..FacadeParams::default()
+        },
+    ] {
         let layout = facade_layout(&p);
         let m = facade(&p);
         check_one_solid(&layout, &m);
@@ -189,4 +206,41 @@ fn old_overlapping_boxes_would_fail_the_checks() {
     let r = std::panic::catch_unwind(|| check_one_solid(&layout, &boxes));
     assert!(r.is_err());
     check_one_solid(&layout, &layout.mesh("solid"));
+}
+
+#[test]
+fn sloped_sills_fall_towards_their_front_edge_and_stay_one_solid() {
+    let p = shipped_sloped();
+    let flat = facade(&shipped());
+    let m = facade(&p);
+    assert!(m.is_watertight(), "not closed and manifold");
+    assert_eq!(m.boundary_edges().len(), 0, "open edges");
+    assert_eq!(m.triangles, flat.triangles, "a shear: same topology");
+    // The volume lost is the wedge above each tilted top: over the window from the glass to the
+    // front edge, over the overhangs from the wall face on.
+    let fall = f64::from(p.sill_slope_deg.to_radians().tan());
+    let (r, d) = (f64::from(p.window_recess), f64::from(p.sill_depth));
+    let (w, oh) = (f64::from(p.window.x), f64::from(p.sill_overhang));
+    let per_sill = fall * (0.5 * (d + r) * (d + r) * w + (0.5 * d * d + r * d) * 2.0 * oh);
+    let sills = f64::from(p.rows * p.columns);
+    let lost = flat.signed_volume() - m.signed_volume();
+    assert!(
+        (lost - sills * per_sill).abs() < 1e-3 * sills * per_sill,
+        "lost {lost} m³, wedges {} m³",
+        sills * per_sill
+    );
+    // Every face that was a sill top now looks up and out, 10° off vertical.
+    let mut tops = 0;
+    for t in 0..m.triangles.len() {
+        let (a, b) = (normal(&flat, t), normal(&m, t));
+        if a.y > 0.99 && b.y < 0.999 {
+            tops += 1;
+            assert!(b.z > 0.0, "falls towards the front");
+            assert!(
+                (b.y.acos().to_degrees() - p.sill_slope_deg).abs() < 0.01,
+                "{b}"
+            );
+        }
+    }
+    assert!(tops >= 4 * 2, "{tops} tilted faces");
 }

@@ -3,7 +3,11 @@
 //! The mapping, per point, with `t_i` and `t_s` the insoluble and soluble amounts divided by
 //! their saturation amounts, clamped to `[0, 1]` and raised to the channel's response exponent
 //! (`insoluble_response`, `soluble_response`; below 1 lifts thin deposits, such as rain streaks,
-//! next to the thick dust of the faces looking up; 1 is linear):
+//! next to the thick dust of the faces looking up; 1 is linear). With
+//! `insoluble_visible_kg_m2 = Some(v)` the insoluble response is logarithmic instead,
+//! `t_i = ln(1 + a / v) / ln(1 + s / v)` for an amount `a` and saturation `s`: a deposit
+//! well below `v` barely shows, and every tenfold more above it darkens by about the same step,
+//! so streaks a fiftieth of a sill's dust read clearly next to it:
 //!
 //! ```text
 //! c = clean
@@ -59,6 +63,9 @@ pub struct DirtPalette {
     pub insoluble_response: f32,
     /// Response exponent of the soluble channel (default 0.7), as `insoluble_response`.
     pub soluble_response: f32,
+    /// When set, the insoluble response is logarithmic with this visibility amount, kg/m²
+    /// (see the module docs), and `insoluble_response` is not used. Default none.
+    pub insoluble_visible_kg_m2: Option<f64>,
 }
 
 impl Default for DirtPalette {
@@ -75,6 +82,7 @@ impl Default for DirtPalette {
             soluble_saturation: Saturation::Percentile(0.99),
             insoluble_response: 0.5,
             soluble_response: 0.7,
+            insoluble_visible_kg_m2: None,
         }
     }
 }
@@ -90,6 +98,8 @@ pub struct ResolvedPalette {
     soluble_opacity: f32,
     insoluble_response: f32,
     soluble_response: f32,
+    /// The logarithmic response's visibility amount, kg/m² (positive), if any.
+    insoluble_visible_kg_m2: Option<f64>,
     /// Saturation amounts, kg/m² (always positive).
     pub insoluble_kg: f64,
     /// Saturation amounts, kg/m² (always positive).
@@ -108,6 +118,9 @@ impl DirtPalette {
             soluble_opacity: self.soluble_opacity.clamp(0.0, 1.0),
             insoluble_response: response(self.insoluble_response),
             soluble_response: response(self.soluble_response),
+            insoluble_visible_kg_m2: self
+                .insoluble_visible_kg_m2
+                .filter(|v| v.is_finite() && *v > 0.0),
             insoluble_kg: saturation_amount(self.insoluble_saturation, insoluble),
             soluble_kg: saturation_amount(self.soluble_saturation, soluble),
         }
@@ -150,7 +163,17 @@ impl ResolvedPalette {
             }
         };
         let ts = t(soluble_kg, self.soluble_kg, self.soluble_response);
-        let ti = t(insoluble_kg, self.insoluble_kg, self.insoluble_response);
+        let ti = match self.insoluble_visible_kg_m2 {
+            Some(v) => {
+                let l = ((insoluble_kg / v).ln_1p() / (self.insoluble_kg / v).ln_1p()) as f32;
+                if l.is_finite() {
+                    l.clamp(0.0, 1.0)
+                } else {
+                    0.0
+                }
+            }
+            None => t(insoluble_kg, self.insoluble_kg, self.insoluble_response),
+        };
         let c = self.clean.lerp(self.soluble, self.soluble_opacity * ts);
         c.lerp(self.insoluble, self.insoluble_opacity * ti)
     }
@@ -251,6 +274,31 @@ mod tests {
             bad.resolve(&[1.0], &[]).colour(0.25, 0.0),
             l.colour(0.25, 0.0)
         );
+    }
+
+    #[test]
+    fn logarithmic_response_shows_thin_deposits_and_keeps_the_ends() {
+        let power = DirtPalette::default();
+        let log = DirtPalette {
+            insoluble_visible_kg_m2: Some(0.01),
+            ..Default::default()
+        };
+        let (p, l) = (power.resolve(&[1.0], &[]), log.resolve(&[1.0], &[]));
+        assert_eq!(l.colour(0.0, 0.0), p.colour(0.0, 0.0), "clean stays clean");
+        assert_eq!(l.colour(1.0, 0.0), p.colour(1.0, 0.0), "saturation stays");
+        assert_eq!(l.colour(2.0, 0.0), l.colour(1.0, 0.0));
+        // A deposit a fiftieth of saturation: about ln 3 / ln 101 = 0.24 of the way, against
+        // sqrt(0.02) = 0.14 with the default power response.
+        let darkening = |r: &ResolvedPalette| {
+            (r.colour(0.0, 0.0) - r.colour(0.02, 0.0)).element_sum()
+                / (r.colour(0.0, 0.0) - r.colour(1.0, 0.0)).element_sum()
+        };
+        assert!((darkening(&l) - 0.238).abs() < 0.01, "{}", darkening(&l));
+        assert!(darkening(&l) > 1.5 * darkening(&p));
+        // Each tenfold step above the visibility amount darkens by about the same step.
+        let at = |a: f64| (l.colour(0.0, 0.0) - l.colour(a, 0.0)).element_sum();
+        let (d1, d2) = (at(0.1) - at(0.01), at(1.0) - at(0.1));
+        assert!((d1 / d2 - 1.0).abs() < 0.25, "{d1} {d2}");
     }
 
     #[test]

@@ -291,6 +291,27 @@ impl Scene {
                         ),
                     );
                 }
+                if !(0.0..45.0).contains(&s.sill_slope_deg) {
+                    c.fail(
+                        f("shape.sill_slope_deg"),
+                        format!("must be in 0 ..< 45 degrees, got {}", s.sill_slope_deg),
+                    );
+                }
+                if let Some(b) = s.window_bottom_m {
+                    let band = (s.height_m - s.cornice_height_m) / s.floors.max(1) as f32;
+                    let room = band - s.window_height_m;
+                    if !(b >= s.sill_thickness_m && b <= room) {
+                        c.fail(
+                            f("shape.window_bottom_m"),
+                            format!(
+                                "must leave the sill ({} m) and the window ({} m) inside a floor \
+                                 band of {band} m: \
+                                 between {} and {room}, got {b}",
+                                s.sill_thickness_m, s.window_height_m, s.sill_thickness_m
+                            ),
+                        );
+                    }
+                }
                 if s.depth_m > 0.0 && s.window_recess_m >= s.depth_m {
                     c.fail(
                         f("shape.window_recess_m"),

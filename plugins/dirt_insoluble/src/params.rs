@@ -37,9 +37,9 @@ impl Default for InsolubleParams {
             floor_kg_m2: 0.005,
             exponent: 2.0,
             up: Vec3::Y,
-            pickup_per_m: 100.0,
+            pickup_per_m: 30.0,
             capacity_kg: 1e-5,
-            deposit_speed_m_s: 0.1,
+            deposit_speed_m_s: 0.5,
             deposit_per_s: 3.0,
         }
     }

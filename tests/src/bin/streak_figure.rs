@@ -2,7 +2,8 @@
 //! read from `OUT_DIR/scene.ron` and `OUT_DIR/volume_<object>.ron`: of the insoluble dirt, and
 //! of the deposit (the dirt above the face's starting dust: the dark streaks). With `--png`, each window's
 //! insoluble surface density is also written as `OUT_DIR/streaks_<sill>.png` (grey, white =
-//! twice the window's mean; one pixel per 2 mm sample).
+//! twice the window's mean; one pixel per 2 mm sample); with `--csv`, the samples themselves
+//! (kg/m², one row of the grid per line, top row first) as `OUT_DIR/streaks_<sill>.csv`.
 
 use std::path::PathBuf;
 
@@ -56,6 +57,27 @@ fn main() {
             }
             let out = dir.join(format!("streaks_{}.png", w.name));
             if let Err(e) = rainstain::output::write_png(&out, &img) {
+                eprintln!("{}: {e}", out.display());
+            }
+        }
+        if std::env::args().any(|a| a == "--csv") {
+            let ch = volume
+                .channel_index(rainstain::dirt::INSOLUBLE)
+                .unwrap_or(0);
+            let (cols, rows) = w.window.grid();
+            let text: String = (0..rows)
+                .map(|r| {
+                    let row: Vec<String> = (0..cols)
+                        .map(|c| {
+                            let p = w.window.point(c, r);
+                            format!("{:e}", volume.surface_density_kg_m2(ch, p, w.window.normal))
+                        })
+                        .collect();
+                    row.join(",") + "\n"
+                })
+                .collect();
+            let out = dir.join(format!("streaks_{}.csv", w.name));
+            if let Err(e) = std::fs::write(&out, text) {
                 eprintln!("{}: {e}", out.display());
             }
         }

@@ -39,13 +39,16 @@ pub struct InsolubleDirt {
     pub up: [f32; 3],
     /// Pickup coefficient k, 1/m, >= 0: a particle touching the surface (within one spacing)
     /// and sliding at v_t over dust of σ kg/m² picks up `k · v_t · σ · spacing²` kg/s, so one
-    /// pass takes about the fraction `k · spacing` of the dust it slides over (all of it, at the
-    /// default and 1 cm spacing). Default `100.0`.
+    /// pass takes about the fraction `k · spacing` of the dust it slides over (30 % at the
+    /// default and 1 cm spacing: a trail needs several passes to wash clean, so the dust the
+    /// water leaves on a wall is not scraped off at once by the next drop). Default `30.0`.
     pub pickup_per_m: f32,
     /// Most dust one particle can carry, kg, > 0. Default `1e-5` (1 % of a 1 g particle).
     pub capacity_kg: f32,
     /// Speed along the surface at which the settling rate has halved, m/s, > 0: the carried
-    /// load settles at `deposit_per_s / (1 + (v_t / deposit_speed_m_s)²)`. Default `0.1`.
+    /// load settles at `deposit_per_s / (1 + (v_t / deposit_speed_m_s)²)`. Default `0.5`: water
+    /// running down a wall at film speed (about 0.3 m/s) leaves what it carries over some
+    /// 15 cm, which draws the streaks below sills.
     pub deposit_speed_m_s: f32,
     /// Settling rate of the carried load where the water is still, 1/s, >= 0. Default `3.0`.
     pub deposit_per_s: f32,
@@ -58,9 +61,9 @@ impl Default for InsolubleDirt {
             exponent_p: 2.0,
             floor_kg_m2: 0.005,
             up: [0.0, 1.0, 0.0],
-            pickup_per_m: 100.0,
+            pickup_per_m: 30.0,
             capacity_kg: 1e-5,
-            deposit_speed_m_s: 0.1,
+            deposit_speed_m_s: 0.5,
             deposit_per_s: 3.0,
         }
     }

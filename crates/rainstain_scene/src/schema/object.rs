@@ -122,6 +122,13 @@ pub struct FacadeShape {
     pub sill_depth_m: f32,
     /// Sill thickness, metres. Default `0.03`.
     pub sill_thickness_m: f32,
+    /// How steeply each sill's top (with the recess floor behind it) falls towards its front
+    /// edge, degrees, in `0 ..< 45`: a real sill sheds its water over the front edge, which is
+    /// what draws streaks below it; 0 = flat (water stands against the glass). Default `10.0`.
+    pub sill_slope_deg: f32,
+    /// Height of each window's bottom above its floor line (the ground, or the ledge's centre
+    /// line for upper floors), metres; none centres the window in its floor band. Default none.
+    pub window_bottom_m: Option<f32>,
     /// How far the cornice (a ledge along the top) sticks out, metres; 0 = none. Default `0.06`.
     pub cornice_depth_m: f32,
     /// Cornice thickness, metres. Default `0.05`.
@@ -141,6 +148,8 @@ impl Default for FacadeShape {
             window_recess_m: 0.04,
             sill_depth_m: 0.05,
             sill_thickness_m: 0.03,
+            sill_slope_deg: 10.0,
+            window_bottom_m: None,
             cornice_depth_m: 0.06,
             cornice_height_m: 0.05,
         }
