@@ -68,6 +68,6 @@ pub use plugin::{
     sync_channels,
 };
 pub use removal::book_removed_particles;
-pub use streaks::{FaceWindow, StreakFigure, streak_figure};
+pub use streaks::{FaceWindow, StreakFigure, fall_line_anisotropy, streak_figure};
 pub use surface::surface_point;
 pub use volume::{AREA_CHANNEL, DirtChannel, DirtVolume, VolumeError};

@@ -267,3 +267,85 @@ mod tests {
         assert!(f.anisotropy() < 2.0, "{f}");
     }
 }
+
+/// The streak figure of a curved surface, where no flat window fits (the bunny's chest):
+/// the dirt's gradient across the fall line against its gradient along it.
+///
+/// Per triangle whose face is at least `min_steepness` (0..1, the horizontal share of its
+/// normal; 0.7 = steeper than 45°) the linear interpolation of the per-vertex densities
+/// `kg_m2` has one gradient g in the face's plane; with d the fall line in that plane and
+/// a = n × d the direction across it, the figure is `sqrt(Σ A (g·a)² / Σ A (g·d)²)` over the
+/// triangles' areas A. For a pattern with correlation lengths L_along and L_across the
+/// gradients scale as 1/L, so this is about L_along / L_across: about 1 for spots, large for
+/// streaks, like [`StreakFigure::anisotropy`]. 0 when nothing varies.
+///
+/// ```
+/// use glam::Vec3;
+/// use rainstain_dirt::fall_line_anisotropy;
+/// // A vertical square (the plane z = 0) on a 21×21 grid, stripes along y: vary in x only.
+/// let n = 21;
+/// let pos: Vec<Vec3> = (0..n * n)
+///     .map(|i| Vec3::new((i % n) as f32 * 0.01, (i / n) as f32 * 0.01, 0.0))
+///     .collect();
+/// let mut tris = Vec::new();
+/// for j in 0..n - 1 {
+///     for i in 0..n - 1 {
+///         let v = (j * n + i) as u32;
+///         tris.push([v, v + 1, v + n as u32 + 1]);
+///         tris.push([v, v + n as u32 + 1, v + n as u32]);
+///     }
+/// }
+/// let stripes: Vec<f64> = pos.iter().map(|p| (p.x * 300.0).sin() as f64 + 0.01 * p.y as f64).collect();
+/// assert!(fall_line_anisotropy(&pos, &tris, &stripes, Vec3::Y, 0.7) > 8.0);
+/// let spots: Vec<f64> = pos.iter().map(|p| ((p.x * 300.0).sin() * (p.y * 300.0).sin()) as f64).collect();
+/// assert!((fall_line_anisotropy(&pos, &tris, &spots, Vec3::Y, 0.7) - 1.0).abs() < 0.3);
+/// ```
+pub fn fall_line_anisotropy(
+    positions: &[Vec3],
+    triangles: &[[u32; 3]],
+    kg_m2: &[f64],
+    up: Vec3,
+    min_steepness: f32,
+) -> f64 {
+    let up = up.try_normalize().unwrap_or(Vec3::Y);
+    let (mut across, mut along) = (0.0f64, 0.0f64);
+    for t in triangles {
+        let idx = t.map(|i| i as usize);
+        if idx
+            .iter()
+            .any(|&i| i >= positions.len() || i >= kg_m2.len())
+        {
+            continue;
+        }
+        let [p0, p1, p2] = idx.map(|i| positions[i]);
+        let (e1, e2) = (p1 - p0, p2 - p0);
+        let cross = e1.cross(e2);
+        let double_area = cross.length();
+        if !(double_area > 0.0) {
+            continue;
+        }
+        let n = cross / double_area;
+        // Steep enough: the normal's horizontal share (1 on a vertical face).
+        if (1.0 - n.dot(up).powi(2)).max(0.0).sqrt() < min_steepness {
+            continue;
+        }
+        let (Some(d), s) = ((n * n.dot(up) - up).try_normalize(), idx.map(|i| kg_m2[i])) else {
+            continue;
+        };
+        if !s.iter().all(|v| v.is_finite()) {
+            continue;
+        }
+        let a = n.cross(d);
+        // Gradient of the linear interpolant: g = ((s1−s0) (e2×n) + (s2−s0) (n×e1)) / |e1×e2|.
+        let g = (e2.cross(n).as_dvec3() * (s[1] - s[0]) + n.cross(e1).as_dvec3() * (s[2] - s[0]))
+            / f64::from(double_area);
+        let w = 0.5 * f64::from(double_area);
+        across += w * g.dot(a.as_dvec3()).powi(2);
+        along += w * g.dot(d.as_dvec3()).powi(2);
+    }
+    if along > 0.0 {
+        (across / along).sqrt()
+    } else {
+        0.0
+    }
+}

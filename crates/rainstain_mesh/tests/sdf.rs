@@ -132,8 +132,14 @@ fn outside_the_grid_is_continuous_and_points_away() {
 
 #[test]
 fn facade_solid_sdf_is_correct_outside() {
-    let layout = facade_layout(&FacadeParams::default());
-    let merged = facade(&FacadeParams::default());
+    // Flat sills: the solid is then exactly the layout's boxes, which the distances are
+    // checked against (the sloped sills are a shear of it, tested in tests/facade.rs).
+    let flat = FacadeParams {
+        sill_slope_deg: 0.0,
+        ..FacadeParams::default()
+    };
+    let layout = facade_layout(&flat);
+    let merged = facade(&flat);
     let sdf = SdfGrid::build(
         &merged,
         &SdfSettings {

@@ -193,9 +193,13 @@ mod tests {
             1e-6 - held
         };
         let (slow, fast) = (settle(0.01), settle(1.0));
+        // The law's ratio of the two settling rates (dt r ≪ 1, so amounts go as rates).
+        let vd = f64::from(InsolubleParams::default().deposit_speed_m_s);
+        let want = (1.0 + (1.0 / vd).powi(2)) / (1.0 + (0.01 / vd).powi(2));
         assert!(
-            slow > 5.0 * fast && fast > 0.0,
-            "slow {slow:e} fast {fast:e}"
+            fast > 0.0 && (slow / fast - want).abs() < 0.02 * want && want > 2.0,
+            "slow {slow:e} fast {fast:e}, ratio {} against the law's {want}",
+            slow / fast
         );
     }
 
