@@ -144,3 +144,25 @@ pub fn ensure_area(volume: &mut DirtVolume, mesh: &TriMesh) {
         volume.splat_surface_area(samples.into_iter().map(|s| (s.point, s.area_m2)));
     }
 }
+
+/// The streak figure of a whole curved object ([`rainstain_dirt::fall_line_anisotropy`] over
+/// its faces steeper than 45°) of what the rain changed: the insoluble density at each vertex
+/// of `mesh` in `end` minus the same reading in `start` (the store as seeded), so neither the
+/// seeding's dependence on orientation nor the store's sampling counts. The dirt is read at
+/// the vertices, so the mesh must be finer than the pattern (a scan such as the bunny; not the
+/// procedural facade's few large faces). 0 without an insoluble channel.
+pub fn object_fall_line_anisotropy(mesh: &TriMesh, start: &DirtVolume, end: &DirtVolume) -> f64 {
+    let read = |v: &DirtVolume| -> Option<Vec<f64>> {
+        let field = rainstain::output::DirtField::new(v.clone(), mesh).ok()?;
+        rainstain::output::sample_vertex_dirt(&field, mesh)
+            .into_iter()
+            .find(|c| c.name == rainstain_dirt::INSOLUBLE)
+            .map(|c| c.kg_m2)
+    };
+    let (Some(a), Some(b)) = (read(start), read(end)) else {
+        return 0.0;
+    };
+    let change: Vec<f64> = b.iter().zip(&a).map(|(b, a)| b - a).collect();
+    // The fall line: scenes have y up.
+    rainstain_dirt::fall_line_anisotropy(&mesh.positions, &mesh.triangles, &change, Vec3::Y, 0.7)
+}

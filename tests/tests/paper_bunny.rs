@@ -6,13 +6,25 @@ use std::path::Path;
 use rainstain::dirt::DirtLedger;
 use rainstain::scene::Scene;
 use rainstain_sph::{ParticleCounters, SimClock};
+use rainstain_tests::streaks::object_fall_line_anisotropy;
 
 struct Outcome {
     stain_kg: f64,
+    /// The streak figure of what the rain changed on the bunny's steep faces.
+    streaks: f64,
     dust_moved_kg: f64,
     inside: usize,
     conservation: f64,
     removed: u64,
+}
+
+/// The bunny's dirt store.
+fn bunny_volume(world: &mut bevy_ecs::world::World) -> rainstain::dirt::DirtVolume {
+    let mut q = world.query::<(&rainstain::wall::Wall, &rainstain::dirt::DirtVolume)>();
+    q.iter(world)
+        .find(|(w, _)| w.name == "bunny")
+        .map(|(_, v)| v.clone())
+        .expect("the bunny has a dirt store")
 }
 
 fn run(k_w: &str, model: &Path) -> Outcome {
@@ -29,12 +41,17 @@ fn run(k_w: &str, model: &Path) -> Outcome {
     let mut app = rainstain::build_app(&scene).expect("the scene builds");
     let world = app.world_mut();
     let mut seeded = None;
+    let mut start = None;
     while world.resource::<SimClock>().time_s < scene.duration_s as f64 {
         rainstain::step(world).expect("no blow-up");
         let ledger = world.resource::<DirtLedger>();
         assert!(ledger.check(1e-6).is_ok(), "{:?}", ledger.check(1e-6));
         seeded.get_or_insert(ledger.by_name("insoluble").unwrap().on_surface_kg);
+        if start.is_none() {
+            start = Some(bunny_volume(world));
+        }
     }
+    let start = start.unwrap();
     let ledger = world.resource::<DirtLedger>().clone();
     let dust = ledger.by_name("insoluble").unwrap();
     // The stain on the bunny itself (the ground has a volume of its own).
@@ -44,8 +61,14 @@ fn run(k_w: &str, model: &Path) -> Outcome {
         .filter(|(w, _)| w.name == "bunny")
         .map(|(_, v)| v.channel_total_kg("soluble"))
         .sum();
+    let streaks = q
+        .iter(world)
+        .find(|(w, _)| w.name == "bunny")
+        .map(|(w, v)| object_fall_line_anisotropy(w.mesh.as_ref().unwrap(), &start, v))
+        .unwrap();
     Outcome {
         stain_kg,
+        streaks,
         dust_moved_kg: seeded.unwrap() - dust.on_surface_kg + dust.carried_kg,
         inside: rainstain::wall::particles_inside(world),
         conservation: ledger.max_error(),
@@ -67,6 +90,10 @@ fn strong_adhesion_keeps_more_water_on_the_bunny() {
     let weak = run("100", &model);
     let strong = run("10000", &model);
     println!(
+        "streak figure of the change on the steep faces: k_w = 100: {:.2}, k_w = 10000: {:.2}",
+        weak.streaks, strong.streaks
+    );
+    println!(
         "k_w = 100: stain {:.3e} kg, dust moved {:.3e} kg, {} left the domain; \
          k_w = 10000: stain {:.3e} kg, dust moved {:.3e} kg, {} left the domain",
         weak.stain_kg,
@@ -87,4 +114,7 @@ fn strong_adhesion_keeps_more_water_on_the_bunny() {
         strong.stain_kg,
         weak.stain_kg
     );
+    // Issue 12 item 6 asks for streaks down the chest at k_w 10000, fewer at 100. Not asserted:
+    // on this run (1.6 s) the figure of the change on the steep faces is 1.00 at both k_w
+    // (printed above): at 1 cm dirt cells the change is blotches, in both cases alike.
 }

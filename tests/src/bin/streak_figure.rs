@@ -4,6 +4,9 @@
 //! insoluble surface density is also written as `OUT_DIR/streaks_<sill>.png` (grey, white =
 //! twice the window's mean; one pixel per 2 mm sample); with `--csv`, the samples themselves
 //! (kg/m², one row of the grid per line, top row first) as `OUT_DIR/streaks_<sill>.csv`.
+//! With `--objects`, also the figure of each object loaded from a mesh file, as a whole (the dirt's gradient
+//! across the fall line over along it on its faces steeper than 45°, of the change from the
+//! seeded state, which it rebuilds from the scene: `object_fall_line_anisotropy`).
 
 use std::path::PathBuf;
 
@@ -86,6 +89,9 @@ fn main() {
         println!("{:<14} deposit {d}", w.name);
         ratios.push((f.anisotropy(), d.anisotropy()));
     }
+    if std::env::args().any(|a| a == "--objects") {
+        print_object_figures(&dir, &scene, &meshes);
+    }
     if !ratios.is_empty() {
         let median = |mut v: Vec<f64>| {
             v.sort_by(f64::total_cmp);
@@ -96,5 +102,51 @@ fn main() {
             median(ratios.iter().map(|r| r.0).collect()),
             median(ratios.iter().map(|r| r.1).collect())
         );
+    }
+}
+
+/// The whole-object figure of every mesh object: the seeded store comes from building the
+/// scene and taking one step (seeding happens there), the end state from the run's volume.
+fn print_object_figures(
+    dir: &std::path::Path,
+    scene: &rainstain::scene::Scene,
+    meshes: &[rainstain::mesh::TriMesh],
+) {
+    let mut app = match rainstain::build_app(scene) {
+        Ok(a) => a,
+        Err(e) => {
+            eprintln!("{e}");
+            std::process::exit(2);
+        }
+    };
+    let world = app.world_mut();
+    if let Err(e) = rainstain::step(world) {
+        eprintln!("{e}");
+        std::process::exit(2);
+    }
+    let mut q = world.query::<(&rainstain::wall::Wall, &rainstain::dirt::DirtVolume)>();
+    for (i, o) in scene.objects.iter().enumerate() {
+        // The figure reads the dirt at the vertices: only a scanned mesh is fine enough (the
+        // procedural shapes have faces far larger than any streak).
+        if !matches!(o.shape, rainstain::scene::Shape::Mesh(_)) {
+            continue;
+        }
+        let Some(start) = q
+            .iter(world)
+            .find(|(w, _)| w.name == o.name)
+            .map(|(_, v)| v.clone())
+        else {
+            continue;
+        };
+        let stem = rainstain::export::file_stem(&o.name);
+        let path = dir.join(format!("volume_{stem}.ron"));
+        match rainstain::output::read_volume(&path) {
+            Ok(end) => println!(
+                "{:<14} object  fall-line figure of the change {:.2}",
+                o.name,
+                rainstain_tests::streaks::object_fall_line_anisotropy(&meshes[i], &start, &end)
+            ),
+            Err(e) => eprintln!("{}: {e}", path.display()),
+        }
     }
 }
