@@ -6,12 +6,15 @@
 //! longer along the fall line.
 //!
 //! Not reached with this code (so the test is ignored; run it with `--ignored --nocapture`,
-//! about 4 minutes): measured on the branch `events` at 753f4f5, the figure below the sill is
-//! 8.94 after one event (along 53.1 mm, CV 1.58), 2.20 after two (9.8 mm, CV 4.79) and 7.49
-//! after three (40.6 mm, CV 1.33), while the window's mean falls 1.16e-4 -> 6.4e-5 -> 3.6e-5
-//! kg/m² although each dry spell settles 1.25e-3 kg/m² of floor dust on the wall: every event
-//! scours the wall below the sill nearly clean, so nothing adds up. The changes the events
-//! make are anti-correlated (1-2: -0.11, 2-3: -0.89; events 1+2 against 3: -0.995).
+//! about 6 minutes). With the law of 2026-12-17 evening (pickup 30/m, v_d 0.5 m/s) and the
+//! sill wall on the default scene's parameters, measured on the loaded machine: the figure below
+//! the sill is 24.1 after one event (along 140 mm, CV 0.43), 0.50 after two (3.4 mm, CV 0.84:
+//! one spot dominates) and 26.2 after three (150 mm, the cap of half the window, CV 0.97); the
+//! window's mean grows 2.4e-4 -> 3.5e-4 -> 5.1e-4 kg/m², the events share a pattern (1-2: 0.307,
+//! 2-3: 0.311), so the paths do add up; but events 1+2 against 3 correlate 0.238, below the
+//! single events, so "random splashes average out" fails. (Before, with pickup 100/m and
+//! v_d 0.1 m/s, on branch `events` at 753f4f5: 8.94, 2.20, 7.49, the mean falling every event
+//! and the events anti-correlated, -0.11 and -0.89.)
 
 use rainstain::dirt::{DirtLedger, DirtVolume, FaceWindow, INSOLUBLE, StreakFigure};
 use rainstain::run::object_volumes;
@@ -56,7 +59,7 @@ fn diff(a: &[f64], b: &[f64]) -> Vec<f64> {
 }
 
 #[test]
-#[ignore = "issue 12 item 3 not reached: each event washes the wall below the sill clean (see the module docs)"]
+#[ignore = "issue 12 item 3 not reached: the events share a pattern, but three do not yet average out the splashes (see the module docs)"]
 fn streaks_under_a_sill_add_up_over_rain_events() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/sill_wall.ron");
     let mut scene = Scene::from_path(path).expect("sill_wall.ron parses");
