@@ -18,6 +18,7 @@ use std::f32::consts::TAU;
 use bevy_app::{App, Plugin};
 use bevy_ecs::prelude::*;
 use glam::Vec3;
+use rainstain::registry::EmitterContext;
 use rainstain_emit::{EmitStep, Emitter, add_emitter};
 use rainstain_sph::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -157,9 +158,9 @@ impl Default for SprinklerSection {
 }
 
 impl SprinklerSection {
-    /// The sprinkler component (it draws no random numbers, so the seed is unused); the error
-    /// names the first bad field.
-    pub fn build(self, _seed: u64) -> Result<SpiralSprinkler, String> {
+    /// The sprinkler component (it draws no random numbers, so the seed is unused, and its
+    /// times are the run's); the error names the first bad field.
+    pub fn build(self, _: &EmitterContext) -> Result<SpiralSprinkler, String> {
         if !self.position.iter().all(|v| v.is_finite()) {
             return Err(format!(
                 "`position` = {:?}: expected finite metres",

@@ -5,6 +5,8 @@
 use bevy_ecs::prelude::*;
 use rainstain::Registry;
 use rainstain::checkpoint::{Checkpoint, RunBook};
+use rainstain::registry::EmitterContext;
+use rainstain::scene::KindParams;
 use rainstain::scene::Scene;
 use rainstain::scene_build::{build_app, build_app_with};
 use rainstain_examples::moss::MOSS;
@@ -149,17 +151,31 @@ fn set_reaches_a_plugin_section() {
 #[test]
 fn every_registered_kind_documents_defaults_that_read_back() {
     let registry = example_registry();
+    let ctx = EmitterContext {
+        seed: 1,
+        event_start_s: 0.0,
+    };
     for kind in registry.emitter_kinds() {
-        let v: ron::Value = ron::from_str(&kind.defaults_ron).unwrap();
         let mut world = World::new();
-        kind.spawn(&mut world, &v, 1)
+        kind.spawn(&mut world, KindParams::Text(&kind.defaults_ron), &ctx)
             .unwrap_or_else(|e| panic!("`{}` defaults: {e}", kind.name));
+        assert_eq!(
+            world.entities().len(),
+            1,
+            "`{}` spawns one emitter",
+            kind.name
+        );
     }
     for kind in registry.dirt_model_kinds() {
-        let v: ron::Value = ron::from_str(&kind.defaults_ron).unwrap();
         let mut app = bevy_app::App::new();
         app.add_plugins((rainstain_sph::SphPlugin, rainstain_dirt::DirtPlugin));
-        kind.build(&mut app, &v)
+        kind.build(&mut app, KindParams::Text(&kind.defaults_ron))
             .unwrap_or_else(|e| panic!("`{}` defaults: {e}", kind.name));
     }
+    // A plugin kind's defaults also read back through `params` as a scene holds them.
+    let sprinkler = registry.need_emitter("sprinkler").unwrap();
+    let v: ron::Value = ron::from_str(&sprinkler.defaults_ron).unwrap();
+    sprinkler
+        .spawn(&mut World::new(), KindParams::Value(&v), &ctx)
+        .unwrap();
 }

@@ -51,6 +51,7 @@
 pub mod bench;
 pub mod checkpoint;
 pub mod export;
+pub mod kinds;
 pub mod memory;
 mod plugins;
 pub mod registry;

@@ -1,11 +1,13 @@
 //! One place per kind: the [`Registry`] says, for every emitter and dirt model a scene can
-//! name as `Plugin(kind: "...", params: (...))`, how its section is read (parse, validate,
-//! defaults), how it is built into the app, and, for every component a checkpoint must keep
-//! (the emitters with their generators), how it is saved and restored.
+//! name, how its section is read (parse, defaults), how it is built into the app, and, for every
+//! component a checkpoint must keep (the emitters with their generators), how it is saved and
+//! restored.
 //!
-//! The built-in kinds (`Rain`, `DripLine`, `Point`, `Block`, `Insoluble`, `Soluble`) have
-//! typed sections in the scene schema; [`Registry::standard`] registers their components for
-//! checkpoints. A new kind is its own crate plus one registration line:
+//! The built-in kinds are registered like any other, one line each, in
+//! [`Registry::standard`] (their section-to-component functions are in `crate::kinds`); a scene
+//! names them by their typed sections (`Rain(...)`, `Insoluble(...)`, checked by
+//! `Scene::validate`). A new kind is its own crate plus one registration line, and a scene
+//! names it as `Plugin(kind: "...", params: (...))`:
 //!
 //! ```ignore
 //! let registry = Registry::standard()
@@ -30,17 +32,34 @@ use bevy_ecs::prelude::*;
 use rainstain_emit::{
     BlockEmitter, DripLineEmitter, Emitter, EmitterEntity, PointEmitter, RainEmitter, add_emitter,
 };
+use rainstain_scene::{
+    BlockSection, DripLineSection, InsolubleDirt, KindParams, PointSection, RainSection,
+    SolubleDirt,
+};
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 
-type SpawnFn = dyn Fn(&mut World, &ron::Value, u64) -> Result<(), String> + Send + Sync;
+use crate::kinds;
+
+type SpawnFn =
+    dyn Fn(&mut World, KindParams<'_>, &EmitterContext) -> Result<(), String> + Send + Sync;
 type AddFn = dyn Fn(&mut App) + Send + Sync;
-type BuildDirtFn = dyn Fn(&mut App, &ron::Value) -> Result<(), String> + Send + Sync;
+type BuildDirtFn = dyn Fn(&mut App, KindParams<'_>) -> Result<(), String> + Send + Sync;
 type CaptureFn = dyn Fn(&mut World) -> Result<Vec<String>, String> + Send + Sync;
 type RestoreFn = dyn Fn(&mut World, &[String]) -> Result<(), String> + Send + Sync;
 type HasFn = dyn Fn(&World, Entity) -> bool + Send + Sync;
 
-/// An emitter kind a scene names as `Plugin(kind: name, params: ...)`.
+/// What an emitter kind's build gets besides its section.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EmitterContext {
+    /// The emitter's own seed (mixed from the scene's seed, the rain event and its index).
+    pub seed: u64,
+    /// When the rain event starts, seconds of simulated time: the built-in sections' times
+    /// count from it.
+    pub event_start_s: f64,
+}
+
+/// An emitter kind: a built-in section (`Rain(...)`) or `Plugin(kind: name, params: ...)`.
 #[derive(Clone)]
 pub struct EmitterKind {
     /// The name in scenes.
@@ -51,7 +70,8 @@ pub struct EmitterKind {
     spawn: Arc<SpawnFn>,
 }
 
-/// A dirt model kind a scene names as `Plugin(kind: name, params: ...)` in `dirt`.
+/// A dirt model kind: a built-in section (`Insoluble(...)`) or `Plugin(kind: name, params:
+/// ...)` in `dirt`.
 #[derive(Clone)]
 pub struct DirtModelKind {
     /// The name in scenes.
@@ -65,7 +85,7 @@ pub struct DirtModelKind {
 #[derive(Clone)]
 pub struct SavedKind {
     /// The name in `state.ron`.
-    pub name: &'static str,
+    pub name: String,
     has: Arc<HasFn>,
     capture: Arc<CaptureFn>,
     restore: Arc<RestoreFn>,
@@ -83,53 +103,85 @@ fn defaults_of<S: Default + Serialize>() -> String {
     ron::ser::to_string(&S::default()).unwrap_or_default()
 }
 
-/// Reads a kind's parameters: its defaults, with the fields given in `params`.
-fn read_params<S: DeserializeOwned>(params: &ron::Value) -> Result<S, String> {
-    params.clone().into_rust::<S>().map_err(|e| e.to_string())
+/// Reads a kind's parameters: its section struct as the scene holds it, or its defaults with
+/// the fields given in RON.
+fn read_params<S: DeserializeOwned + Clone + 'static>(params: KindParams<'_>) -> Result<S, String> {
+    match params {
+        KindParams::Typed(section) => section.downcast_ref::<S>().cloned().ok_or_else(|| {
+            format!(
+                "the section is not a `{}`, which this kind reads",
+                std::any::type_name::<S>()
+            )
+        }),
+        KindParams::Value(v) => v.clone().into_rust::<S>().map_err(|e| e.to_string()),
+        KindParams::Text(text) => ron::from_str::<S>(text).map_err(|e| e.to_string()),
+    }
+}
+
+/// The name a kind's components are saved under in `state.ron`: the kind's name in snake case
+/// (`DripLine` → `drip_line`), as checkpoints have named them from the start.
+fn saved_name(name: &str) -> String {
+    let mut out = String::new();
+    for (i, ch) in name.chars().enumerate() {
+        if ch.is_uppercase() {
+            if i > 0 {
+                out.push('_');
+            }
+            out.extend(ch.to_lowercase());
+        } else {
+            out.push(ch);
+        }
+    }
+    out
 }
 
 impl Registry {
-    /// The built-in kinds: the four emitters' components for checkpoints.
+    /// The built-in kinds, one line each: the four emitters and the two dirt models. A scene
+    /// names them by their typed sections (`Rain(...)`, `Insoluble(...)`).
     pub fn standard() -> Self {
         Self::default()
-            .saved::<RainEmitter>("rain")
-            .saved::<DripLineEmitter>("drip_line")
-            .saved::<PointEmitter>("point")
-            .saved::<BlockEmitter>("block")
+            .emitter::<RainSection, RainEmitter>("Rain", kinds::rain)
+            .emitter::<DripLineSection, DripLineEmitter>("DripLine", kinds::drip_line)
+            .emitter::<PointSection, PointEmitter>("Point", kinds::point)
+            .emitter::<BlockSection, BlockEmitter>("Block", kinds::block)
+            .dirt_model::<InsolubleDirt>("Insoluble", kinds::add_insoluble)
+            .dirt_model::<SolubleDirt>("Soluble", kinds::add_soluble)
     }
 
-    /// Registers emitter kind `name`: a scene's `Plugin(kind: name, params: S)` is read as `S`
-    /// (fields left out take `S::default()`; `S` should be `#[serde(default,
-    /// deny_unknown_fields)]`), turned into the component `E` by `build` (with the emitter's
-    /// seed; an `Err` names what is wrong) and spawned; `E`'s plugin is added, and checkpoints
-    /// save every `E`.
+    /// Registers emitter kind `name`: a scene's section of that kind is read as `S` (a
+    /// `Plugin(kind: name, params: ...)` takes `S::default()` for the fields it leaves out; `S`
+    /// should be `#[serde(default, deny_unknown_fields)]`), turned into the component `E` by
+    /// `build` (with the emitter's seed and its event's start; an `Err` names what is wrong)
+    /// and spawned; `E`'s plugin is added to every app built with the registry, and
+    /// checkpoints save every `E` (as `name` in snake case).
     pub fn emitter<S, E>(
         mut self,
         name: &'static str,
-        build: fn(S, u64) -> Result<E, String>,
+        build: fn(S, &EmitterContext) -> Result<E, String>,
     ) -> Self
     where
-        S: DeserializeOwned + Serialize + Default + 'static,
+        S: DeserializeOwned + Serialize + Default + Clone + 'static,
         E: Emitter + Clone + Serialize + DeserializeOwned,
     {
         self.emitters.push(EmitterKind {
             name,
             defaults_ron: defaults_of::<S>(),
             add_plugin: Arc::new(add_emitter::<E>),
-            spawn: Arc::new(move |world, params, seed| {
-                let emitter = build(read_params::<S>(params)?, seed)?;
+            spawn: Arc::new(move |world, params, ctx| {
+                let emitter = build(read_params::<S>(params)?, ctx)?;
                 world.spawn(emitter);
                 Ok(())
             }),
         });
-        self.saved::<E>(name)
+        self.saved::<E>(&saved_name(name))
     }
 
-    /// Registers dirt model `name`: a scene's `Plugin(kind: name, params: S)` in `dirt` is read
-    /// as `S` and `build` adds the model to the app (its parameters and plugin).
+    /// Registers dirt model `name`: a scene's section of that kind in `dirt` is read as `S`
+    /// (as for [`emitter`](Self::emitter)) and `build` adds the model to the app (its
+    /// parameters and plugin; the app holds the scene's `SphParams` already).
     pub fn dirt_model<S>(mut self, name: &'static str, build: fn(&mut App, S)) -> Self
     where
-        S: DeserializeOwned + Serialize + Default + 'static,
+        S: DeserializeOwned + Serialize + Default + Clone + 'static,
     {
         self.dirt_models.push(DirtModelKind {
             name,
@@ -145,12 +197,12 @@ impl Registry {
     /// Registers component `C` for checkpoints under `name`: every entity with it is saved (its
     /// RON, in query order) and respawned in that order on resume, replacing the ones the
     /// rebuilt app spawned.
-    pub fn saved<C>(mut self, name: &'static str) -> Self
+    pub fn saved<C>(mut self, name: &str) -> Self
     where
         C: Component<Mutability = Mutable> + Clone + Serialize + DeserializeOwned,
     {
         self.saved.push(SavedKind {
-            name,
+            name: name.to_string(),
             has: Arc::new(|world, e| world.get::<C>(e).is_some()),
             capture: Arc::new(|world| {
                 let mut q = world.query::<&C>();
@@ -232,6 +284,37 @@ impl Registry {
         })
     }
 
+    /// Adds the plugin of every registered emitter kind, in registration order (an unused
+    /// one costs a near-empty query per step).
+    pub fn add_emitter_plugins(&self, app: &mut App) {
+        for kind in &self.emitters {
+            kind.add_plugin(app);
+        }
+    }
+
+    /// Builds the dirt models `sections` name (a scene's `dirt`) into `app`, in registration
+    /// order (the order their systems are added in). The error names the section's field.
+    pub fn add_dirt_models(
+        &self,
+        app: &mut App,
+        sections: &[rainstain_scene::DirtModel],
+    ) -> Result<(), (String, String)> {
+        for (i, d) in sections.iter().enumerate() {
+            self.need_dirt_model(d.kind_section().kind)
+                .map_err(|e| (format!("dirt.{i}.kind"), e))?;
+        }
+        for kind in &self.dirt_models {
+            for (i, d) in sections.iter().enumerate() {
+                let section = d.kind_section();
+                if section.kind == kind.name {
+                    kind.build(app, section.params)
+                        .map_err(|e| (format!("dirt.{i}.params"), e))?;
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// Emitter entities (marked [`EmitterEntity`]) that no saved kind covers: a checkpoint of
     /// them would lose them.
     pub fn unsaved_emitters(&self, world: &mut World) -> Vec<Entity> {
@@ -249,15 +332,20 @@ impl EmitterKind {
         (self.add_plugin)(app)
     }
 
-    /// Reads `params` and spawns the emitter with `seed`.
-    pub fn spawn(&self, world: &mut World, params: &ron::Value, seed: u64) -> Result<(), String> {
-        (self.spawn)(world, params, seed)
+    /// Reads `params` and spawns the emitter with `ctx`.
+    pub fn spawn(
+        &self,
+        world: &mut World,
+        params: KindParams<'_>,
+        ctx: &EmitterContext,
+    ) -> Result<(), String> {
+        (self.spawn)(world, params, ctx)
     }
 }
 
 impl DirtModelKind {
     /// Reads `params` and adds the model to `app`.
-    pub fn build(&self, app: &mut App, params: &ron::Value) -> Result<(), String> {
+    pub fn build(&self, app: &mut App, params: KindParams<'_>) -> Result<(), String> {
         (self.build)(app, params)
     }
 }

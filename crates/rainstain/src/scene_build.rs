@@ -3,24 +3,20 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use bevy_app::{App, PluginGroup, PluginGroupBuilder};
+use bevy_app::{App, PluginGroup};
 use glam::{Affine3A, Vec2, Vec3};
-use rainstain_dirt::{DirtVolumeSettings, Evaporation};
-use rainstain_dirt_insoluble::{InsolubleDirtPlugin, InsolubleParams};
-use rainstain_dirt_soluble::{SolubleDirtPlugin, SolubleParams};
-use rainstain_emit::{BlockEmitter, DripLineEmitter, PointEmitter, RainEmitter, RainIntensity};
+use rainstain_dirt::{DirtPlugin, DirtVolumeSettings, Evaporation};
 use rainstain_mesh::{
     FacadeParams, LoadSettings, MeshTransform, SdfSettings, TriMesh, box_mesh, facade, ground_slab,
     incline, load_obj, uv_sphere,
 };
-use rainstain_scene::{
-    BoundaryMethod, DirtModel, EmitterSection, Eos, Intensity, Scene, Shape, TimeStep,
+use rainstain_scene::{BoundaryMethod, Eos, Scene, Shape, TimeStep};
+use rainstain_sph::{
+    DomainBox, EquationOfState, ParticleLimit, SphParams, SphPlugin, TimeStepMode,
 };
-use rainstain_sph::{DomainBox, EquationOfState, ParticleLimit, SphParams, TimeStepMode};
-use rainstain_wall::{Wall, WallParams, WallWeightsPlugin};
+use rainstain_wall::{Wall, WallParams, WallPlugin, WallWeightsPlugin};
 
-use crate::RainstainPlugins;
-use crate::registry::Registry;
+use crate::registry::{EmitterContext, Registry};
 
 /// Why a scene could not be turned into an app.
 #[derive(Debug, thiserror::Error)]
@@ -188,9 +184,9 @@ pub fn build_app(scene: &Scene) -> Result<App, BuildError> {
     build_app_with(scene, &Registry::standard())
 }
 
-/// [`build_app`] with the kinds of `registry`: the scene's `Plugin(kind: ...)` emitters and
-/// dirt models are built by the registered kinds, and the app keeps the registry (as a
-/// resource) for its checkpoints.
+/// [`build_app`] with the kinds of `registry`: the scene's emitters and dirt models, built-in
+/// or `Plugin(kind: ...)`, are built by their registered kinds, and the app keeps the registry
+/// (as a resource) for its checkpoints.
 pub fn build_app_with(scene: &Scene, registry: &Registry) -> Result<App, BuildError> {
     let (params, wall_params) = checked_params(scene)?;
     let domain = DomainBox::open(Vec3::from(scene.domain.min), Vec3::from(scene.domain.max));
@@ -211,13 +207,11 @@ pub fn build_app_with(scene: &Scene, registry: &Registry) -> Result<App, BuildEr
         sdf_cell,
         params.support_radius_m,
     ));
-    insert_dirt_model_params(&mut app, scene, &params);
     app.insert_resource(evaporation(scene));
     if let rainstain_scene::SurfaceTension::Akinci { gamma } = scene.sph.surface_tension {
         app.insert_resource(rainstain_surface_tension::SurfaceTensionParams { gamma });
     }
-    app.add_plugins(plugins_for(scene));
-    add_registered_kinds(&mut app, scene, registry)?;
+    add_plugins(&mut app, scene, registry)?;
     app.insert_resource(registry.clone());
     app.init_resource::<crate::weather::WeatherBook>();
     app.finish();
@@ -274,39 +268,30 @@ fn check_inside_domain(meshes: &[TriMesh], domain: &DomainBox) -> Result<(), Bui
     Ok(())
 }
 
-/// The plugins of a scene: the standard group with the scene's boundary method, without the
-/// dirt models it does not name.
-fn plugins_for(scene: &Scene) -> PluginGroupBuilder {
-    let mut plugins = RainstainPlugins.build();
-    if scene.wall.boundary == BoundaryMethod::BoundaryParticles {
-        plugins = plugins
-            .disable::<WallWeightsPlugin>()
-            .add(rainstain_boundary_particles::BoundaryParticlesPlugin);
+/// The plugins of a scene, in the order of `RainstainPlugins` (the order fixes the order of
+/// systems that share a set): the core, every registered emitter kind, the walls with the
+/// scene's boundary method, the dirt core, the dirt models the scene names, then the optional
+/// surface tension.
+fn add_plugins(app: &mut App, scene: &Scene, registry: &Registry) -> Result<(), BuildError> {
+    app.add_plugins(SphPlugin);
+    registry.add_emitter_plugins(app);
+    let particles = scene.wall.boundary == BoundaryMethod::BoundaryParticles;
+    if particles {
+        app.add_plugins(WallPlugin.build().disable::<WallWeightsPlugin>());
+    } else {
+        app.add_plugins(WallPlugin);
+    }
+    app.add_plugins(DirtPlugin);
+    registry
+        .add_dirt_models(app, &scene.dirt)
+        .map_err(|(field, message)| field_err(field, message))?;
+    if particles {
+        app.add_plugins(rainstain_boundary_particles::BoundaryParticlesPlugin);
     }
     if let rainstain_scene::SurfaceTension::Akinci { .. } = scene.sph.surface_tension {
-        plugins = plugins.add(rainstain_surface_tension::SurfaceTensionPlugin);
+        app.add_plugins(rainstain_surface_tension::SurfaceTensionPlugin);
     }
-    if insoluble_section(scene).is_none() {
-        plugins = plugins.disable::<InsolubleDirtPlugin>();
-    }
-    if soluble_section(scene).is_none() {
-        plugins = plugins.disable::<SolubleDirtPlugin>();
-    }
-    plugins
-}
-
-fn insoluble_section(scene: &Scene) -> Option<&rainstain_scene::InsolubleDirt> {
-    scene.dirt.iter().find_map(|d| match d {
-        DirtModel::Insoluble(x) => Some(x),
-        _ => None,
-    })
-}
-
-fn soluble_section(scene: &Scene) -> Option<&rainstain_scene::SolubleDirt> {
-    scene.dirt.iter().find_map(|d| match d {
-        DirtModel::Soluble(x) => Some(x),
-        _ => None,
-    })
+    Ok(())
 }
 
 /// One wall per object (its SDF at the scene's resolution) and the ground slab, with the
@@ -364,29 +349,6 @@ fn dirt_volume_settings(scene: &Scene, sdf_cell: f32, h: f32) -> DirtVolumeSetti
     }
 }
 
-/// The parameters of the dirt models the scene names.
-fn insert_dirt_model_params(app: &mut App, scene: &Scene, params: &SphParams) {
-    if let Some(d) = insoluble_section(scene) {
-        app.insert_resource(InsolubleParams {
-            base_kg_m2: d.base_kg_m2 as f64,
-            floor_kg_m2: d.floor_kg_m2 as f64,
-            exponent: d.exponent_p as f64,
-            up: Vec3::from(d.up),
-            pickup_per_m: d.pickup_per_m as f64,
-            capacity_kg: d.capacity_kg as f64,
-            deposit_speed_m_s: d.deposit_speed_m_s,
-            deposit_per_s: d.deposit_per_s as f64,
-        });
-    }
-    if let Some(d) = soluble_section(scene) {
-        app.insert_resource(SolubleParams {
-            concentration_kg_per_kg: d.concentration_kg_m3 as f64
-                / params.rest_density_kg_m3 as f64,
-            transfer_per_s: d.transfer_per_s as f64,
-        });
-    }
-}
-
 fn evaporation(scene: &Scene) -> Evaporation {
     match scene.evaporation {
         rainstain_scene::Evaporation::Off => Evaporation {
@@ -402,37 +364,6 @@ fn evaporation(scene: &Scene) -> Evaporation {
             lifetime_s: 1.0 / r.max(1e-9) as f64,
         },
     }
-}
-
-/// The registered dirt models the scene names, and the plugins of the registered emitter
-/// kinds it uses (once per kind).
-fn add_registered_kinds(
-    app: &mut App,
-    scene: &Scene,
-    registry: &Registry,
-) -> Result<(), BuildError> {
-    for (i, d) in scene.dirt.iter().enumerate() {
-        if let DirtModel::Plugin(p) = d {
-            let kind = registry
-                .need_dirt_model(&p.kind)
-                .map_err(|e| field_err(format!("dirt.{i}.kind"), e))?;
-            kind.build(app, &p.params)
-                .map_err(|e| field_err(format!("dirt.{i}.params"), e))?;
-        }
-    }
-    let mut added: Vec<&str> = Vec::new();
-    for (i, e) in scene.emitters.iter().enumerate() {
-        if let EmitterSection::Plugin(p) = e {
-            let kind = registry
-                .need_emitter(&p.kind)
-                .map_err(|e| field_err(format!("emitters.{i}.kind"), e))?;
-            if !added.contains(&kind.name) {
-                added.push(kind.name);
-                kind.add_plugin(app);
-            }
-        }
-    }
-    Ok(())
 }
 
 /// The seed of rain event `event` (0-based): the scene's own for the first, so that a run of
@@ -454,83 +385,29 @@ fn spawn_emitters(
     spawn_event_emitters(world, scene, registry, 0)
 }
 
-/// Spawns one emitter entity per scene emitter for rain event `event` (0-based), each with
-/// its own seed from [`event_seed`]; the built-in emitters' times count from the event's
-/// start, `event × duration_s` (a plugin emitter's parameters are its own: it gets the
-/// event's seed, its times are read as the run's).
+/// Spawns one emitter entity per scene emitter for rain event `event` (0-based) through its
+/// registered kind, each with its own seed from [`event_seed`] and the event's start,
+/// `event × duration_s` (the built-in emitters' times count from it; a plugin kind reads its
+/// own parameters as it likes).
 pub fn spawn_event_emitters(
     world: &mut bevy_ecs::world::World,
     scene: &Scene,
     registry: &Registry,
     event: u32,
 ) -> Result<(), BuildError> {
-    let offset = f64::from(event) * f64::from(scene.duration_s);
+    let event_start_s = f64::from(event) * f64::from(scene.duration_s);
     let scene_seed = event_seed(scene.seed, event);
     for (i, e) in scene.emitters.iter().enumerate() {
-        let seed = emitter_seed(scene_seed, i);
-        let times = |start: f32, stop: Option<f32>| {
-            (
-                offset + f64::from(start),
-                stop.map(|s| offset + f64::from(s)),
-            )
+        let ctx = EmitterContext {
+            seed: emitter_seed(scene_seed, i),
+            event_start_s,
         };
-        match e {
-            EmitterSection::Rain(r) => {
-                let (start, stop) = times(r.start_s, r.stop_s);
-                let intensity = match r.intensity {
-                    Intensity::MmPerHour(x) => RainIntensity::MmPerHour(x),
-                    Intensity::DropsPerSecondPerM2(x) => RainIntensity::DropsPerSecondPerM2(x),
-                };
-                world.spawn(
-                    RainEmitter::new(
-                        Vec2::from(r.area_min),
-                        Vec2::from(r.area_max),
-                        r.height_m,
-                        intensity,
-                        seed,
-                    )
-                    .with_drop_speed(r.drop_speed_m_s)
-                    .with_wind(Vec3::from(r.wind_m_s))
-                    .with_times(start, stop),
-                );
-            }
-            EmitterSection::DripLine(d) => {
-                let (start, stop) = times(d.start_s, d.stop_s);
-                world.spawn(
-                    DripLineEmitter::new(
-                        Vec3::from(d.from),
-                        Vec3::from(d.to),
-                        d.rate_drops_per_s,
-                        seed,
-                    )
-                    .with_velocity(Vec3::from(d.velocity_m_s))
-                    .with_times(start, stop),
-                );
-            }
-            EmitterSection::Point(p) => {
-                let (start, stop) = times(p.start_s, p.stop_s);
-                world.spawn(
-                    PointEmitter::new(
-                        Vec3::from(p.position),
-                        p.rate_drops_per_s,
-                        Vec3::from(p.velocity_m_s),
-                        seed,
-                    )
-                    .with_times(start, stop),
-                );
-            }
-            EmitterSection::Block(b) => {
-                world.spawn(
-                    BlockEmitter::new(Vec3::from(b.min), Vec3::from(b.max))
-                        .with_velocity(Vec3::from(b.velocity_m_s))
-                        .with_time(offset + f64::from(b.at_s)),
-                );
-            }
-            EmitterSection::Plugin(p) => registry
-                .need_emitter(&p.kind)
-                .and_then(|kind| kind.spawn(world, &p.params, seed))
-                .map_err(|e| field_err(format!("emitters.{i}.params"), e))?,
-        }
+        let section = e.kind_section();
+        let kind = registry
+            .need_emitter(section.kind)
+            .map_err(|m| field_err(format!("emitters.{i}.kind"), m))?;
+        kind.spawn(world, section.params, &ctx)
+            .map_err(|m| field_err(format!("emitters.{i}.params"), m))?;
     }
     Ok(())
 }

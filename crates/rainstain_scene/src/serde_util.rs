@@ -305,7 +305,23 @@ impl<S: Serializer> Serializer for AsStructVariant<S> {
 /// one struct (`enum Shape { Box(BoxShape), Sphere(SphereShape) }`), writing each variant as a RON
 /// struct variant: `Box(min: [0, 0, 0], max: [1, 1, 1])`. Unknown variants and unknown fields are
 /// errors; missing fields take the wrapped struct's defaults.
+///
+/// With `$enum: $rules { ... }`, every wrapped struct implements the crate's trait `$rules` and
+/// `rules()` hands it out, so that what differs between kinds (their checks) lives beside each
+/// kind rather than in a `match` per use.
 macro_rules! struct_variant_enum {
+    ($enum:ident: $rules:ident { $($var:ident($ty:ty)),+ $(,)? }) => {
+        impl $enum {
+            /// The wrapped section's rules (its checks), whatever its kind.
+            pub(crate) fn rules(&self) -> &dyn $rules {
+                match self {
+                    $($enum::$var(v) => v,)+
+                }
+            }
+        }
+
+        $crate::serde_util::struct_variant_enum!($enum { $($var($ty)),+ });
+    };
     ($enum:ident { $($var:ident($ty:ty)),+ $(,)? }) => {
         impl $enum {
             /// The variant names, as written in a scene file.
@@ -315,6 +331,14 @@ macro_rules! struct_variant_enum {
             pub fn variant_name(&self) -> &'static str {
                 match self {
                     $($enum::$var(_) => stringify!($var),)+
+                }
+            }
+
+            /// The wrapped struct, for code that builds a section by its kind's name
+            /// (`rainstain::Registry` downcasts it to the type it registered).
+            pub fn section(&self) -> &dyn core::any::Any {
+                match self {
+                    $($enum::$var(v) => v,)+
                 }
             }
         }

@@ -2,9 +2,13 @@
 //! field (as a `--set` path) and the limit it breaks. What needs a loaded mesh (a mesh outside
 //! the domain, a mesh that is not watertight) is checked at load time, not here.
 
-use crate::schema::{
-    Aabb, DirtModel, EmitterSection, Eos, Evaporation, Intensity, Object, Shape, TimeStep,
-};
+mod dirt_rules;
+mod emitter_rules;
+
+pub(crate) use dirt_rules::DirtRules;
+pub(crate) use emitter_rules::EmitterRules;
+
+use crate::schema::{Aabb, EmitterSection, Eos, Evaporation, Object, Shape, TimeStep};
 use crate::tree::Node;
 use crate::{Scene, SceneError};
 
@@ -13,7 +17,8 @@ pub const MIN_SDF_NODES: u32 = 8;
 /// The largest SDF grid resolution accepted (1024³ floats are 4 GiB).
 pub const MAX_SDF_NODES: u32 = 1024;
 
-struct Checker {
+/// The broken rules found so far; each kind's checks add to it.
+pub(crate) struct Checker {
     errors: Vec<SceneError>,
 }
 
@@ -355,178 +360,21 @@ impl Scene {
         }
     }
 
-    fn check_timing(&self, c: &mut Checker, at: &str, start_field: &str, e: &EmitterSection) {
-        let start = e.start_s();
-        c.non_negative(&format!("{at}.{start_field}"), start);
-        if start.is_finite() && self.duration_s.is_finite() && start >= self.duration_s {
-            c.fail(
-                format!("{at}.{start_field}"),
-                format!(
-                    "the emitter starts at {start} s, at or after the end of the run \
-                     (duration_s = {} s), so it emits nothing",
-                    self.duration_s
-                ),
-            );
-        }
-        let stop = e
-            .stop_s()
-            .filter(|_| !matches!(e, EmitterSection::Block(_)));
-        if let Some(stop) = stop.filter(|s| s.is_finite() && start.is_finite() && *s <= start) {
-            c.fail(
-                format!("{at}.stop_s"),
-                format!("must be > start_s = {start} (the emitter emits nothing), got {stop}"),
-            );
-        }
-    }
-
-    fn check_inside(&self, c: &mut Checker, field: &str, p: [f32; 3]) {
-        if p.iter().all(|v| v.is_finite()) && !self.domain.contains(p) {
-            c.fail(
-                field,
-                format!(
-                    "{} is outside the domain {} .. {}: the emitter emits nothing",
-                    fmt3(p),
-                    fmt3(self.domain.min),
-                    fmt3(self.domain.max)
-                ),
-            );
-        }
-    }
-
     fn check_emitter(&self, c: &mut Checker, at: &str, e: &EmitterSection) {
-        let f = |name: &str| format!("{at}.{name}");
-        let d = &self.domain;
-        match e {
-            // Its registered kind validates it when the app is built.
-            EmitterSection::Plugin(p) => check_plugin_kind(c, &f("kind"), p),
-            EmitterSection::Rain(r) => {
-                self.check_timing(c, at, "start_s", e);
-                c.ordered(&f("area_min"), &r.area_min, &r.area_max);
-                let v = r.intensity.value();
-                if v.is_finite() && v <= 0.0 {
-                    let unit = match r.intensity {
-                        Intensity::MmPerHour(_) => "MmPerHour",
-                        Intensity::DropsPerSecondPerM2(_) => "DropsPerSecondPerM2",
-                    };
-                    c.fail(
-                        f("intensity"),
-                        format!("must be > 0 (the rain emits nothing), got {unit}({v})"),
-                    );
-                }
-                c.non_negative(&f("drop_speed_m_s"), r.drop_speed_m_s);
-                let (y0, y1) = (d.min[1], d.max[1]);
-                if r.height_m.is_finite() && (r.height_m < y0 || r.height_m > y1) {
-                    c.fail(
-                        f("height_m"),
-                        format!(
-                            "{} m is outside the domain's y range {y0} ..= {y1}: the rain emits nothing",
-                            r.height_m
-                        ),
-                    );
-                }
-                let area = Aabb {
-                    min: [r.area_min[0], d.min[1], r.area_min[1]],
-                    max: [r.area_max[0], d.max[1], r.area_max[1]],
-                };
-                let finite = r.area_min.iter().chain(&r.area_max).all(|v| v.is_finite());
-                if finite && r.area_m2() > 0.0 && !area.overlaps(d.min, d.max) {
-                    c.fail(
-                        f("area_min"),
-                        format!(
-                            "the rain rectangle [{}, {}] .. [{}, {}] (x, z) is entirely outside \
-                             the domain: the rain emits nothing",
-                            r.area_min[0], r.area_min[1], r.area_max[0], r.area_max[1]
-                        ),
-                    );
-                }
-            }
-            EmitterSection::DripLine(l) => {
-                self.check_timing(c, at, "start_s", e);
-                c.positive(&f("rate_drops_per_s"), l.rate_drops_per_s);
-                let finite = l.from.iter().chain(&l.to).all(|v| v.is_finite());
-                if finite && !segment_meets_box(l.from, l.to, d.min, d.max) {
-                    c.fail(
-                        f("from"),
-                        format!(
-                            "the segment {} .. {} is entirely outside the domain: the drip line \
-                             emits nothing",
-                            fmt3(l.from),
-                            fmt3(l.to)
-                        ),
-                    );
-                }
-            }
-            EmitterSection::Point(p) => {
-                self.check_timing(c, at, "start_s", e);
-                c.positive(&f("rate_drops_per_s"), p.rate_drops_per_s);
-                self.check_inside(c, &f("position"), p.position);
-            }
-            EmitterSection::Block(b) => {
-                self.check_timing(c, at, "at_s", e);
-                c.ordered(&f("min"), &b.min, &b.max);
-                let bx = Aabb {
-                    min: b.min,
-                    max: b.max,
-                };
-                let finite = b.min.iter().chain(&b.max).all(|v| v.is_finite());
-                if finite && !bx.overlaps(d.min, d.max) {
-                    c.fail(
-                        f("min"),
-                        format!(
-                            "the block {} .. {} is entirely outside the domain: it emits nothing",
-                            fmt3(b.min),
-                            fmt3(b.max)
-                        ),
-                    );
-                }
-                let s = self.sph.spacing_m;
-                let ordered = (0..3).all(|i| b.min[i] < b.max[i]);
-                if finite && ordered && s > 0.0 {
-                    let n = b.particle_count(s);
-                    if n == 0 {
-                        c.fail(
-                            f("max"),
-                            format!(
-                                "the block is thinner than sph.spacing_m = {s} m on some axis: \
-                                 it emits no particle"
-                            ),
-                        );
-                    } else if n > self.sph.max_particles as u64 {
-                        c.fail(
-                            f("max"),
-                            format!(
-                                "the block holds {n} particles, more than sph.max_particles = {}",
-                                self.sph.max_particles
-                            ),
-                        );
-                    }
-                }
-            }
-        }
+        e.rules().check(self, at, c);
     }
 
     fn check_dirt(&self, c: &mut Checker) {
         for (i, m) in self.dirt.iter().enumerate() {
-            let f = |name: &str| format!("dirt.{i}.{name}");
-            match m {
-                DirtModel::Insoluble(d) => {
-                    c.non_negative(&f("base_kg_m2"), d.base_kg_m2);
-                    c.non_negative(&f("exponent_p"), d.exponent_p);
-                    c.non_negative(&f("floor_kg_m2"), d.floor_kg_m2);
-                    if norm(d.up) == 0.0 {
-                        c.fail(f("up"), "must be a non-zero direction, got [0, 0, 0]");
-                    }
-                    c.non_negative(&f("pickup_per_m"), d.pickup_per_m);
-                    c.positive(&f("capacity_kg"), d.capacity_kg);
-                    c.non_negative(&f("deposit_speed_m_s"), d.deposit_speed_m_s);
-                    c.non_negative(&f("deposit_per_s"), d.deposit_per_s);
-                }
-                DirtModel::Soluble(d) => {
-                    c.positive(&f("concentration_kg_m3"), d.concentration_kg_m3);
-                    c.positive(&f("transfer_per_s"), d.transfer_per_s);
-                }
-                // Its registered kind validates it when the app is built.
-                DirtModel::Plugin(p) => check_plugin_kind(c, &f("kind"), p),
+            m.rules().check(&format!("dirt.{i}"), c);
+            // A model is one plugin: listed twice, the second would be built over the first.
+            let kind = m.kind_section().kind;
+            let first = self.dirt.iter().position(|d| d.kind_section().kind == kind);
+            if let Some(j) = first.filter(|&j| j < i && !kind.trim().is_empty()) {
+                c.fail(
+                    format!("dirt.{i}"),
+                    format!("`{kind}` is listed already as dirt.{j}: list each dirt model once"),
+                );
             }
         }
         match self.evaporation {
@@ -602,58 +450,5 @@ impl Scene {
         if let Some(t) = o.checkpoint_every_s {
             c.positive("outputs.checkpoint_every_s", t);
         }
-    }
-}
-
-/// Whether the segment a–b meets the box (slab clipping).
-fn segment_meets_box(a: [f32; 3], b: [f32; 3], min: [f32; 3], max: [f32; 3]) -> bool {
-    let (mut t0, mut t1) = (0.0f32, 1.0f32);
-    for i in 0..3 {
-        let d = b[i] - a[i];
-        if d == 0.0 {
-            if a[i] < min[i] || a[i] > max[i] {
-                return false;
-            }
-            continue;
-        }
-        let (mut lo, mut hi) = ((min[i] - a[i]) / d, (max[i] - a[i]) / d);
-        if lo > hi {
-            core::mem::swap(&mut lo, &mut hi);
-        }
-        t0 = t0.max(lo);
-        t1 = t1.min(hi);
-        if t0 > t1 {
-            return false;
-        }
-    }
-    true
-}
-
-#[cfg(test)]
-mod tests {
-    use super::segment_meets_box;
-
-    #[test]
-    fn segment_box() {
-        let (lo, hi) = ([0.0; 3], [1.0; 3]);
-        assert!(segment_meets_box([0.5; 3], [0.6; 3], lo, hi));
-        assert!(segment_meets_box([-1.0, 0.5, 0.5], [2.0, 0.5, 0.5], lo, hi));
-        assert!(!segment_meets_box([2.0; 3], [3.0; 3], lo, hi));
-        assert!(!segment_meets_box(
-            [-1.0, 2.0, 0.5],
-            [2.0, 2.0, 0.5],
-            lo,
-            hi
-        ));
-    }
-}
-
-/// A plugin section names its kind.
-fn check_plugin_kind(c: &mut Checker, field: &str, p: &crate::PluginSection) {
-    if p.kind.trim().is_empty() {
-        c.fail(
-            field,
-            "names no kind: expected the name a plugin registers, e.g. `kind: \"sprinkler\"`",
-        );
     }
 }

@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::schema::PluginSection;
 use crate::serde_util::{struct_variant_enum, vec3};
+use crate::validate::DirtRules;
 
 /// A dirt model (each one a swappable plugin). A scene may list several.
 #[derive(Clone, Debug, PartialEq)]
@@ -16,7 +17,7 @@ pub enum DirtModel {
     Plugin(PluginSection),
 }
 
-struct_variant_enum!(DirtModel {
+struct_variant_enum!(DirtModel: DirtRules {
     Insoluble(InsolubleDirt),
     Soluble(SolubleDirt),
     Plugin(PluginSection),

@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::schema::PluginSection;
 use crate::serde_util::{struct_variant_enum, vec2, vec3};
+use crate::validate::EmitterRules;
 
 /// A source of water particles.
 #[derive(Clone, Debug, PartialEq)]
@@ -21,7 +22,7 @@ pub enum EmitterSection {
     Plugin(PluginSection),
 }
 
-struct_variant_enum!(EmitterSection {
+struct_variant_enum!(EmitterSection: EmitterRules {
     Rain(RainSection),
     DripLine(DripLineSection),
     Point(PointSection),
@@ -30,26 +31,15 @@ struct_variant_enum!(EmitterSection {
 });
 
 impl EmitterSection {
-    /// When the emitter starts, seconds of simulated time.
+    /// When the emitter starts, seconds of simulated time (0 for a plugin kind: its own
+    /// parameters say).
     pub fn start_s(&self) -> f32 {
-        match self {
-            EmitterSection::Rain(e) => e.start_s,
-            EmitterSection::DripLine(e) => e.start_s,
-            EmitterSection::Point(e) => e.start_s,
-            EmitterSection::Block(e) => e.at_s,
-            EmitterSection::Plugin(_) => 0.0,
-        }
+        self.rules().start_s()
     }
 
     /// When the emitter stops, seconds; `None` = at the end of the run (a block emits once).
     pub fn stop_s(&self) -> Option<f32> {
-        match self {
-            EmitterSection::Rain(e) => e.stop_s,
-            EmitterSection::DripLine(e) => e.stop_s,
-            EmitterSection::Point(e) => e.stop_s,
-            EmitterSection::Block(e) => Some(e.at_s),
-            EmitterSection::Plugin(_) => None,
-        }
+        self.rules().stop_s()
     }
 }
 

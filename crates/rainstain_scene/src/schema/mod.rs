@@ -23,7 +23,7 @@ pub use object::{
     Transform,
 };
 pub use output::{Camera, Outputs};
-pub use plugin::PluginSection;
+pub use plugin::{KindParams, KindSection, PluginSection};
 pub use sph::{Eos, Sph, TimeStep};
 pub use surface_tension::SurfaceTension;
 pub use wall::{BoundaryMethod, WallSection};
