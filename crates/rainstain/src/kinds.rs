@@ -1,6 +1,7 @@
-//! The built-in kinds' builders: how each built-in scene section becomes its component or
-//! model, registered one line each in [`Registry::standard`](crate::Registry::standard) like
-//! any plugin kind. One function per kind.
+//! The built-in kinds, registered one line each in [`Registry::standard`] like any plugin
+//! kind, and their builders: how each built-in scene section becomes its component or model
+//! (one function per kind). A new built-in kind is a section in `rainstain_scene` (with its
+//! checks) plus one line and one function here.
 
 use bevy_app::App;
 use glam::{Vec2, Vec3};
@@ -12,7 +13,21 @@ use rainstain_scene::{
 };
 use rainstain_sph::SphParams;
 
-use crate::registry::EmitterContext;
+use crate::registry::{EmitterContext, Registry};
+
+impl Registry {
+    /// The built-in kinds, one line each: the four emitters and the two dirt models. A scene
+    /// names them by their typed sections (`Rain(...)`, `Insoluble(...)`).
+    pub fn standard() -> Self {
+        Self::default()
+            .emitter::<RainSection, RainEmitter>("Rain", rain)
+            .emitter::<DripLineSection, DripLineEmitter>("DripLine", drip_line)
+            .emitter::<PointSection, PointEmitter>("Point", point)
+            .emitter::<BlockSection, BlockEmitter>("Block", block)
+            .dirt_model::<InsolubleDirt>("Insoluble", add_insoluble)
+            .dirt_model::<SolubleDirt>("Soluble", add_soluble)
+    }
+}
 
 /// Start and stop of an emitter's section, seconds of the event, as seconds of the run.
 fn times(ctx: &EmitterContext, start_s: f32, stop_s: Option<f32>) -> (f64, Option<f64>) {
@@ -24,7 +39,7 @@ fn times(ctx: &EmitterContext, start_s: f32, stop_s: Option<f32>) -> (f64, Optio
 }
 
 /// `Rain(...)`: the paper's rain.
-pub(crate) fn rain(r: RainSection, ctx: &EmitterContext) -> Result<RainEmitter, String> {
+fn rain(r: RainSection, ctx: &EmitterContext) -> Result<RainEmitter, String> {
     let (start, stop) = times(ctx, r.start_s, r.stop_s);
     let intensity = match r.intensity {
         Intensity::MmPerHour(x) => RainIntensity::MmPerHour(x),
@@ -43,10 +58,7 @@ pub(crate) fn rain(r: RainSection, ctx: &EmitterContext) -> Result<RainEmitter, 
 }
 
 /// `DripLine(...)`: drops along a segment.
-pub(crate) fn drip_line(
-    d: DripLineSection,
-    ctx: &EmitterContext,
-) -> Result<DripLineEmitter, String> {
+fn drip_line(d: DripLineSection, ctx: &EmitterContext) -> Result<DripLineEmitter, String> {
     let (start, stop) = times(ctx, d.start_s, d.stop_s);
     Ok(DripLineEmitter::new(
         Vec3::from(d.from),
@@ -59,7 +71,7 @@ pub(crate) fn drip_line(
 }
 
 /// `Point(...)`: drops from a point.
-pub(crate) fn point(p: PointSection, ctx: &EmitterContext) -> Result<PointEmitter, String> {
+fn point(p: PointSection, ctx: &EmitterContext) -> Result<PointEmitter, String> {
     let (start, stop) = times(ctx, p.start_s, p.stop_s);
     Ok(PointEmitter::new(
         Vec3::from(p.position),
@@ -71,7 +83,7 @@ pub(crate) fn point(p: PointSection, ctx: &EmitterContext) -> Result<PointEmitte
 }
 
 /// `Block(...)`: a box of particles, once.
-pub(crate) fn block(b: BlockSection, ctx: &EmitterContext) -> Result<BlockEmitter, String> {
+fn block(b: BlockSection, ctx: &EmitterContext) -> Result<BlockEmitter, String> {
     Ok(BlockEmitter::new(Vec3::from(b.min), Vec3::from(b.max))
         .with_velocity(Vec3::from(b.velocity_m_s))
         .with_time(ctx.event_start_s + f64::from(b.at_s)))
@@ -92,14 +104,14 @@ pub fn insoluble_params(d: &InsolubleDirt) -> InsolubleParams {
 }
 
 /// `Insoluble(...)`: dust washed off and deposited.
-pub(crate) fn add_insoluble(app: &mut App, d: InsolubleDirt) {
+fn add_insoluble(app: &mut App, d: InsolubleDirt) {
     app.insert_resource(insoluble_params(&d));
     app.add_plugins(InsolubleDirtPlugin);
 }
 
 /// `Soluble(...)`: stain carried by the rain (its concentration per kg of water at the scene's
 /// rest density).
-pub(crate) fn add_soluble(app: &mut App, d: SolubleDirt) {
+fn add_soluble(app: &mut App, d: SolubleDirt) {
     let rest_density = app
         .world()
         .get_resource::<SphParams>()

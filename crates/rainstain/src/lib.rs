@@ -27,14 +27,17 @@
 //!   a step wants, and where they start) in its own crate, added with
 //!   `EmitterPlugin::<MyEmitter>` (the one generic emit system runs it). To reach it from scene
 //!   files (`Plugin(kind: "my_emitter", params: (...))`), `--set` and checkpoints, add one line
-//!   to a [`Registry`] (`.emitter::<MySection, MyEmitter>("my_emitter", MySection::build)`)
-//!   and build with [`build_app_with`] / [`run::run_scene_with`]. Example:
+//!   to a [`Registry`] (`.emitter::<MySection, MyEmitter>("my_emitter", MySection::build)`,
+//!   where `build(section, &EmitterContext)` makes the component from its section, seed and
+//!   event start) and build with [`build_app_with`] / [`run::run_scene_with`]. Example:
 //!   `examples/src/sprinkler.rs`, registered in `examples/src/registry.rs`, run from
-//!   `examples/scenes/moss_sprinkler.ron` by `examples/examples/scene_plugins.rs`.
+//!   `examples/scenes/moss_sprinkler.ron` by `examples/examples/scene_plugins.rs`. The built-in
+//!   kinds are registered the same way, in [`kinds`] ([`Registry::standard`]).
 //! * **A dirt model**: a plugin that registers its kind (`rainstain_dirt::register_kind`) and
 //!   adds systems to `DirtSet::Transfer`, reading `DirtContacts` and booking what it adds in
-//!   the `DirtLedger`; register it with `Registry::dirt_model`. Example: `examples/src/moss.rs`
-//!   (the built-in ones: `plugins/dirt_insoluble`, `plugins/dirt_soluble`).
+//!   the `DirtLedger`; register it with `Registry::dirt_model` (a function that inserts its
+//!   parameters and adds its plugin). Example: `examples/src/moss.rs` (the built-in ones:
+//!   `plugins/dirt_insoluble`, `plugins/dirt_soluble`, registered in [`kinds`]).
 //! * **A boundary method**: a plugin that adds the wall's density in `DensitySet::Boundary` and
 //!   its forces in `ForceSet::Boundary`, used in place of `rainstain_wall::WallWeightsPlugin`
 //!   (the collision stays `WallCollisionPlugin`'s). Example: `plugins/boundary_particles`,
@@ -49,15 +52,18 @@
 //! fixed once from the scene) and `run::RunStats` (`stats.json`).
 
 pub mod bench;
+mod build_error;
 pub mod checkpoint;
 pub mod export;
 pub mod kinds;
 pub mod memory;
+pub mod object_dirt;
 mod plugins;
 pub mod registry;
 pub mod run;
 pub mod saved_scene;
 pub mod scene_build;
+pub mod scene_emitters;
 pub mod subdivide;
 pub mod weather;
 

@@ -4,7 +4,7 @@
 //! restored.
 //!
 //! The built-in kinds are registered like any other, one line each, in
-//! [`Registry::standard`] (their section-to-component functions are in `crate::kinds`); a scene
+//! [`Registry::standard`] (`crate::kinds`, with their section-to-component functions); a scene
 //! names them by their typed sections (`Rain(...)`, `Insoluble(...)`, checked by
 //! `Scene::validate`). A new kind is its own crate plus one registration line, and a scene
 //! names it as `Plugin(kind: "...", params: (...))`:
@@ -29,17 +29,10 @@ use std::sync::Arc;
 use bevy_app::App;
 use bevy_ecs::component::{Component, Mutable};
 use bevy_ecs::prelude::*;
-use rainstain_emit::{
-    BlockEmitter, DripLineEmitter, Emitter, EmitterEntity, PointEmitter, RainEmitter, add_emitter,
-};
-use rainstain_scene::{
-    BlockSection, DripLineSection, InsolubleDirt, KindParams, PointSection, RainSection,
-    SolubleDirt,
-};
+use rainstain_emit::{Emitter, EmitterEntity, add_emitter};
+use rainstain_scene::KindParams;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
-
-use crate::kinds;
 
 type SpawnFn =
     dyn Fn(&mut World, KindParams<'_>, &EmitterContext) -> Result<(), String> + Send + Sync;
@@ -136,18 +129,6 @@ fn saved_name(name: &str) -> String {
 }
 
 impl Registry {
-    /// The built-in kinds, one line each: the four emitters and the two dirt models. A scene
-    /// names them by their typed sections (`Rain(...)`, `Insoluble(...)`).
-    pub fn standard() -> Self {
-        Self::default()
-            .emitter::<RainSection, RainEmitter>("Rain", kinds::rain)
-            .emitter::<DripLineSection, DripLineEmitter>("DripLine", kinds::drip_line)
-            .emitter::<PointSection, PointEmitter>("Point", kinds::point)
-            .emitter::<BlockSection, BlockEmitter>("Block", kinds::block)
-            .dirt_model::<InsolubleDirt>("Insoluble", kinds::add_insoluble)
-            .dirt_model::<SolubleDirt>("Soluble", kinds::add_soluble)
-    }
-
     /// Registers emitter kind `name`: a scene's section of that kind is read as `S` (a
     /// `Plugin(kind: name, params: ...)` takes `S::default()` for the fields it leaves out; `S`
     /// should be `#[serde(default, deny_unknown_fields)]`), turned into the component `E` by

@@ -16,38 +16,12 @@ use rainstain_sph::{
 };
 use rainstain_wall::{Wall, WallParams, WallPlugin, WallWeightsPlugin};
 
-use crate::registry::{EmitterContext, Registry};
+pub use crate::build_error::BuildError;
+pub use crate::scene_emitters::{event_seed, spawn_event_emitters};
 
-/// Why a scene could not be turned into an app.
-#[derive(Debug, thiserror::Error)]
-pub enum BuildError {
-    /// The scene failed validation (every problem, one per line).
-    #[error("{}", .0.iter().map(|e| e.to_string()).collect::<Vec<_>>().join("\n"))]
-    Invalid(Vec<rainstain_scene::SceneError>),
-    /// A mesh file could not be used.
-    #[error("object `{object}`: {source}")]
-    Mesh {
-        /// The scene object.
-        object: String,
-        /// What the loader said (it names the file).
-        source: rainstain_mesh::MeshError,
-    },
-    /// Something about one field.
-    #[error("{field}: {message}")]
-    Field {
-        /// The scene field, e.g. `objects.0.shape.object`.
-        field: String,
-        /// What is wrong.
-        message: String,
-    },
-}
-
-fn field_err(field: impl Into<String>, message: impl Into<String>) -> BuildError {
-    BuildError::Field {
-        field: field.into(),
-        message: message.into(),
-    }
-}
+use crate::build_error::field_err;
+use crate::registry::Registry;
+use crate::scene_emitters::spawn_emitters;
 
 /// The SPH parameters of a scene.
 pub fn sph_params(scene: &Scene) -> SphParams {
@@ -167,14 +141,6 @@ fn apply_affine(mesh: &mut TriMesh, a: &Affine3A) {
             t.swap(1, 2);
         }
     }
-}
-
-/// A seed per emitter, mixed from the scene seed (splitmix64), so emitters are independent.
-fn emitter_seed(scene_seed: u64, index: usize) -> u64 {
-    let mut z = scene_seed.wrapping_add(0x9E37_79B9_7F4A_7C15u64.wrapping_mul(index as u64 + 1));
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
 }
 
 /// Builds the app for `scene`: validates it, loads meshes, builds SDFs and spawns walls and
@@ -364,50 +330,4 @@ fn evaporation(scene: &Scene) -> Evaporation {
             lifetime_s: 1.0 / r.max(1e-9) as f64,
         },
     }
-}
-
-/// The seed of rain event `event` (0-based): the scene's own for the first, so that a run of
-/// one event is the plain run; mixed from it and the index (splitmix64) for the others.
-pub fn event_seed(scene_seed: u64, event: u32) -> u64 {
-    if event == 0 {
-        scene_seed
-    } else {
-        emitter_seed(scene_seed ^ 0x5EED_0F_E4E7_u64, event as usize)
-    }
-}
-
-/// Spawns one emitter entity per scene emitter for the first rain event.
-fn spawn_emitters(
-    world: &mut bevy_ecs::world::World,
-    scene: &Scene,
-    registry: &Registry,
-) -> Result<(), BuildError> {
-    spawn_event_emitters(world, scene, registry, 0)
-}
-
-/// Spawns one emitter entity per scene emitter for rain event `event` (0-based) through its
-/// registered kind, each with its own seed from [`event_seed`] and the event's start,
-/// `event × duration_s` (the built-in emitters' times count from it; a plugin kind reads its
-/// own parameters as it likes).
-pub fn spawn_event_emitters(
-    world: &mut bevy_ecs::world::World,
-    scene: &Scene,
-    registry: &Registry,
-    event: u32,
-) -> Result<(), BuildError> {
-    let event_start_s = f64::from(event) * f64::from(scene.duration_s);
-    let scene_seed = event_seed(scene.seed, event);
-    for (i, e) in scene.emitters.iter().enumerate() {
-        let ctx = EmitterContext {
-            seed: emitter_seed(scene_seed, i),
-            event_start_s,
-        };
-        let section = e.kind_section();
-        let kind = registry
-            .need_emitter(section.kind)
-            .map_err(|m| field_err(format!("emitters.{i}.kind"), m))?;
-        kind.spawn(world, section.params, &ctx)
-            .map_err(|m| field_err(format!("emitters.{i}.params"), m))?;
-    }
-    Ok(())
 }

@@ -13,7 +13,7 @@
 //!    ([`rainstain_dirt_insoluble::resettle_dust`]), `weather.settle_fraction()` of it;
 //! 4. the emitters are spawned afresh for the next event: times counted from its start, a
 //!    random stream of its own from the seed and its index
-//!    ([`scene_build::event_seed`](crate::scene_build::event_seed)).
+//!    ([`scene_emitters::event_seed`](crate::scene_emitters::event_seed)).
 //!
 //! What carries over is the dirt on the surfaces (and the books: ledger, counters, clock).
 //! Every piece of this state is in the world ([`WeatherBook`]) and in checkpoints, so a run
@@ -67,9 +67,10 @@ use rainstain_scene::Scene;
 use rainstain_sph::{ParticleCounters, SimClock};
 use serde::{Deserialize, Serialize};
 
+use crate::build_error::BuildError;
+use crate::object_dirt::{ObjectVolume, object_volumes};
 use crate::registry::Registry;
-use crate::run::{ObjectVolume, object_volumes};
-use crate::scene_build::{BuildError, spawn_event_emitters};
+use crate::scene_emitters::spawn_event_emitters;
 
 /// Where a run is in its rain events (a resource of every built app; checkpoints save it).
 #[derive(Resource, Clone, Debug, Default, PartialEq, Serialize, Deserialize)]

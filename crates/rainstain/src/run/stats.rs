@@ -2,16 +2,18 @@
 
 use std::collections::BTreeMap;
 use std::path::Path;
-use std::sync::Arc;
 
 use bevy_ecs::prelude::*;
-use rainstain_dirt::{DirtLedger, DirtVolume};
-use rainstain_mesh::TriMesh;
+use rainstain_dirt::DirtLedger;
 use rainstain_sph::{
     ParticleCounters, ParticleLimit, SimClock, SimHealth, StageSeconds, StageTimings,
 };
-use rainstain_wall::{Wall, WallStats, particles_inside};
-use serde::{Deserialize, Serialize};
+use rainstain_wall::{WallStats, particles_inside};
+use serde::Serialize;
+
+pub use crate::object_dirt::{
+    ObjectDirt, ObjectKindDirt, ObjectVolume, object_dirt, object_volumes,
+};
 
 /// Dirt accounting of one kind, kilograms.
 #[derive(Clone, Debug, Serialize)]
@@ -26,32 +28,6 @@ pub struct KindStats {
     pub left_domain: f64,
     /// |initial − accounted| / initial.
     pub conservation_error: f64,
-}
-
-/// Where dirt moved on one object, kilograms (against the state after the first step).
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct ObjectDirt {
-    /// The object.
-    pub object: String,
-    /// Kind name → amounts.
-    pub kinds: BTreeMap<String, ObjectKindDirt>,
-    /// The dirt store's cell (voxel edge), metres.
-    pub dirt_cell_m: f32,
-    /// Memory of the object's dirt store (all channels), bytes.
-    pub dirt_store_bytes: u64,
-}
-
-/// One kind on one object.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct ObjectKindDirt {
-    /// On the surface after the first step (the seeded amount, for insoluble dirt).
-    pub start: f64,
-    /// On the surface at the end.
-    pub end: f64,
-    /// Sum over voxels of what was taken away (washed off).
-    pub removed: f64,
-    /// Sum over voxels of what was added (deposited or stained).
-    pub added: f64,
 }
 
 /// The `stats.json` of a run.
@@ -109,17 +85,6 @@ pub struct RunStats {
     pub events: Vec<crate::weather::EventStats>,
     /// Files written.
     pub files: Vec<String>,
-}
-
-/// An object's name, mesh and dirt volume.
-pub type ObjectVolume = (String, Option<Arc<TriMesh>>, DirtVolume);
-
-/// Every wall's name, mesh and dirt volume, in query order.
-pub fn object_volumes(world: &mut World) -> Vec<ObjectVolume> {
-    let mut q = world.query::<(&Wall, &DirtVolume)>();
-    q.iter(world)
-        .map(|(w, v)| (w.name.clone(), w.mesh.clone(), v.clone()))
-        .collect()
 }
 
 /// What the loop knows that the world does not: how the run went.
@@ -209,52 +174,6 @@ fn kind_stats(ledger: &DirtLedger) -> BTreeMap<String, KindStats> {
             )
         })
         .collect()
-}
-
-/// Per object and kind: what was washed off and what was added between `start` and `end`.
-pub fn object_dirt(start: &[ObjectVolume], end: &[ObjectVolume]) -> Vec<ObjectDirt> {
-    let mut out = Vec::new();
-    for ((name, _, v0), (_, _, v1)) in start.iter().zip(end) {
-        let mut kinds = BTreeMap::new();
-        // The area channel is the store's surface area, not a dirt kind.
-        for c1 in v1
-            .channels
-            .iter()
-            .filter(|c| c.name != rainstain_dirt::AREA_CHANNEL)
-        {
-            let zero = vec![0.0; c1.amount_kg.len()];
-            let a0 = v0
-                .channel(&c1.name)
-                .map(|c| &c.amount_kg)
-                .filter(|a| a.len() == c1.amount_kg.len())
-                .unwrap_or(&zero);
-            let (mut removed, mut added) = (0.0, 0.0);
-            for (x0, x1) in a0.iter().zip(&c1.amount_kg) {
-                let d = x1 - x0;
-                if d > 0.0 {
-                    added += d;
-                } else {
-                    removed -= d;
-                }
-            }
-            kinds.insert(
-                c1.name.clone(),
-                ObjectKindDirt {
-                    start: a0.iter().sum(),
-                    end: c1.amount_kg.iter().sum(),
-                    removed,
-                    added,
-                },
-            );
-        }
-        out.push(ObjectDirt {
-            object: name.clone(),
-            kinds,
-            dirt_cell_m: v1.voxel_size_m,
-            dirt_store_bytes: v1.memory_bytes(),
-        });
-    }
-    out
 }
 
 /// Writes `stats.json` into `dir` atomically.

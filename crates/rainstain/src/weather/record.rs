@@ -8,7 +8,7 @@ use rainstain_sph::{ParticleCounters, SimClock};
 use serde::{Deserialize, Serialize};
 
 use super::WeatherBook;
-use crate::run::{ObjectDirt, ObjectVolume, object_dirt};
+use crate::object_dirt::{ObjectDirt, ObjectVolume, object_dirt};
 
 /// One dirt kind in one event, kg.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
