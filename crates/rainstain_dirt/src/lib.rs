@@ -13,7 +13,10 @@
 //!
 //! [`DirtPlugin`] adds all that and names no model; the insoluble and soluble models are the
 //! plugins `rainstain_dirt_insoluble` and `rainstain_dirt_soluble`. A model registers its kind
-//! with [`register_kind`] and adds systems to [`DirtSet::Transfer`].
+//! with [`register_kind`] and adds systems to [`DirtSet::Transfer`]; to reach it from scene
+//! files, `--set` and checkpoints, it is registered in the facade's `rainstain::Registry`
+//! (`dirt_model`, one line; example: `examples/src/moss.rs`, registered in
+//! `examples/src/registry.rs`).
 //!
 //! ```
 //! use bevy_app::App;

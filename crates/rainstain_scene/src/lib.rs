@@ -36,6 +36,13 @@
 //! # Ok::<(), rainstain_scene::SceneError>(())
 //! ```
 //!
+//! **Kinds.** The built-in emitters and dirt models are typed sections here (their checks in
+//! `validate/emitter_rules.rs` and `validate/dirt_rules.rs`, one `impl` per kind), built into
+//! an app by the facade's `rainstain::Registry`, where every kind is one registration line
+//! (`crates/rainstain/src/kinds.rs`). A plugin's kind needs nothing here: a scene names it as
+//! `Plugin(kind: "...", params: (...))` ([`PluginSection`]), and [`KindSection`] is how the
+//! registry sees either form.
+//!
 //! Modules: [`schema`] (the types, one file per section), `parse` ([`Scene::from_path`],
 //! [`Scene::from_str`], [`Scene::default_scene`]), [`overrides`] ([`Override`], [`Sweep`]),
 //! `validate` ([`Scene::validate`]), `error` ([`SceneError`]).

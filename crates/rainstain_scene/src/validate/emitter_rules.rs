@@ -23,6 +23,19 @@ pub(crate) trait EmitterRules {
     fn check(&self, scene: &Scene, at: &str, c: &mut Checker);
 }
 
+/// The times of a section with `start_s` and `stop_s` fields.
+macro_rules! timed_by_start_and_stop {
+    () => {
+        fn start_s(&self) -> f32 {
+            self.start_s
+        }
+
+        fn stop_s(&self) -> Option<f32> {
+            self.stop_s
+        }
+    };
+}
+
 impl Scene {
     fn check_timing(
         &self,
@@ -67,13 +80,7 @@ impl Scene {
 }
 
 impl EmitterRules for RainSection {
-    fn start_s(&self) -> f32 {
-        self.start_s
-    }
-
-    fn stop_s(&self) -> Option<f32> {
-        self.stop_s
-    }
+    timed_by_start_and_stop!();
 
     fn check(&self, scene: &Scene, at: &str, c: &mut Checker) {
         let f = |name: &str| format!("{at}.{name}");
@@ -125,13 +132,7 @@ impl EmitterRules for RainSection {
 }
 
 impl EmitterRules for DripLineSection {
-    fn start_s(&self) -> f32 {
-        self.start_s
-    }
-
-    fn stop_s(&self) -> Option<f32> {
-        self.stop_s
-    }
+    timed_by_start_and_stop!();
 
     fn check(&self, scene: &Scene, at: &str, c: &mut Checker) {
         let f = |name: &str| format!("{at}.{name}");
@@ -154,13 +155,7 @@ impl EmitterRules for DripLineSection {
 }
 
 impl EmitterRules for PointSection {
-    fn start_s(&self) -> f32 {
-        self.start_s
-    }
-
-    fn stop_s(&self) -> Option<f32> {
-        self.stop_s
-    }
+    timed_by_start_and_stop!();
 
     fn check(&self, scene: &Scene, at: &str, c: &mut Checker) {
         let f = |name: &str| format!("{at}.{name}");
