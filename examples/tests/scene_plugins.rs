@@ -157,11 +157,11 @@ fn every_registered_kind_documents_defaults_that_read_back() {
     };
     for kind in registry.emitter_kinds() {
         let mut world = World::new();
-        let before = world.entities().len();
+        let before = world.query::<Entity>().iter(&world).count();
         kind.spawn(&mut world, KindParams::Text(&kind.defaults_ron), &ctx)
             .unwrap_or_else(|e| panic!("`{}` defaults: {e}", kind.name));
         assert_eq!(
-            world.entities().len(),
+            world.query::<Entity>().iter(&world).count(),
             before + 1,
             "`{}` spawns one emitter",
             kind.name

@@ -44,10 +44,11 @@ fn every_built_in_kind_spawns_from_its_documented_defaults() {
     };
     for kind in registry.emitter_kinds() {
         let mut world = World::new();
-        let before = world.entities().len();
+        let before = world.query::<Entity>().iter(&world).count();
         kind.spawn(&mut world, KindParams::Text(&kind.defaults_ron), &ctx)
             .unwrap_or_else(|e| panic!("`{}`: {e}", kind.name));
-        assert_eq!(world.entities().len(), before + 1, "`{}`", kind.name);
+        let after = world.query::<Entity>().iter(&world).count();
+        assert_eq!(after, before + 1, "`{}`", kind.name);
     }
 }
 
