@@ -12,7 +12,11 @@ What it does, as an artist would set it up by hand:
    `extras.rainstain_masks` (`{"<channel>": <texture index>}`); the linear 16-bit masks are
    loaded as Non-Color data (mask = kg/m2 / full scale, see `<object>_masks.json`);
 3. replaces each material by a Principled BSDF whose base colour and roughness mix from a clean
-   surface to dust (`insoluble` mask) and to dark streaks (`soluble` mask);
+   surface to dark dirt by the `insoluble` mask, through the same logarithmic response as the
+   built-in renderer (`factor = ln(1 + a / v) / ln(1 + S / v)` for a density `a`, the mask's
+   full scale `S` from `<object>_masks.json` beside the file, and `--visible-kg-m2 v`), so the
+   streaks of a few g/m2 under sills show next to the sills' dust; then to a warm stain by the
+   `soluble` mask;
 4. frames the objects with a camera, a sun and a sky, and renders with Cycles on the CPU.
 """
 
@@ -29,11 +33,13 @@ from mathutils import Vector
 
 # Colours are linear RGB. Clean render, grey dust, dark soot-like streaks.
 CLEAN = (0.55, 0.50, 0.43)
-DIRTY = {"insoluble": (0.30, 0.27, 0.23), "soluble": (0.05, 0.045, 0.04)}
+DIRTY = {"insoluble": (0.10, 0.09, 0.08), "soluble": (0.20, 0.12, 0.06)}
 ROUGH = {"clean": 0.55, "insoluble": 0.95, "soluble": 0.75}
 # How strongly each mask darkens: factor = clamp(gain * mask). The masks are normalised to the
 # channel's full scale, so a gain above 1 saturates the thickest dirt.
-GAIN = {"insoluble": 0.8, "soluble": 2.0}
+GAIN = {"insoluble": 1.4, "soluble": 2.0}
+# Full scale assumed when no `<object>_masks.json` lies beside the file, kg/m2.
+DEFAULT_FULL_SCALE_KG_M2 = 0.1
 
 
 def parse_args():
@@ -44,6 +50,13 @@ def parse_args():
     p.add_argument("--samples", type=int, default=32)
     p.add_argument("--size", type=int, nargs=2, default=(960, 720), metavar=("W", "H"))
     p.add_argument("--view", choices=("three_quarter", "front"), default="three_quarter")
+    p.add_argument(
+        "--visible-kg-m2",
+        type=float,
+        default=5e-4,
+        help="insoluble density from which dirt shows (the log response's v; default 5e-4, "
+        "1 %% of the default scenes' dust on an up face, as the built-in renderer)",
+    )
     return p.parse_args(argv)
 
 
@@ -83,8 +96,36 @@ def load_mask(name, png_bytes, tmp):
     return img
 
 
-def dirt_material(mat, masks, tmp):
-    """Rebuilds `mat` as clean -> dust -> streaks, each mixed by its mask."""
+def full_scale_kg_m2(glb, name, channel):
+    """The mask's full scale from `<name>_masks.json` beside the file (the default if absent)."""
+    path = os.path.join(os.path.dirname(os.path.abspath(glb)), f"{name}_masks.json")
+    try:
+        with open(path) as f:
+            return float(json.load(f)["channels"][channel]["full_scale_kg_m2"])
+    except (OSError, KeyError, ValueError):
+        return DEFAULT_FULL_SCALE_KG_M2
+
+
+def log_response(nt, mask_out, k):
+    """Node chain ln(1 + k * mask) / ln(1 + k): the mask in 0..1 to a factor in 0..1."""
+    scaled = nt.nodes.new("ShaderNodeMath")
+    scaled.operation = "MULTIPLY_ADD"
+    nt.links.new(mask_out, scaled.inputs[0])
+    scaled.inputs[1].default_value = k
+    scaled.inputs[2].default_value = 1.0
+    log = nt.nodes.new("ShaderNodeMath")
+    log.operation = "LOGARITHM"
+    nt.links.new(scaled.outputs[0], log.inputs[0])
+    log.inputs[1].default_value = math.e
+    norm = nt.nodes.new("ShaderNodeMath")
+    norm.operation = "DIVIDE"
+    nt.links.new(log.outputs[0], norm.inputs[0])
+    norm.inputs[1].default_value = math.log1p(k)
+    return norm.outputs[0]
+
+
+def dirt_material(mat, masks, tmp, glb, visible_kg_m2):
+    """Rebuilds `mat` as clean -> dirt -> stain, each mixed by its mask."""
     mat.use_nodes = True
     nt = mat.node_tree
     nt.nodes.clear()
@@ -103,11 +144,15 @@ def dirt_material(mat, masks, tmp):
         tex = nt.nodes.new("ShaderNodeTexImage")
         tex.image = load_mask(f"{mat.name} {channel}", masks[channel], tmp)
         tex.interpolation = "Cubic"
+        mask_out = tex.outputs["Color"]
+        if channel == "insoluble":
+            k = full_scale_kg_m2(glb, mat.name, channel) / max(visible_kg_m2, 1e-12)
+            mask_out = log_response(nt, mask_out, k)
         gain = nt.nodes.new("ShaderNodeMath")
         gain.operation = "MULTIPLY"
         gain.use_clamp = True
         gain.inputs[1].default_value = GAIN[channel]
-        nt.links.new(tex.outputs["Color"], gain.inputs[0])
+        nt.links.new(mask_out, gain.inputs[0])
         mix = nt.nodes.new("ShaderNodeMix")
         mix.data_type = "RGBA"
         nt.links.new(gain.outputs[0], mix.inputs["Factor"])
@@ -164,7 +209,7 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         for mat in bpy.data.materials:
             if mat.name in masks:
-                dirt_material(mat, masks[mat.name], tmp)
+                dirt_material(mat, masks[mat.name], tmp, args.glb, args.visible_kg_m2)
         missing = set(masks) - {m.name for m in bpy.data.materials}
         if missing:
             sys.exit(f"{args.glb}: materials {sorted(missing)} were not imported")
