@@ -4,6 +4,35 @@ use bevy_ecs::component::Component;
 use glam::{UVec3, Vec3};
 use serde::{Deserialize, Serialize};
 
+/// Voxels per parallel block of [`sum_kg`]: fixed, so the sum does not depend on the threads.
+const SUM_BLOCK: usize = 1 << 15;
+
+/// The sum of a channel's amounts, in the same order whatever the thread count: fixed blocks
+/// summed in parallel, each over eight interleaved lanes (the ledger recounts every voxel every
+/// step; one running sum was a fifth of a facade run's time, latency-bound on its additions),
+/// the blocks' sums then added in order.
+pub fn sum_kg(values: &[f64]) -> f64 {
+    use rayon::prelude::*;
+    fn block(v: &[f64]) -> f64 {
+        let mut lanes = [0.0f64; 8];
+        let chunks = v.chunks_exact(8);
+        let rest: f64 = chunks.remainder().iter().sum();
+        for c in chunks {
+            for (l, x) in lanes.iter_mut().zip(c) {
+                *l += x;
+            }
+        }
+        ((lanes[0] + lanes[4]) + (lanes[1] + lanes[5]))
+            + ((lanes[2] + lanes[6]) + (lanes[3] + lanes[7]))
+            + rest
+    }
+    if values.len() <= SUM_BLOCK {
+        return block(values);
+    }
+    let sums: Vec<f64> = values.par_chunks(SUM_BLOCK).map(block).collect();
+    sums.iter().sum()
+}
+
 /// One named dirt kind stored in a volume (for example `"insoluble"` or `"soluble"`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DirtChannel {
@@ -91,7 +120,7 @@ impl DirtVolume {
 
     /// Total amount in a channel, kilograms.
     pub fn total_kg(&self, channel: usize) -> f64 {
-        self.channels[channel].amount_kg.iter().sum()
+        sum_kg(&self.channels[channel].amount_kg)
     }
 
     /// The eight voxels around point `p` and their trilinear weights (summing to 1), clamped
@@ -201,7 +230,7 @@ impl DirtVolume {
 
     /// Total amount of dirt kind `name`, kilograms (0 if the channel is missing).
     pub fn channel_total_kg(&self, name: &str) -> f64 {
-        self.channel(name).map_or(0.0, |c| c.amount_kg.iter().sum())
+        self.channel(name).map_or(0.0, |c| sum_kg(&c.amount_kg))
     }
 
     /// Adds `kg` of `channel` at point `p` through the trilinear stencil (weights sum to 1, so
@@ -321,6 +350,24 @@ mod tests {
         let mut v = DirtVolume::around_box(Vec3::ZERO, Vec3::ONE, 0.1, 0.1).unwrap();
         let c = v.ensure_channel("dust");
         (v, c)
+    }
+
+    #[test]
+    fn the_parallel_sum_is_the_sum_and_does_not_depend_on_the_threads() {
+        let v: Vec<f64> = (0..200_003)
+            .map(|i| ((i * 7919) % 1000) as f64 * 1e-9)
+            .collect();
+        let naive: f64 = v.iter().sum();
+        let fast = sum_kg(&v);
+        assert!((fast - naive).abs() < 1e-12 * naive, "{fast} vs {naive}");
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap()
+            .install(|| sum_kg(&v));
+        assert_eq!(one.to_bits(), fast.to_bits());
+        assert_eq!(sum_kg(&[]), 0.0);
+        assert_eq!(sum_kg(&[1.5, 2.0, 3.0]), 6.5);
     }
 
     #[test]
