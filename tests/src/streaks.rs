@@ -107,6 +107,18 @@ pub fn figure(volume: &DirtVolume, window: &FaceWindow) -> StreakFigure {
     })
 }
 
+/// The insoluble surface density (kg/m²) at every point of `window`'s grid, row by row from
+/// the top, as the figure reads it (empty without an insoluble channel).
+pub fn window_samples(volume: &DirtVolume, window: &FaceWindow) -> Vec<f64> {
+    let Some(ch) = volume.channel_index(rainstain_dirt::INSOLUBLE) else {
+        return Vec::new();
+    };
+    let (cols, rows) = window.grid();
+    (0..rows * cols)
+        .map(|i| volume.surface_density_kg_m2(ch, window.point(i % cols, i / cols), window.normal))
+        .collect()
+}
+
 /// The insoluble dust a face with outward unit `normal` starts with under `scene`, kg/m²: the
 /// seeding law `floor + base · max(0, n·up)^p` of its `Insoluble` section (0 without one).
 pub fn initial_kg_m2(scene: &Scene, normal: Vec3) -> f64 {

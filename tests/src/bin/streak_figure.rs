@@ -10,7 +10,9 @@
 
 use std::path::PathBuf;
 
-use rainstain_tests::streaks::{deposit_figure, ensure_area, figure, initial_kg_m2, sill_windows};
+use rainstain_tests::streaks::{
+    deposit_figure, ensure_area, figure, initial_kg_m2, sill_windows, window_samples,
+};
 
 fn main() {
     let Some(dir) = std::env::args().nth(1).map(PathBuf::from) else {
@@ -45,43 +47,37 @@ fn main() {
         };
         ensure_area(&mut volume, &meshes[w.object]);
         let f = figure(&volume, &w.window);
-        if std::env::args().any(|a| a == "--png") {
-            let ch = volume
-                .channel_index(rainstain::dirt::INSOLUBLE)
-                .unwrap_or(0);
+        let (png, csv) = (
+            std::env::args().any(|a| a == "--png"),
+            std::env::args().any(|a| a == "--csv"),
+        );
+        if png || csv {
             let (cols, rows) = w.window.grid();
-            let mut img = rainstain::output::RgbImage::filled(cols as u32, rows as u32, [0, 0, 0]);
-            for r in 0..rows {
-                for c in 0..cols {
-                    let v = volume.surface_density_kg_m2(ch, w.window.point(c, r), w.window.normal);
+            let samples = window_samples(&volume, &w.window);
+            if png {
+                let mut img =
+                    rainstain::output::RgbImage::filled(cols as u32, rows as u32, [0, 0, 0]);
+                for (i, v) in samples.iter().enumerate() {
                     let g = (255.0 * v / (2.0 * f.mean_kg_m2).max(1e-30)).clamp(0.0, 255.0) as u8;
-                    img.put(c as u32, r as u32, [g, g, g]);
+                    img.put((i % cols) as u32, (i / cols) as u32, [g, g, g]);
+                }
+                let out = dir.join(format!("streaks_{}.png", w.name));
+                if let Err(e) = rainstain::output::write_png(&out, &img) {
+                    eprintln!("{}: {e}", out.display());
                 }
             }
-            let out = dir.join(format!("streaks_{}.png", w.name));
-            if let Err(e) = rainstain::output::write_png(&out, &img) {
-                eprintln!("{}: {e}", out.display());
-            }
-        }
-        if std::env::args().any(|a| a == "--csv") {
-            let ch = volume
-                .channel_index(rainstain::dirt::INSOLUBLE)
-                .unwrap_or(0);
-            let (cols, rows) = w.window.grid();
-            let text: String = (0..rows)
-                .map(|r| {
-                    let row: Vec<String> = (0..cols)
-                        .map(|c| {
-                            let p = w.window.point(c, r);
-                            format!("{:e}", volume.surface_density_kg_m2(ch, p, w.window.normal))
-                        })
-                        .collect();
-                    row.join(",") + "\n"
-                })
-                .collect();
-            let out = dir.join(format!("streaks_{}.csv", w.name));
-            if let Err(e) = std::fs::write(&out, text) {
-                eprintln!("{}: {e}", out.display());
+            if csv {
+                let text: String = samples
+                    .chunks(cols)
+                    .map(|row| {
+                        let row: Vec<String> = row.iter().map(|v| format!("{v:e}")).collect();
+                        row.join(",") + "\n"
+                    })
+                    .collect();
+                let out = dir.join(format!("streaks_{}.csv", w.name));
+                if let Err(e) = std::fs::write(&out, text) {
+                    eprintln!("{}: {e}", out.display());
+                }
             }
         }
         let d = deposit_figure(&volume, &w.window, initial_kg_m2(&scene, w.window.normal));
