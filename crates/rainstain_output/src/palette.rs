@@ -98,8 +98,9 @@ pub struct ResolvedPalette {
     soluble_opacity: f32,
     insoluble_response: f32,
     soluble_response: f32,
-    /// The logarithmic response's visibility amount, kg/m² (positive), if any.
-    insoluble_visible_kg_m2: Option<f64>,
+    /// The logarithmic response, if any: its visibility amount v, kg/m² (positive), and
+    /// `ln(1 + saturation / v)`, fixed once here rather than for every point coloured.
+    insoluble_log: Option<(f64, f64)>,
     /// Saturation amounts, kg/m² (always positive).
     pub insoluble_kg: f64,
     /// Saturation amounts, kg/m² (always positive).
@@ -110,6 +111,7 @@ impl DirtPalette {
     /// Fixes the saturation amounts for coloring `insoluble` and `soluble` amounts (either may
     /// be empty when the channel is absent).
     pub fn resolve(&self, insoluble: &[f64], soluble: &[f64]) -> ResolvedPalette {
+        let insoluble_kg = saturation_amount(self.insoluble_saturation, insoluble);
         ResolvedPalette {
             clean: Vec3::from(self.clean),
             insoluble: Vec3::from(self.insoluble_colour),
@@ -118,10 +120,11 @@ impl DirtPalette {
             soluble_opacity: self.soluble_opacity.clamp(0.0, 1.0),
             insoluble_response: response(self.insoluble_response),
             soluble_response: response(self.soluble_response),
-            insoluble_visible_kg_m2: self
+            insoluble_log: self
                 .insoluble_visible_kg_m2
-                .filter(|v| v.is_finite() && *v > 0.0),
-            insoluble_kg: saturation_amount(self.insoluble_saturation, insoluble),
+                .filter(|v| v.is_finite() && *v > 0.0)
+                .map(|v| (v, (insoluble_kg / v).ln_1p())),
+            insoluble_kg,
             soluble_kg: saturation_amount(self.soluble_saturation, soluble),
         }
     }
@@ -163,9 +166,9 @@ impl ResolvedPalette {
             }
         };
         let ts = t(soluble_kg, self.soluble_kg, self.soluble_response);
-        let ti = match self.insoluble_visible_kg_m2 {
-            Some(v) => {
-                let l = ((insoluble_kg / v).ln_1p() / (self.insoluble_kg / v).ln_1p()) as f32;
+        let ti = match self.insoluble_log {
+            Some((v, full)) => {
+                let l = ((insoluble_kg / v).ln_1p() / full) as f32;
                 if l.is_finite() {
                     l.clamp(0.0, 1.0)
                 } else {
