@@ -224,9 +224,10 @@ pub fn summarize(app: &mut App) -> Summary {
             wall: wall.name.clone(),
             dims: v.dims.to_array(),
             channels: v
-                .channels
+                .channels()
                 .iter()
-                .map(|c| (c.name.clone(), c.amount_kg.iter().sum()))
+                .enumerate()
+                .map(|(i, c)| (c.name.clone(), v.total_kg(i)))
                 .collect(),
         })
         .collect();

@@ -141,20 +141,15 @@ pub fn run_moss_scene(seconds: f64) -> MossReport {
         steps += 1;
     }
     let (moss_kg, moss_on_top_kg) = world.get::<DirtVolume>(slab).map_or((0.0, 0.0), |v| {
-        let Some(c) = v.channel(MOSS) else {
+        let Some(c) = v.channel_index(MOSS) else {
             return (0.0, 0.0);
         };
-        let mut top = 0.0;
-        for k in 0..v.dims.z {
-            for j in 0..v.dims.y {
-                for i in 0..v.dims.x {
-                    if v.voxel_centre(i, j, k).y > -0.01 {
-                        top += c.amount_kg[v.index(i, j, k)];
-                    }
-                }
-            }
-        }
-        (c.amount_kg.iter().sum(), top)
+        let top = v
+            .stored_voxels(c)
+            .filter(|(at, _)| v.voxel_centre(at.x, at.y, at.z).y > -0.01)
+            .map(|(_, kg)| kg)
+            .sum();
+        (v.total_kg(c), top)
     });
     let conservation_error = world
         .resource::<DirtLedger>()

@@ -43,19 +43,14 @@ fn drip_line_washes_a_stripe_and_carries_the_dust_off() {
     let report = run_checked(world, 2.2);
 
     let region = |v: &rainstain_dirt::DirtVolume, lo: Vec3, hi: Vec3| {
-        let c = v.channel(INSOLUBLE).unwrap();
-        let mut s = 0.0;
-        for k in 0..v.dims.z {
-            for j in 0..v.dims.y {
-                for i in 0..v.dims.x {
-                    let x = v.voxel_centre(i, j, k);
-                    if x.cmpge(lo).all() && x.cmple(hi).all() {
-                        s += c.amount_kg[v.index(i, j, k)];
-                    }
-                }
-            }
-        }
-        s
+        let c = v.channel_index(INSOLUBLE).unwrap();
+        v.stored_voxels(c)
+            .filter(|(at, _)| {
+                let x = v.voxel_centre(at.x, at.y, at.z);
+                x.cmpge(lo).all() && x.cmple(hi).all()
+            })
+            .map(|(_, kg)| kg)
+            .sum::<f64>()
     };
     // The face under the drip line, and a strip of the same size 7.5 cm to the side.
     let (slo, shi) = (Vec3::new(-0.015, 0.05, -0.01), Vec3::new(0.015, 0.25, 0.01));

@@ -12,21 +12,16 @@ use rainstain_mesh::uv_sphere;
 /// Soluble kg in the voxels of the path side (x > 0) whose direction from the centre has a
 /// vertical component in `[lo, hi]`, within `shell` metres of the surface.
 fn band(v: &DirtVolume, centre: Vec3, radius: f32, lo: f32, hi: f32) -> f64 {
-    let c = v.channel(SOLUBLE).unwrap();
+    let c = v.channel_index(SOLUBLE).unwrap();
     let shell = 1.5 * v.voxel_size_m;
-    let mut s = 0.0;
-    for k in 0..v.dims.z {
-        for j in 0..v.dims.y {
-            for i in 0..v.dims.x {
-                let r = v.voxel_centre(i, j, k) - centre;
-                let n = r.normalize_or_zero();
-                if r.x > 0.0 && (r.length() - radius).abs() < shell && n.y >= lo && n.y <= hi {
-                    s += c.amount_kg[v.index(i, j, k)];
-                }
-            }
-        }
-    }
-    s
+    v.stored_voxels(c)
+        .filter(|(at, _)| {
+            let r = v.voxel_centre(at.x, at.y, at.z) - centre;
+            let n = r.normalize_or_zero();
+            r.x > 0.0 && (r.length() - radius).abs() < shell && n.y >= lo && n.y <= hi
+        })
+        .map(|(_, kg)| kg)
+        .sum()
 }
 
 #[test]

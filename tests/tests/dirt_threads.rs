@@ -36,7 +36,7 @@ fn run() -> Outcome {
     vols.sort_by_key(|(e, _)| *e);
     let channels = vols
         .iter()
-        .flat_map(|(_, v)| v.channels.iter().map(|c| c.amount_kg.clone()))
+        .flat_map(|(_, v)| v.channels().iter().map(|c| c.stored_kg().to_vec()))
         .collect();
     let mut q = world.query_filtered::<(Entity, &CarriedDirt), With<FluidParticle>>();
     let mut carried: Vec<_> = q.iter(world).map(|(e, c)| (e.to_bits(), c.kg)).collect();

@@ -158,7 +158,7 @@ fn garbage_corpus() -> Vec<Vec<u8>> {
         b"(duration_s: infinity)".to_vec(),
         b"(duration_s: nan)".to_vec(),
         b"(resolution: (sdf_nodes: 4294967296))".to_vec(),
-        b"(resolution: (sdf_nodes: 0, dirt_voxel_ratio: 1e-45))".to_vec(),
+        b"(resolution: (sdf_nodes: 0, dirt_cell_fraction: 1e-45))".to_vec(),
         b"(sph: (max_particles: 18446744073709551615))".to_vec(),
         b"(objects: [(shape: Box(min: [0, 0, 0], max: [0, 0, 0]))])".to_vec(),
         b"(objects: [(shape: Mesh(path: \"\"))])".to_vec(),

@@ -53,19 +53,20 @@ pub fn object_dirt(start: &[ObjectVolume], end: &[ObjectVolume]) -> Vec<ObjectDi
     for ((name, _, v0), (_, _, v1)) in start.iter().zip(end) {
         let mut kinds = BTreeMap::new();
         // The area channel is the store's surface area, not a dirt kind.
-        for c1 in v1
-            .channels
+        for (ch, c1) in v1
+            .channels()
             .iter()
-            .filter(|c| c.name != rainstain_dirt::AREA_CHANNEL)
+            .enumerate()
+            .filter(|(_, c)| c.name != rainstain_dirt::AREA_CHANNEL)
         {
-            let zero = vec![0.0; c1.amount_kg.len()];
-            let a0 = v0
-                .channel(&c1.name)
-                .map(|c| &c.amount_kg)
-                .filter(|a| a.len() == c1.amount_kg.len())
-                .unwrap_or(&zero);
-            let (mut removed, mut added) = (0.0, 0.0);
-            for (x0, x1) in a0.iter().zip(&c1.amount_kg) {
+            // Voxel by voxel: the end's stored voxels (bricks are never dropped, so they hold
+            // every voxel stored at the start) against the start's amount there.
+            let c0 = v0.channel_index(&c1.name);
+            let (mut start, mut end, mut removed, mut added) = (0.0, 0.0, 0.0, 0.0);
+            for (v, x1) in v1.stored_voxels(ch) {
+                let x0 = c0.map_or(0.0, |c| v0.voxel_kg(c, v));
+                start += x0;
+                end += x1;
                 let d = x1 - x0;
                 if d > 0.0 {
                     added += d;
@@ -76,8 +77,8 @@ pub fn object_dirt(start: &[ObjectVolume], end: &[ObjectVolume]) -> Vec<ObjectDi
             kinds.insert(
                 c1.name.clone(),
                 ObjectKindDirt {
-                    start: a0.iter().sum(),
-                    end: c1.amount_kg.iter().sum(),
+                    start,
+                    end,
                     removed,
                     added,
                 },

@@ -145,7 +145,7 @@ pub fn build_app_with(scene: &Scene, registry: &Registry) -> Result<App, BuildEr
     let domain = DomainBox::open(Vec3::from(scene.domain.min), Vec3::from(scene.domain.max));
     let meshes = object_meshes(scene)?;
     check_inside_domain(&meshes, &domain)?;
-    let (walls, sdf_cell) = build_walls(scene, meshes, &domain, params.support_radius_m)?;
+    let (walls, _sdf_cell) = build_walls(scene, meshes, &domain, params.support_radius_m)?;
 
     let mut app = App::new();
     app.insert_resource(params.clone());
@@ -155,11 +155,7 @@ pub fn build_app_with(scene: &Scene, registry: &Registry) -> Result<App, BuildEr
         max_particles: scene.sph.max_particles,
         reached: false,
     });
-    app.insert_resource(dirt_volume_settings(
-        scene,
-        sdf_cell,
-        params.support_radius_m,
-    ));
+    app.insert_resource(dirt_volume_settings(scene, params.support_radius_m));
     app.insert_resource(evaporation(scene));
     if let rainstain_scene::SurfaceTension::Akinci { gamma } = scene.sph.surface_tension {
         app.insert_resource(rainstain_surface_tension::SurfaceTensionParams { gamma });
@@ -314,9 +310,10 @@ pub fn facade_params(f: &rainstain_scene::FacadeShape) -> FacadeParams {
     }
 }
 
-/// Dirt voxels at least as fine as the SDF and half the support radius `h`.
-fn dirt_volume_settings(scene: &Scene, sdf_cell: f32, h: f32) -> DirtVolumeSettings {
-    let voxel = (sdf_cell.min(0.5 * h) * scene.resolution.dirt_voxel_ratio).max(1e-4);
+/// The dirt cell from the particles (issue 12: at most a quarter of the spacing by default),
+/// independent of the SDF; the volume reaches `h` beyond the mesh.
+fn dirt_volume_settings(scene: &Scene, h: f32) -> DirtVolumeSettings {
+    let voxel = (scene.resolution.dirt_cell_fraction * scene.sph.spacing_m).max(1e-4);
     DirtVolumeSettings {
         voxel_size_m: Some(voxel),
         margin_m: Some(h),

@@ -135,8 +135,16 @@ mod tests {
         assert!((v.total_kg(c) - 1e-6).abs() < 1e-18);
         assert!((w.resource::<DirtLedger>().kinds[0].evaporated_deposit_kg - 1e-6).abs() < 1e-18);
         // Spread over a patch about one spacing wide, not dumped in one voxel.
-        let touched = v.channels[c].amount_kg.iter().filter(|&&m| m > 0.0).count();
-        let biggest = v.channels[c].amount_kg.iter().copied().fold(0.0, f64::max);
+        let touched = v.channels()[c]
+            .stored_kg()
+            .iter()
+            .filter(|&&m| m > 0.0)
+            .count();
+        let biggest = v.channels()[c]
+            .stored_kg()
+            .iter()
+            .copied()
+            .fold(0.0, f64::max);
         assert!(
             touched >= 16 && biggest < 0.2e-6,
             "{touched} voxels, largest {biggest:e}"

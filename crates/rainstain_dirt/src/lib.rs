@@ -1,7 +1,7 @@
 //! Dirt for rainstain: what every dirt model shares.
 //!
-//! * [`DirtVolume`]: a voxel grid with one channel (kg per voxel) per dirt kind, on the same
-//!   entity as the object's `Wall`. Models deposit at and take from the **surface point**
+//! * [`DirtVolume`]: a sparse voxel grid (bricks of [`BRICK`]³ voxels over the surface band)
+//!   with one channel (kg per voxel) per dirt kind, on the same entity as the object's `Wall`. Models deposit at and take from the **surface point**
 //!   `x − d·n` under a particle ([`surface_point`]) through the trilinear stencil
 //!   ([`DirtVolume::deposit_at`], [`DirtVolume::take_at`]), both exactly conservative.
 //! * [`CarriedDirt`]: kilograms of each [`DirtKind`] a fluid particle carries.
@@ -43,6 +43,7 @@
 //! assert!(world.resource::<DirtLedger>().check(1e-6).is_ok());
 //! ```
 
+mod bricks;
 mod carried;
 mod contact;
 mod evaporation;
@@ -73,4 +74,4 @@ pub use plugin::{
 pub use removal::book_removed_particles;
 pub use streaks::{FaceWindow, StreakFigure, fall_line_anisotropy, streak_figure};
 pub use surface::surface_point;
-pub use volume::{AREA_CHANNEL, DirtChannel, DirtVolume, VolumeError};
+pub use volume::{AREA_CHANNEL, BRICK, BRICK_VOXELS, DirtChannel, DirtVolume, VolumeError};

@@ -1,8 +1,10 @@
-//! The `DirtVolume`: a voxel grid of dirt amounts around one object's surface.
+//! The `DirtVolume`: a sparse voxel grid of dirt amounts around one object's surface.
 
 use bevy_ecs::component::Component;
 use glam::{UVec3, Vec3};
-use serde::{Deserialize, Serialize};
+
+use crate::bricks::Bricks;
+pub use crate::bricks::{BRICK, BRICK_VOXELS};
 
 /// Voxels per parallel block of [`sum_kg`]: fixed, so the sum does not depend on the threads.
 const SUM_BLOCK: usize = 1 << 15;
@@ -34,19 +36,30 @@ pub fn sum_kg(values: &[f64]) -> f64 {
 }
 
 /// One named dirt kind stored in a volume (for example `"insoluble"` or `"soluble"`).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct DirtChannel {
     /// The dirt kind's name, unique within a volume.
     pub name: String,
-    /// Amount of dirt per voxel, kilograms, `dims.x * dims.y * dims.z` values, x fastest.
-    pub amount_kg: Vec<f64>,
+    /// Amount of dirt per stored voxel, kilograms, [`BRICK_VOXELS`] values per allocated
+    /// brick in the volume's brick order (read it through the volume's accessors).
+    pub(crate) amount_kg: Vec<f64>,
 }
 
-/// A 3-D grid of dirt amounts around an object's surface, one channel per dirt kind.
+impl DirtChannel {
+    /// The stored amounts, kg, brick after brick in allocation order (for sums and bitwise
+    /// comparisons; [`DirtVolume::voxel_kg`] reads one voxel).
+    pub fn stored_kg(&self) -> &[f64] {
+        &self.amount_kg
+    }
+}
+
+/// The dirt around an object's surface: a sparse voxel grid, one channel per dirt kind.
 ///
 /// Voxel `(i, j, k)` has its centre at `origin + (i + 0.5, j + 0.5, k + 0.5) * voxel_size_m`.
-/// Amounts are stored in f64 so that conservation accounting holds to 1e-6 over long runs.
-#[derive(Component, Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// Only bricks of [`BRICK`]³ voxels that something was written to are stored (the surface
+/// band: the area channel is splatted first, from the surface samples); a voxel outside them
+/// reads 0. Amounts are f64 so that conservation accounting holds to 1e-6 over long runs.
+#[derive(Component, Clone, Debug, PartialEq)]
 pub struct DirtVolume {
     /// The corner of voxel (0, 0, 0), metres.
     pub origin: Vec3,
@@ -54,12 +67,16 @@ pub struct DirtVolume {
     pub voxel_size_m: f32,
     /// Voxels along x, y and z.
     pub dims: UVec3,
-    /// One entry per dirt kind.
-    pub channels: Vec<DirtChannel>,
+    bricks: Bricks,
+    pub(crate) channels: Vec<DirtChannel>,
 }
 
+/// A stencil: up to eight stored voxels (storage index, weight), unallocated corners left out.
+type Stencil = ([(usize, f64); 8], usize);
+
 impl DirtVolume {
-    /// An empty volume (no channels) covering `[min, max]` with cubic voxels of `voxel_size_m`.
+    /// An empty volume (no channels, no bricks) covering `[min, max]` with cubic voxels of
+    /// `voxel_size_m`.
     pub fn covering(min: Vec3, max: Vec3, voxel_size_m: f32) -> Self {
         let extent = (max - min).max(Vec3::splat(voxel_size_m));
         let dims = (extent / voxel_size_m).ceil().as_uvec3().max(UVec3::ONE);
@@ -67,24 +84,107 @@ impl DirtVolume {
             origin: min,
             voxel_size_m,
             dims,
+            bricks: Bricks::new(dims),
             channels: Vec::new(),
         }
     }
 
-    /// Number of voxels.
+    /// A volume with the given layout, allocated bricks (brick coordinates, in storage order)
+    /// and channels (`(name, amounts)`, [`BRICK_VOXELS`] values per brick): what a file holds.
+    /// An error says what does not fit.
+    pub fn from_parts(
+        origin: Vec3,
+        voxel_size_m: f32,
+        dims: UVec3,
+        bricks: Vec<UVec3>,
+        channels: Vec<(String, Vec<f64>)>,
+    ) -> Result<Self, String> {
+        let bricks = Bricks::from_coords(dims, bricks)?;
+        let n = bricks.len() * BRICK_VOXELS;
+        let mut out = Vec::with_capacity(channels.len());
+        for (name, amount_kg) in channels {
+            if amount_kg.len() != n {
+                return Err(format!(
+                    "channel '{name}' has {} values, {} bricks need {n}",
+                    amount_kg.len(),
+                    bricks.len()
+                ));
+            }
+            out.push(DirtChannel { name, amount_kg });
+        }
+        Ok(Self {
+            origin,
+            voxel_size_m,
+            dims,
+            bricks,
+            channels: out,
+        })
+    }
+
+    /// Number of voxels of the grid (stored or not).
     pub fn voxel_count(&self) -> usize {
         (self.dims.x as usize) * (self.dims.y as usize) * (self.dims.z as usize)
     }
 
-    /// Linear index of voxel `(i, j, k)` (x fastest).
-    pub fn index(&self, i: u32, j: u32, k: u32) -> usize {
-        (i as usize)
-            + (self.dims.x as usize) * ((j as usize) + (self.dims.y as usize) * (k as usize))
+    /// The allocated bricks (brick coordinates; voxel `brick * BRICK + (i, j, k)`), in storage
+    /// order.
+    pub fn bricks(&self) -> &[UVec3] {
+        self.bricks.coords()
+    }
+
+    /// The channels, in order (their names and stored amounts).
+    pub fn channels(&self) -> &[DirtChannel] {
+        &self.channels
     }
 
     /// The centre of voxel `(i, j, k)`, metres.
     pub fn voxel_centre(&self, i: u32, j: u32, k: u32) -> Vec3 {
         self.origin + (Vec3::new(i as f32, j as f32, k as f32) + 0.5) * self.voxel_size_m
+    }
+
+    /// The amount of `channel` in voxel `v`, kg (0 outside the stored bricks or the grid).
+    pub fn voxel_kg(&self, channel: usize, v: UVec3) -> f64 {
+        if v.cmpge(self.dims).any() {
+            return 0.0;
+        }
+        match (self.channels.get(channel), self.bricks.slot(v)) {
+            (Some(c), Some(s)) => c.amount_kg[s],
+            _ => 0.0,
+        }
+    }
+
+    /// Sets the amount of `channel` in voxel `v` to `kg`, allocating its brick. Ignored for a
+    /// voxel outside the grid or a missing channel (for tests and tools that fill a field by
+    /// hand; physics adds and takes through the stencil).
+    pub fn set_voxel_kg(&mut self, channel: usize, v: UVec3, kg: f64) {
+        if v.cmpge(self.dims).any() || channel >= self.channels.len() {
+            return;
+        }
+        if let Some(s) = self.slot_or_allocate(v) {
+            self.channels[channel].amount_kg[s] = kg;
+        }
+    }
+
+    /// Every stored voxel of the grid and its amount of `channel`, kg, in storage order.
+    pub fn stored_voxels(&self, channel: usize) -> impl Iterator<Item = (UVec3, f64)> + '_ {
+        let data = self
+            .channels
+            .get(channel)
+            .map_or(&[][..], |c| &c.amount_kg[..]);
+        data.iter().enumerate().filter_map(move |(s, &kg)| {
+            let v = self.bricks.voxel(s);
+            v.cmplt(self.dims).all().then_some((v, kg))
+        })
+    }
+
+    fn slot_or_allocate(&mut self, v: UVec3) -> Option<usize> {
+        let (s, added) = self.bricks.slot_or_allocate(v)?;
+        if added {
+            for c in &mut self.channels {
+                c.amount_kg.resize(c.amount_kg.len() + BRICK_VOXELS, 0.0);
+            }
+        }
+        Some(s)
     }
 
     /// The channel index of dirt kind `name`, adding a zeroed channel if it is new.
@@ -94,7 +194,7 @@ impl DirtVolume {
         }
         self.channels.push(DirtChannel {
             name: name.to_string(),
-            amount_kg: vec![0.0; self.voxel_count()],
+            amount_kg: vec![0.0; self.bricks.len() * BRICK_VOXELS],
         });
         self.channels.len() - 1
     }
@@ -109,23 +209,25 @@ impl DirtVolume {
         self.channels.iter().find(|c| c.name == name)
     }
 
-    /// Bytes the store holds for this object: every channel's amounts (dirt kinds and the
-    /// surface area), 8 bytes a voxel each.
+    /// Bytes the store holds for this object: every channel's stored amounts (dirt kinds and
+    /// the surface area), 8 bytes a stored voxel each, plus the brick table.
     pub fn memory_bytes(&self) -> u64 {
         self.channels
             .iter()
             .map(|c| (c.amount_kg.len() * std::mem::size_of::<f64>()) as u64)
-            .sum()
+            .sum::<u64>()
+            + self.bricks.memory_bytes()
     }
 
-    /// Total amount in a channel, kilograms.
+    /// Total amount in a channel, kilograms (over the stored bricks, in storage order).
     pub fn total_kg(&self, channel: usize) -> f64 {
-        sum_kg(&self.channels[channel].amount_kg)
+        self.channels
+            .get(channel)
+            .map_or(0.0, |c| sum_kg(&c.amount_kg))
     }
 
-    /// The eight voxels around point `p` and their trilinear weights (summing to 1), clamped
-    /// to the grid. Used both to sample and to deposit, so that deposits are conservative.
-    pub fn trilinear_stencil(&self, p: Vec3) -> [(usize, f64); 8] {
+    /// The eight voxels around `p` (clamped to the grid) and their trilinear weights.
+    fn corners(&self, p: Vec3) -> [(UVec3, f64); 8] {
         let g = (p - self.origin) / self.voxel_size_m - 0.5;
         let max = (self.dims.as_vec3() - 1.0).max(Vec3::ZERO);
         let g = g.clamp(Vec3::ZERO, max);
@@ -134,25 +236,55 @@ impl DirtVolume {
             .as_uvec3()
             .min(self.dims.saturating_sub(UVec3::ONE));
         let f = g - base.as_vec3();
-        let mut out = [(0usize, 0f64); 8];
+        let mut out = [(UVec3::ZERO, 0f64); 8];
         for (n, slot) in out.iter_mut().enumerate() {
             let o = UVec3::new((n & 1) as u32, ((n >> 1) & 1) as u32, ((n >> 2) & 1) as u32);
             let c = (base + o).min(self.dims - 1);
             let w = (if o.x == 1 { f.x } else { 1.0 - f.x })
                 * (if o.y == 1 { f.y } else { 1.0 - f.y })
                 * (if o.z == 1 { f.z } else { 1.0 - f.z });
-            *slot = (self.index(c.x, c.y, c.z), w as f64);
+            *slot = (c, w as f64);
         }
         out
     }
 
+    /// The stored voxels of the trilinear stencil at `p` and their weights (corners whose
+    /// brick is not allocated hold nothing and are left out). Used to sample and to take.
+    fn stencil(&self, p: Vec3) -> Stencil {
+        let mut out = [(0usize, 0f64); 8];
+        let mut n = 0;
+        for (c, w) in self.corners(p) {
+            if let Some(s) = self.bricks.slot(c) {
+                out[n] = (s, w);
+                n += 1;
+            }
+        }
+        (out, n)
+    }
+
+    /// As [`DirtVolume::stencil`], allocating the bricks of the corners with a weight (used to
+    /// deposit, so a deposit always lands whole).
+    fn stencil_allocating(&mut self, p: Vec3) -> Stencil {
+        let mut out = [(0usize, 0f64); 8];
+        let mut n = 0;
+        for (c, w) in self.corners(p) {
+            if w > 0.0
+                && let Some(s) = self.slot_or_allocate(c)
+            {
+                out[n] = (s, w);
+                n += 1;
+            }
+        }
+        (out, n)
+    }
+
     /// Trilinearly interpolated amount of `channel` at point `p`, kilograms per voxel.
     pub fn sample(&self, channel: usize, p: Vec3) -> f64 {
-        let data = &self.channels[channel].amount_kg;
-        self.trilinear_stencil(p)
-            .iter()
-            .map(|&(i, w)| data[i] * w)
-            .sum()
+        let Some(c) = self.channels.get(channel) else {
+            return 0.0;
+        };
+        let (st, n) = self.stencil(p);
+        st[..n].iter().map(|&(i, w)| c.amount_kg[i] * w).sum()
     }
 }
 
@@ -176,9 +308,10 @@ pub enum VolumeError {
 }
 
 impl DirtVolume {
-    /// The most voxels a volume built by [`DirtVolume::around_box`] may have (64 M, 512 MB per
-    /// channel), so a typo in the voxel size cannot exhaust memory.
-    pub const MAX_VOXELS: u64 = 64 << 20;
+    /// The most voxels a volume built by [`DirtVolume::around_box`] may have (2 G: its brick
+    /// table is then 128 MB; only the bricks over the surface hold amounts), so a typo in the
+    /// voxel size cannot exhaust memory.
+    pub const MAX_VOXELS: u64 = 2 << 30;
 
     /// A volume around the box `[min, max]` grown by `margin_m` on every side, with cubic voxels
     /// of `voxel_size_m` (use at most the SDF's cell size so the volume is at least as fine).
@@ -230,7 +363,7 @@ impl DirtVolume {
 
     /// Total amount of dirt kind `name`, kilograms (0 if the channel is missing).
     pub fn channel_total_kg(&self, name: &str) -> f64 {
-        self.channel(name).map_or(0.0, |c| sum_kg(&c.amount_kg))
+        self.channel_index(name).map_or(0.0, |c| self.total_kg(c))
     }
 
     /// Adds `kg` of `channel` at point `p` through the trilinear stencil (weights sum to 1, so
@@ -240,19 +373,15 @@ impl DirtVolume {
         if !(kg.is_finite() && kg > 0.0 && p.is_finite()) || channel >= self.channels.len() {
             return 0.0;
         }
-        let stencil = self.trilinear_stencil(p);
-        let count = self.voxel_count();
+        let (st, n) = self.stencil_allocating(p);
         let data = &mut self.channels[channel].amount_kg;
-        if data.len() != count {
-            return 0.0;
-        }
         // The f32 weights sum to 1 only to ~1e-7: normalise in f64 so the deposit is exact to
         // ~1e-16, and every part is non-negative (a deposit never lowers a voxel).
-        let wsum: f64 = stencil.iter().map(|&(_, w)| w.max(0.0)).sum();
+        let wsum: f64 = st[..n].iter().map(|&(_, w)| w.max(0.0)).sum();
         if wsum <= 0.0 {
             return 0.0;
         }
-        for &(i, w) in &stencil {
+        for &(i, w) in &st[..n] {
             data[i] += kg * (w.max(0.0) / wsum);
         }
         kg
@@ -268,19 +397,15 @@ impl DirtVolume {
         {
             return 0.0;
         }
-        let stencil = self.trilinear_stencil(p);
-        let count = self.voxel_count();
+        let (st, n) = self.stencil(p);
         let data = &mut self.channels[channel].amount_kg;
-        if data.len() != count {
-            return 0.0;
-        }
-        let available: f64 = stencil.iter().map(|&(i, w)| w * data[i].max(0.0)).sum();
+        let available: f64 = st[..n].iter().map(|&(i, w)| w * data[i].max(0.0)).sum();
         if available <= 0.0 {
             return 0.0;
         }
         let f = (want_kg / available).min(1.0);
         let mut taken = 0.0;
-        for &(i, w) in &stencil {
+        for &(i, w) in &st[..n] {
             let before = data[i];
             let part = (f * w * before.max(0.0)).min(before.max(0.0));
             data[i] = before - part;
@@ -302,7 +427,7 @@ impl DirtVolume {
     /// the surface's offset inside a voxel. Returns the total area, m².
     pub fn splat_surface_area(&mut self, samples: impl IntoIterator<Item = (Vec3, f64)>) -> f64 {
         let a = self.ensure_channel(AREA_CHANNEL);
-        self.channels[a].amount_kg.iter_mut().for_each(|x| *x = 0.0);
+        self.channels[a].amount_kg.fill(0.0);
         samples
             .into_iter()
             .map(|(p, area)| self.deposit_at(a, p, area))
@@ -327,7 +452,8 @@ impl DirtVolume {
             &self.channels[a].amount_kg,
         );
         let (mut m, mut s) = (0.0, 0.0);
-        for (i, w) in self.trilinear_stencil(point) {
+        let (st, n) = self.stencil(point);
+        for &(i, w) in &st[..n] {
             m += w * dirt[i];
             s += w * area[i];
         }
@@ -380,7 +506,7 @@ mod tests {
             expected += 1e-6 * (1 + i % 5) as f64;
         }
         assert!((v.total_kg(c) - expected).abs() < 1e-12 * expected);
-        assert!(v.channels[c].amount_kg.iter().all(|&m| m >= 0.0));
+        assert!(v.channels()[c].stored_kg().iter().all(|&m| m >= 0.0));
         // Bad input adds nothing and does not panic.
         assert_eq!(v.deposit_at(c, Vec3::NAN, 1.0), 0.0);
         assert_eq!(v.deposit_at(c, Vec3::ZERO, f64::NAN), 0.0);
@@ -405,7 +531,7 @@ mod tests {
             rest > 0.0 && rest <= sampled * (1.0 + 1e-12),
             "{rest} > {sampled}"
         );
-        assert!(v.channels[c].amount_kg.iter().all(|&m| m >= 0.0));
+        assert!(v.channels()[c].stored_kg().iter().all(|&m| m >= 0.0));
         assert!((before - v.total_kg(c) - got - rest).abs() < 1e-18);
         assert_eq!(v.take_at(c, Vec3::splat(f32::NAN), 1.0), 0.0);
     }

@@ -38,8 +38,8 @@
 //! let mut volume = DirtVolume::covering(Vec3::splat(-1.0), Vec3::splat(1.0), 0.5);
 //! let c = volume.ensure_channel("insoluble");
 //! for k in 0..volume.dims.z { for j in 0..volume.dims.y { for i in 0..volume.dims.x {
-//!     let idx = volume.index(i, j, k);
-//!     volume.channels[c].amount_kg[idx] = (volume.voxel_centre(i, j, k).x + 1.0) as f64;
+//!     let x = volume.voxel_centre(i, j, k).x;
+//!     volume.set_voxel_kg(c, glam::UVec3::new(i, j, k), (x + 1.0) as f64);
 //! }}}
 //!
 //! let field = DirtField::new(volume, &mesh)?;

@@ -23,63 +23,27 @@ pub struct VertexChannel {
 
 /// The dirt on one object's surface, readable as surface density (kg/m²) at surface points.
 ///
-/// Today's store is the coarse [`DirtVolume`] (kilograms per voxel). A voxel holds the dirt of
-/// whatever surface passes through it, so its amount depends on how much surface that is:
-/// the surface area is splatted into a second grid with the same trilinear stencil the dirt
-/// models deposit with, and the density at a point is the dirt sample over the area sample.
-/// Every output reads dirt through [`surface_density_kg_m2`] only, so a finer surface store
-/// replaces this in one place.
+/// The store is the physics' sparse [`DirtVolume`] (kilograms per voxel). A voxel holds the
+/// dirt of whatever surface passes through it, so its amount depends on how much surface that
+/// is: the density at a point is the dirt sample over the sample of the surface area splatted
+/// with the same stencil ([`rainstain_dirt::AREA_CHANNEL`], the one the dirt models read). A
+/// volume without that channel (one written by hand or by an older tool) gets it here, from
+/// the mesh. Every output reads dirt through [`surface_density_kg_m2`] only.
 #[derive(Clone, Debug)]
 pub struct DirtField {
-    /// The volume the dirt lives in (kilograms per voxel).
+    /// The volume the dirt lives in (kilograms per voxel), with its area channel.
     pub volume: DirtVolume,
-    /// Surface area splatted per voxel, m², same layout as one channel.
-    pub(crate) area_m2: Vec<f64>,
-    /// Below this splatted area (m²) a point is off the surface and reads 0.
-    min_area_m2: f64,
 }
 
 impl DirtField {
     /// The field of `volume` over the surface `mesh` (the object's own surface, the one the
     /// dirt was deposited on).
-    pub fn new(volume: DirtVolume, mesh: &TriMesh) -> Result<Self, OutputError> {
+    pub fn new(mut volume: DirtVolume, mesh: &TriMesh) -> Result<Self, OutputError> {
         validate_volume(&volume).map_err(OutputError::Invalid)?;
-        let mut area = vec![0.0f64; volume.voxel_count()];
-        // Sub-triangles of at most half a voxel, each splatting its area at its centroid, so
-        // the splat is smooth at voxel scale (as the deposits along a particle's path are).
-        let step = 0.5 * volume.voxel_size_m;
-        for t in 0..mesh.triangles.len() {
-            let [a, b, c] = mesh.triangle(t);
-            let longest = (b - a).length().max((c - b).length()).max((a - c).length());
-            if !longest.is_finite() {
-                continue;
-            }
-            let n = ((longest / step).ceil() as u32).clamp(1, 4096);
-            let share = 0.5 * mesh.double_area(t) / f64::from(n * n);
-            let (e1, e2) = ((b - a) / n as f32, (c - a) / n as f32);
-            for j in 0..n {
-                for i in 0..(n - j) {
-                    let o = a + e1 * i as f32 + e2 * j as f32;
-                    let mut splat = |p: Vec3| {
-                        for (k, w) in volume.trilinear_stencil(p) {
-                            area[k] += w * share;
-                        }
-                    };
-                    splat(o + (e1 + e2) / 3.0);
-                    if i + j + 1 < n {
-                        splat(o + (e1 + e2) * (2.0 / 3.0));
-                    }
-                }
-            }
+        if volume.channel_index(rainstain_dirt::AREA_CHANNEL).is_none() {
+            volume.splat_surface_area(area_samples(mesh, 0.5 * volume.voxel_size_m));
         }
-        // Below a hundredth of a voxel face the ratio is noise (the point is far from the
-        // surface).
-        let min_area_m2 = 0.01 * f64::from(volume.voxel_size_m).powi(2);
-        Ok(Self {
-            volume,
-            area_m2: area,
-            min_area_m2,
-        })
+        Ok(Self { volume })
     }
 
     /// The channel index of `name`, if the store has it.
@@ -90,7 +54,7 @@ impl DirtField {
     /// The channel names, in store order (the store's area channel is not dirt: left out).
     pub fn channel_names(&self) -> Vec<String> {
         self.volume
-            .channels
+            .channels()
             .iter()
             .filter(|c| c.name != rainstain_dirt::AREA_CHANNEL)
             .map(|c| c.name.clone())
@@ -98,34 +62,45 @@ impl DirtField {
     }
 }
 
+/// `(centroid, area m²)` of sub-triangles of `mesh` with edges at most `step_m`, so the splat
+/// is smooth at voxel scale (as the deposits along a particle's path are).
+fn area_samples(mesh: &TriMesh, step_m: f32) -> Vec<(Vec3, f64)> {
+    let mut out = Vec::new();
+    for t in 0..mesh.triangles.len() {
+        let [a, b, c] = mesh.triangle(t);
+        let longest = (b - a).length().max((c - b).length()).max((a - c).length());
+        if !longest.is_finite() {
+            continue;
+        }
+        let n = ((longest / step_m).ceil() as u32).clamp(1, 4096);
+        let share = 0.5 * mesh.double_area(t) / f64::from(n * n);
+        let (e1, e2) = ((b - a) / n as f32, (c - a) / n as f32);
+        for j in 0..n {
+            for i in 0..(n - j) {
+                let o = a + e1 * i as f32 + e2 * j as f32;
+                out.push((o + (e1 + e2) / 3.0, share));
+                if i + j + 1 < n {
+                    out.push((o + (e1 + e2) * (2.0 / 3.0), share));
+                }
+            }
+        }
+    }
+    out
+}
+
 /// The surface density of `channel` (kg/m²) at the surface point `point` with outward unit
-/// `normal`. This is the one place outputs read dirt from. Today's volume store does not need
-/// the normal (deposits sit at the surface point itself); a surface-resident store uses it to
-/// tell the two sides of a thin part apart. A non-finite point reads 0.
+/// `normal`. This is the one place outputs read dirt from: the physics store's own reading
+/// ([`DirtVolume::surface_density_kg_m2`]), what the dirt models wash and deposit by. A
+/// non-finite point reads 0.
 pub fn surface_density_kg_m2(field: &DirtField, channel: usize, point: Vec3, normal: Vec3) -> f64 {
     if !point.is_finite() {
         return 0.0;
     }
-    // The physics store's own reading (issue 12): what the dirt models wash and deposit by.
-    if field
-        .volume
-        .channel_index(rainstain_dirt::AREA_CHANNEL)
-        .is_some()
-    {
-        return field.volume.surface_density_kg_m2(channel, point, normal);
-    }
-    let v = &field.volume;
-    let data = &v.channels[channel].amount_kg;
-    let (mut kg, mut m2) = (0.0, 0.0);
-    for (i, w) in v.trilinear_stencil(point) {
-        kg += w * data[i];
-        m2 += w * field.area_m2[i];
-    }
-    if m2 > field.min_area_m2 { kg / m2 } else { 0.0 }
+    field.volume.surface_density_kg_m2(channel, point, normal)
 }
 
-/// Checks that `volume` can be sampled without panicking: positive finite voxel size, no zero
-/// dimension, and every channel holding exactly `dims.x * dims.y * dims.z` values.
+/// Checks that `volume` can be sampled without panicking: positive finite voxel size, a finite
+/// origin and no zero dimension (the channels' lengths are the store's own invariant).
 pub fn validate_volume(volume: &DirtVolume) -> Result<(), String> {
     if !(volume.voxel_size_m.is_finite() && volume.voxel_size_m > 0.0) {
         return Err(format!(
@@ -139,18 +114,6 @@ pub fn validate_volume(volume: &DirtVolume) -> Result<(), String> {
     if volume.dims.min_element() == 0 {
         return Err(format!("dims {} have a zero axis", volume.dims));
     }
-    let expected = (volume.dims.x as u128) * (volume.dims.y as u128) * (volume.dims.z as u128);
-    for c in &volume.channels {
-        if c.amount_kg.len() as u128 != expected {
-            return Err(format!(
-                "channel '{}' has {} values but dims {} need {}",
-                c.name,
-                c.amount_kg.len(),
-                volume.dims,
-                expected
-            ));
-        }
-    }
     Ok(())
 }
 
@@ -158,10 +121,11 @@ pub fn validate_volume(volume: &DirtVolume) -> Result<(), String> {
 /// the mesh's vertex normals). One [`VertexChannel`] per channel, in store order.
 pub fn sample_vertex_dirt(field: &DirtField, mesh: &TriMesh) -> Vec<VertexChannel> {
     let normals = mesh.vertex_normals();
-    (0..field.volume.channels.len())
-        .filter(|&c| field.volume.channels[c].name != rainstain_dirt::AREA_CHANNEL)
+    let channels = field.volume.channels();
+    (0..channels.len())
+        .filter(|&c| channels[c].name != rainstain_dirt::AREA_CHANNEL)
         .map(|c| VertexChannel {
-            name: field.volume.channels[c].name.clone(),
+            name: channels[c].name.clone(),
             kg_m2: sample_points(field, c, &mesh.positions, &normals),
         })
         .collect()
@@ -246,10 +210,9 @@ mod tests {
 
     #[test]
     fn bad_volumes_are_errors_not_panics() {
-        let mut v = DirtVolume::covering(Vec3::ZERO, Vec3::ONE, 0.5);
-        v.ensure_channel("a");
-        v.channels[0].amount_kg.pop();
-        assert!(DirtField::new(v, &square()).is_err());
+        let brick = vec![glam::UVec3::ZERO];
+        let short = vec![("a".to_string(), vec![0.0; rainstain_dirt::BRICK_VOXELS - 1])];
+        assert!(DirtVolume::from_parts(Vec3::ZERO, 0.5, UVec3::ONE, brick, short).is_err());
         let mut w = DirtVolume::covering(Vec3::ZERO, Vec3::ONE, 0.5);
         w.dims = UVec3::new(0, 1, 1);
         assert!(DirtField::new(w, &square()).is_err());

@@ -429,16 +429,23 @@ mod tests {
         // The physics store lists its area channel before the dirt kinds; each mask must still
         // read its own kind (it once read the area channel, 1 kg/m² everywhere).
         let (mesh, field) = setup();
-        let mut vol = field.volume.clone();
-        vol.channels.insert(
-            0,
-            rainstain_dirt::DirtChannel {
-                name: rainstain_dirt::AREA_CHANNEL.into(),
-                amount_kg: field.area_m2.clone(),
-            },
-        );
-        let sol = vol.ensure_channel("soluble");
-        assert_eq!(vol.channels[sol].amount_kg.len(), vol.voxel_count());
+        let v = &field.volume;
+        let mut channels: Vec<(String, Vec<f64>)> = v
+            .channels()
+            .iter()
+            .map(|c| (c.name.clone(), c.stored_kg().to_vec()))
+            .collect();
+        channels.sort_by_key(|(n, _)| n != rainstain_dirt::AREA_CHANNEL);
+        assert_eq!(channels[0].0, rainstain_dirt::AREA_CHANNEL);
+        let mut vol = DirtVolume::from_parts(
+            v.origin,
+            v.voxel_size_m,
+            v.dims,
+            v.bricks().to_vec(),
+            channels,
+        )
+        .unwrap();
+        vol.ensure_channel("soluble");
         let with_area = DirtField::new(vol, &mesh).unwrap();
         let opts = BakeOptions {
             width: 128,

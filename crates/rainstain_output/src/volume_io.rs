@@ -1,24 +1,30 @@
 //! The dirt volume on disk: a RON header plus a raw little-endian data file.
 //!
-//! `<name>.ron` (format version 1) looks like:
+//! `<name>.ron` (format version 2: the sparse store) looks like:
 //!
 //! ```text
 //! (
 //!     format: "rainstain-dirt-volume",
-//!     format_version: 1,
+//!     format_version: 2,
 //!     origin: (-0.1, 0.0, -0.1),        // corner of voxel (0, 0, 0), metres
-//!     voxel_size_m: 0.005,
-//!     dims: (40, 30, 40),                // voxels along x, y, z
-//!     channels: ["insoluble", "soluble"],
+//!     voxel_size_m: 0.0025,
+//!     dims: (160, 120, 160),             // voxels along x, y, z
+//!     brick_edge: 4,                     // voxels along each edge of a brick
+//!     bricks: 2817,                      // bricks stored
+//!     channels: ["area_m2", "insoluble", "soluble"],
 //!     data_file: "dirt.raw",             // relative to the header's directory
-//!     byte_order: "little-endian f64, x fastest",
+//!     byte_order: "little-endian; u32 brick (x, y, z), then per channel f64 per voxel, brick after brick, x fastest",
 //! )
 //! ```
 //!
-//! `<name>.raw` holds the channels one after another in header order; each is
-//! `dims.x * dims.y * dims.z` IEEE-754 f64 values, little-endian, kilograms per voxel, with x
-//! varying fastest then y then z (the [`DirtVolume`] layout). No header, no padding, so numpy can
-//! read it with `np.fromfile(f, "<f8").reshape(channels, z, y, x)`.
+//! `<name>.raw` holds first the stored bricks' coordinates, `bricks` triples of u32 (in
+//! bricks: brick `(bx, by, bz)` holds voxels `(bx, by, bz) · brick_edge` to one brick further),
+//! then the channels one after another in header order; each is `bricks · brick_edge³` f64
+//! values, kilograms per voxel, brick after brick in the order of the coordinates, x fastest
+//! then y then z inside a brick. Voxels in no stored brick hold 0. No padding, so numpy reads
+//! it with `b = np.fromfile(f, "<u4", 3 * n).reshape(n, 3)` and
+//! `np.fromfile(f, "<f8", offset=12 * n).reshape(channels, n, e, e, e)` (z, y, x inside a
+//! brick); the README's volume-layout section scatters it into a dense array.
 //!
 //! The data file is written first and the header last, each atomically, so a header on disk
 //! always points at complete data.
@@ -28,7 +34,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use glam::{UVec3, Vec3};
-use rainstain_dirt::{DirtChannel, DirtVolume};
+use rainstain_dirt::{BRICK, BRICK_VOXELS, DirtVolume};
 use serde::{Deserialize, Serialize};
 
 use crate::OutputError;
@@ -37,10 +43,10 @@ use crate::sampling::validate_volume;
 
 /// The `format` field of every header.
 pub const VOLUME_FORMAT: &str = "rainstain-dirt-volume";
-/// The header version this crate writes and reads.
-pub const VOLUME_FORMAT_VERSION: u32 = 1;
-/// The only byte order and layout of version 1.
-pub const VOLUME_BYTE_ORDER: &str = "little-endian f64, x fastest";
+/// The header version this crate writes and reads (1 was the dense grid).
+pub const VOLUME_FORMAT_VERSION: u32 = 2;
+/// The only byte order and layout of version 2.
+pub const VOLUME_BYTE_ORDER: &str = "little-endian; u32 brick (x, y, z), then per channel f64 per voxel, brick after brick, x fastest";
 
 /// The `.ron` header of a stored volume (see the module docs).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -55,11 +61,17 @@ pub struct VolumeHeader {
     pub voxel_size_m: f32,
     /// Voxels along x, y and z.
     pub dims: (u32, u32, u32),
+    /// Voxels along each edge of a brick ([`rainstain_dirt::BRICK`]); absent in version 1.
+    #[serde(default)]
+    pub brick_edge: u32,
+    /// Bricks stored; absent in version 1.
+    #[serde(default)]
+    pub bricks: u64,
     /// Channel names, in data-file order.
     pub channels: Vec<String>,
     /// The data file's name, relative to the header's directory.
     pub data_file: String,
-    /// Always [`VOLUME_BYTE_ORDER`] in version 1.
+    /// Always [`VOLUME_BYTE_ORDER`] in version 2.
     pub byte_order: String,
 }
 
@@ -104,14 +116,14 @@ pub enum VolumeError {
     },
     /// The data file has the wrong size for the header's dims and channels.
     #[error(
-        "{}: has {actual_bytes} bytes but the header's dims {dims:?} and {channels} channel(s) need {expected_bytes}",
+        "{}: has {actual_bytes} bytes but the header's {bricks} brick(s) and {channels} channel(s) need {expected_bytes}",
         path.display()
     )]
     WrongSize {
         /// The data file.
         path: PathBuf,
-        /// The header's dims.
-        dims: (u32, u32, u32),
+        /// The header's brick count.
+        bricks: u64,
         /// The header's channel count.
         channels: usize,
         /// Bytes the header implies.
@@ -140,8 +152,17 @@ pub fn write_volume(dir: &Path, name: &str, volume: &DirtVolume) -> Result<PathB
     atomic_write(&raw_path, |w| {
         let io = io_at(&raw_path);
         let mut buf = Vec::with_capacity(8 * 4096);
-        for c in &volume.channels {
-            for block in c.amount_kg.chunks(4096) {
+        for block in volume.bricks().chunks(4096) {
+            buf.clear();
+            for b in block {
+                for x in b.to_array() {
+                    buf.extend_from_slice(&x.to_le_bytes());
+                }
+            }
+            w.write_all(&buf).map_err(&io)?;
+        }
+        for c in volume.channels() {
+            for block in c.stored_kg().chunks(4096) {
                 buf.clear();
                 for v in block {
                     buf.extend_from_slice(&v.to_le_bytes());
@@ -157,7 +178,9 @@ pub fn write_volume(dir: &Path, name: &str, volume: &DirtVolume) -> Result<PathB
         origin: volume.origin.into(),
         voxel_size_m: volume.voxel_size_m,
         dims: volume.dims.into(),
-        channels: volume.channels.iter().map(|c| c.name.clone()).collect(),
+        brick_edge: BRICK,
+        bricks: volume.bricks().len() as u64,
+        channels: volume.channels().iter().map(|c| c.name.clone()).collect(),
         data_file,
         byte_order: VOLUME_BYTE_ORDER.into(),
     };
@@ -216,6 +239,12 @@ pub fn read_volume(header_path: &Path) -> Result<DirtVolume, VolumeError> {
             header.voxel_size_m
         )));
     }
+    if header.brick_edge != BRICK {
+        return Err(bad(format!(
+            "brick_edge {} is not supported (this build stores bricks of {BRICK})",
+            header.brick_edge
+        )));
+    }
     for (i, name) in header.channels.iter().enumerate() {
         if header.channels[..i].contains(name) {
             return Err(bad(format!("channel '{name}' is listed twice")));
@@ -225,8 +254,8 @@ pub fn read_volume(header_path: &Path) -> Result<DirtVolume, VolumeError> {
         .parent()
         .unwrap_or(Path::new(""))
         .join(&header.data_file);
-    let voxels = dims.x as u128 * dims.y as u128 * dims.z as u128;
-    let expected_bytes = voxels * header.channels.len() as u128 * 8;
+    let voxels = header.bricks as u128 * BRICK_VOXELS as u128;
+    let expected_bytes = header.bricks as u128 * 12 + voxels * header.channels.len() as u128 * 8;
     let meta = match fs::metadata(&data_path) {
         Ok(m) => m,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
@@ -246,7 +275,7 @@ pub fn read_volume(header_path: &Path) -> Result<DirtVolume, VolumeError> {
     if meta.len() as u128 != expected_bytes {
         return Err(VolumeError::WrongSize {
             path: data_path,
-            dims: header.dims,
+            bricks: header.bricks,
             channels: header.channels.len(),
             expected_bytes,
             actual_bytes: meta.len(),
@@ -259,30 +288,44 @@ pub fn read_volume(header_path: &Path) -> Result<DirtVolume, VolumeError> {
     if bytes.len() as u128 != expected_bytes {
         return Err(VolumeError::WrongSize {
             path: data_path,
-            dims: header.dims,
+            bricks: header.bricks,
             channels: header.channels.len(),
             expected_bytes,
             actual_bytes: bytes.len() as u64,
         });
     }
+    let n = header.bricks as usize;
+    let bricks: Vec<UVec3> = bytes[..12 * n]
+        .chunks_exact(12)
+        .map(|b| {
+            let u = |i: usize| u32::from_le_bytes(b[4 * i..4 * i + 4].try_into().expect("4 bytes"));
+            UVec3::new(u(0), u(1), u(2))
+        })
+        .collect();
     let per_channel = voxels as usize * 8;
+    let values = &bytes[12 * n..];
     let channels = header
         .channels
         .iter()
         .enumerate()
-        .map(|(c, name)| DirtChannel {
-            name: name.clone(),
-            amount_kg: bytes[c * per_channel..(c + 1) * per_channel]
+        .map(|(c, name)| {
+            let kg = values[c * per_channel..(c + 1) * per_channel]
                 .chunks_exact(8)
                 .map(|b| f64::from_le_bytes(b.try_into().expect("chunks of 8")))
-                .collect(),
+                .collect();
+            (name.clone(), kg)
         })
         .collect();
-    Ok(DirtVolume {
-        origin: Vec3::from(header.origin),
-        voxel_size_m: header.voxel_size_m,
+    DirtVolume::from_parts(
+        Vec3::from(header.origin),
+        header.voxel_size_m,
         dims,
+        bricks,
         channels,
+    )
+    .map_err(|reason| VolumeError::BadField {
+        path: data_path,
+        reason,
     })
 }
 
@@ -294,10 +337,19 @@ mod tests {
         let mut v = DirtVolume::covering(Vec3::new(-0.1, 0.0, 0.2), Vec3::new(0.2, 0.1, 0.3), 0.05);
         let a = v.ensure_channel("insoluble");
         let b = v.ensure_channel("soluble");
-        for i in 0..v.voxel_count() {
-            v.channels[a].amount_kg[i] = i as f64 * 1e-7;
-            v.channels[b].amount_kg[i] = 1.0 / (i as f64 + 3.0);
+        // Every other voxel of a sparse pattern, so only some bricks are stored.
+        let d = v.dims;
+        for (i, x) in (0..d.x)
+            .flat_map(|i| (0..d.y).map(move |j| (i, j)))
+            .enumerate()
+        {
+            let at = glam::UVec3::new(x.0, x.1, (x.0 * 3 + x.1) % d.z);
+            if x.0 % 5 != 1 {
+                v.set_voxel_kg(a, at, i as f64 * 1e-7);
+                v.set_voxel_kg(b, at, 1.0 / (i as f64 + 3.0));
+            }
         }
+        assert!(v.bricks().len() > 1);
         v
     }
 
@@ -308,10 +360,10 @@ mod tests {
         let h = write_volume(dir.path(), "dirt", &v).unwrap();
         assert_eq!(h, dir.path().join("dirt.ron"));
         let raw = fs::metadata(dir.path().join("dirt.raw")).unwrap().len();
-        assert_eq!(raw as usize, v.voxel_count() * 2 * 8);
+        assert_eq!(raw as usize, v.bricks().len() * (12 + BRICK_VOXELS * 2 * 8));
         assert_eq!(read_volume(&h).unwrap(), v);
         let text = fs::read_to_string(&h).unwrap();
-        assert!(text.contains("little-endian f64, x fastest"));
+        assert!(text.contains("brick after brick, x fastest"));
     }
 
     #[test]
@@ -357,7 +409,7 @@ mod tests {
         // Unsupported version.
         let text = fs::read_to_string(&h)
             .unwrap()
-            .replace("format_version: 1", "format_version: 9");
+            .replace("format_version: 2", "format_version: 9");
         fs::write(&h, text).unwrap();
         assert!(matches!(
             read_volume(&h).unwrap_err(),

@@ -505,9 +505,9 @@ fn visual_check() {
         for j in 0..vol.dims.y {
             for i in 0..vol.dims.x {
                 let q = vol.voxel_centre(i, j, k);
-                let idx = vol.index(i, j, k);
-                vol.channels[ci].amount_kg[idx] = ((0.6 - q.y) / 1.2).max(0.0) as f64;
-                vol.channels[cs].amount_kg[idx] = (q.x + 0.7).max(0.0) as f64;
+                let at = glam::UVec3::new(i, j, k);
+                vol.set_voxel_kg(ci, at, ((0.6 - q.y) / 1.2).max(0.0) as f64);
+                vol.set_voxel_kg(cs, at, (q.x + 0.7).max(0.0) as f64);
             }
         }
     }

@@ -131,10 +131,22 @@ impl Scene {
                 format!("must be in {MIN_SDF_NODES} ..= {MAX_SDF_NODES}, got {n}"),
             );
         }
-        c.positive(
-            "resolution.dirt_voxel_ratio",
-            self.resolution.dirt_voxel_ratio,
-        );
+        let f = self.resolution.dirt_cell_fraction;
+        if !(f.is_finite() && f > 0.0 && f <= 1.0) {
+            c.fail(
+                "resolution.dirt_cell_fraction",
+                format!("must be in (0, 1] (the dirt cell over sph.spacing_m), got {f}"),
+            );
+        }
+        if let Some(r) = self.resolution.dirt_voxel_ratio {
+            c.fail(
+                "resolution.dirt_voxel_ratio",
+                format!(
+                    "was removed (got {r}); the dirt cell no longer follows the SDF: write \
+                     `dirt_cell_fraction: F` (the cell over sph.spacing_m, default 0.25)"
+                ),
+            );
+        }
         if let Some(g) = &self.ground {
             let (lo, hi) = (self.domain.min[1], self.domain.max[1]);
             if g.height_m.is_finite() && (g.height_m < lo || g.height_m >= hi) {

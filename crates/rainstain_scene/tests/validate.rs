@@ -64,9 +64,20 @@ fn run_settings() {
         "got 4096",
     );
     rejects(
-        &["resolution.dirt_voxel_ratio=0"],
+        &["resolution.dirt_cell_fraction=0"],
+        "resolution.dirt_cell_fraction",
+        "(0, 1]",
+    );
+    rejects(
+        &["resolution.dirt_cell_fraction=1.5"],
+        "resolution.dirt_cell_fraction",
+        "got 1.5",
+    );
+    accepts(&["resolution.dirt_cell_fraction=0.125"]);
+    rejects(
+        &["resolution.dirt_voxel_ratio=1"],
         "resolution.dirt_voxel_ratio",
-        "> 0",
+        "dirt_cell_fraction",
     );
     rejects(
         &["ground.height_m=-1"],

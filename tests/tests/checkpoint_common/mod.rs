@@ -128,12 +128,12 @@ pub fn snapshot(world: &mut World) -> Snapshot {
         .map(|(w, v)| {
             (
                 w.name.clone(),
-                v.channels
+                v.channels()
                     .iter()
                     .map(|c| {
                         (
                             c.name.clone(),
-                            c.amount_kg.iter().map(|x| x.to_bits()).collect(),
+                            c.stored_kg().iter().map(|x| x.to_bits()).collect(),
                         )
                     })
                     .collect(),

@@ -90,7 +90,7 @@ pub fn soluble_snapshot(world: &mut World) -> Vec<Vec<f64>> {
             (
                 e,
                 v.channel(SOLUBLE)
-                    .map(|c| c.amount_kg.clone())
+                    .map(|c| c.stored_kg().to_vec())
                     .unwrap_or_default(),
             )
         })
@@ -150,21 +150,16 @@ pub fn sample(world: &World, wall: Entity, channel: &str, p: Vec3) -> f64 {
 /// Sum of `channel` over the voxels whose centres lie in `[lo, hi]`, kg.
 pub fn sum_in_box(world: &World, wall: Entity, channel: &str, lo: Vec3, hi: Vec3) -> f64 {
     let v = world.get::<DirtVolume>(wall).expect("volume");
-    let Some(c) = v.channel(channel) else {
+    let Some(c) = v.channel_index(channel) else {
         return 0.0;
     };
-    let mut s = 0.0;
-    for k in 0..v.dims.z {
-        for j in 0..v.dims.y {
-            for i in 0..v.dims.x {
-                let x = v.voxel_centre(i, j, k);
-                if x.cmpge(lo).all() && x.cmple(hi).all() {
-                    s += c.amount_kg[v.index(i, j, k)];
-                }
-            }
-        }
-    }
-    s
+    v.stored_voxels(c)
+        .filter(|(at, _)| {
+            let x = v.voxel_centre(at.x, at.y, at.z);
+            x.cmpge(lo).all() && x.cmple(hi).all()
+        })
+        .map(|(_, kg)| kg)
+        .sum()
 }
 
 /// Keeps the defaults visible in one place for the reports.

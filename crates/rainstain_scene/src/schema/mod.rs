@@ -153,23 +153,29 @@ impl Domain {
     }
 }
 
-/// Resolution of the signed distance field and of the dirt volume around the objects.
+/// Resolution of the signed distance field and of the dirt store around the objects.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Resolution {
     /// SDF grid nodes along the longest side of the objects' bounding box (the paper's 64³);
     /// the other sides get the same cell size. 8 ..= 1024. Default `64`.
     pub sdf_nodes: u32,
-    /// Dirt voxel edge divided by the SDF cell edge: `1.0` = same grid, `0.5` = dirt voxels twice
-    /// as fine. Must be > 0. Default `1.0`.
-    pub dirt_voxel_ratio: f32,
+    /// The dirt cell (the edge of a voxel of the sparse dirt store) as a fraction of the
+    /// particle spacing `sph.spacing_m`, independent of the SDF. In `(0, 1]`. Default `0.25`
+    /// (2.5 mm at the default 1 cm spacing).
+    pub dirt_cell_fraction: f32,
+    /// Removed: the dirt cell was `min(SDF cell, h/2) × dirt_voxel_ratio`. A scene that still
+    /// sets it is refused with what to write instead ([`Resolution::dirt_cell_fraction`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dirt_voxel_ratio: Option<f32>,
 }
 
 impl Default for Resolution {
     fn default() -> Self {
         Self {
             sdf_nodes: 64,
-            dirt_voxel_ratio: 1.0,
+            dirt_cell_fraction: 0.25,
+            dirt_voxel_ratio: None,
         }
     }
 }
