@@ -8,7 +8,7 @@
 
 use glam::Vec3;
 
-use crate::volume::DirtVolume;
+use crate::volume::{DirtVolume, Stencil};
 
 /// Most sample points along and across one footprint (bounds the cost of a fast particle).
 const MAX_POINTS_PER_AXIS: usize = 12;
@@ -85,6 +85,32 @@ impl Footprint {
 }
 
 impl DirtVolume {
+    /// Per footprint point: its stored stencil, the weighted dirt of `channel` and the weighted
+    /// surface area there, read with one stencil (the density, the take's shares and the take
+    /// itself all use them; three stencils a point were most of the dirt stage's time).
+    fn point_reads(&self, channel: usize, footprint: &Footprint) -> Vec<(Stencil, f64, f64)> {
+        let area = self.channel_index(crate::AREA_CHANNEL);
+        let dirt = &self.channels[channel].amount_kg;
+        footprint
+            .points
+            .iter()
+            .map(|&(p, _)| {
+                let st = self.stencil(p);
+                let (mut m, mut a) = (0.0, 0.0);
+                for &(i, w) in &st.0[..st.1] {
+                    m += dirt[i] * w;
+                }
+                if let Some(ac) = area {
+                    let data = &self.channels[ac].amount_kg;
+                    for &(i, w) in &st.0[..st.1] {
+                        a += data[i] * w;
+                    }
+                }
+                (st, m, a)
+            })
+            .collect()
+    }
+
     /// Surface density of `channel` over `footprint`, kg/m² (its dirt over its surface area,
     /// both weighted by the footprint; see [`DirtVolume::surface_density_kg_m2`]).
     pub fn footprint_density_kg_m2(&self, channel: usize, footprint: &Footprint) -> f64 {
@@ -92,9 +118,13 @@ impl DirtVolume {
             return 0.0;
         }
         let (mut m, mut a) = (0.0, 0.0);
-        for &(p, g) in &footprint.points {
-            m += g * self.sample(channel, p);
-            a += g * self.area_at(p);
+        for (&(_, g), (_, pm, pa)) in footprint
+            .points
+            .iter()
+            .zip(self.point_reads(channel, footprint))
+        {
+            m += g * pm;
+            a += g * pa;
         }
         let face = f64::from(self.voxel_size_m).powi(2);
         if a > 0.01 * face {
@@ -116,13 +146,18 @@ impl DirtVolume {
         }
         let face = f64::from(self.voxel_size_m).powi(2);
         let has_area = self.channel_index(crate::AREA_CHANNEL).is_some();
+        let reads = self.point_reads(channel, footprint);
         let shares: Vec<f64> = footprint
             .points
             .iter()
-            .map(|&(p, g)| {
-                let m = self.sample(channel, p).max(0.0);
-                let a = if has_area { self.area_at(p) } else { face };
-                if a > 0.01 * face { g * m / a } else { 0.0 }
+            .zip(&reads)
+            .map(|(&(_, g), &(_, m, a))| {
+                let a = if has_area { a } else { face };
+                if a > 0.01 * face {
+                    g * m.max(0.0) / a
+                } else {
+                    0.0
+                }
             })
             .collect();
         let sum: f64 = shares.iter().sum();
@@ -130,8 +165,8 @@ impl DirtVolume {
             return 0.0;
         }
         let mut taken = 0.0;
-        for (&(p, _), share) in footprint.points.iter().zip(&shares) {
-            taken += self.take_at(channel, p, want_kg * share / sum);
+        for ((st, _, _), share) in reads.iter().zip(&shares) {
+            taken += self.take_from(channel, st, want_kg * share / sum);
         }
         taken
     }
@@ -146,7 +181,8 @@ impl DirtVolume {
         let areas: Vec<f64> = footprint
             .points
             .iter()
-            .map(|&(p, g)| g * self.area_at(p))
+            .zip(self.point_reads(channel, footprint))
+            .map(|(&(_, g), (_, _, a))| g * a)
             .collect();
         let sum: f64 = areas.iter().sum();
         let weights: Vec<f64> = if sum > 0.0 {

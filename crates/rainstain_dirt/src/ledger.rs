@@ -135,10 +135,13 @@ impl DirtLedger {
 /// conservation error.
 pub fn update_ledger(
     kinds: Res<DirtKinds>,
-    volumes: Query<(Entity, &DirtVolume)>,
+    mut volumes: Query<(Entity, &mut DirtVolume)>,
     carried: Query<&CarriedDirt>,
     mut ledger: ResMut<DirtLedger>,
 ) {
+    for (_, mut v) in &mut volumes {
+        v.refresh_sums();
+    }
     let mut volumes: Vec<(Entity, &DirtVolume)> = volumes.iter().collect();
     volumes.sort_by_key(|(e, _)| *e);
     let mut carried_kg = [0.0f64; crate::kinds::MAX_DIRT_KINDS];

@@ -43,6 +43,7 @@
 //! assert!(world.resource::<DirtLedger>().check(1e-6).is_ok());
 //! ```
 
+mod brick_sums;
 mod bricks;
 mod carried;
 mod contact;

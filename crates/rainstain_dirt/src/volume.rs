@@ -3,35 +3,22 @@
 use bevy_ecs::component::Component;
 use glam::{UVec3, Vec3};
 
+use crate::brick_sums::{BrickSums, block_sum};
 use crate::bricks::Bricks;
 pub use crate::bricks::{BRICK, BRICK_VOXELS};
 
 /// Voxels per parallel block of [`sum_kg`]: fixed, so the sum does not depend on the threads.
 const SUM_BLOCK: usize = 1 << 15;
 
-/// The sum of a channel's amounts, in the same order whatever the thread count: fixed blocks
-/// summed in parallel, each over eight interleaved lanes (the ledger recounts every voxel every
-/// step; one running sum was a fifth of a facade run's time, latency-bound on its additions),
-/// the blocks' sums then added in order.
+/// The sum of `values`, in the same order whatever the thread count: fixed blocks summed in
+/// parallel, each over eight interleaved lanes, the blocks' sums then added in order. The
+/// store's totals are this over the bricks' sums ([`DirtVolume::total_kg`]).
 pub fn sum_kg(values: &[f64]) -> f64 {
     use rayon::prelude::*;
-    fn block(v: &[f64]) -> f64 {
-        let mut lanes = [0.0f64; 8];
-        let chunks = v.chunks_exact(8);
-        let rest: f64 = chunks.remainder().iter().sum();
-        for c in chunks {
-            for (l, x) in lanes.iter_mut().zip(c) {
-                *l += x;
-            }
-        }
-        ((lanes[0] + lanes[4]) + (lanes[1] + lanes[5]))
-            + ((lanes[2] + lanes[6]) + (lanes[3] + lanes[7]))
-            + rest
-    }
     if values.len() <= SUM_BLOCK {
-        return block(values);
+        return block_sum(values);
     }
-    let sums: Vec<f64> = values.par_chunks(SUM_BLOCK).map(block).collect();
+    let sums: Vec<f64> = values.par_chunks(SUM_BLOCK).map(block_sum).collect();
     sums.iter().sum()
 }
 
@@ -59,7 +46,7 @@ impl DirtChannel {
 /// Only bricks of [`BRICK`]³ voxels that something was written to are stored (the surface
 /// band: the area channel is splatted first, from the surface samples); a voxel outside them
 /// reads 0. Amounts are f64 so that conservation accounting holds to 1e-6 over long runs.
-#[derive(Component, Clone, Debug, PartialEq)]
+#[derive(Component, Clone, Debug)]
 pub struct DirtVolume {
     /// The corner of voxel (0, 0, 0), metres.
     pub origin: Vec3,
@@ -69,10 +56,20 @@ pub struct DirtVolume {
     pub dims: UVec3,
     bricks: Bricks,
     pub(crate) channels: Vec<DirtChannel>,
+    /// Each brick's sums, for the ledger's recount (a cache: not part of the store's value).
+    sums: BrickSums,
+}
+
+impl PartialEq for DirtVolume {
+    fn eq(&self, o: &Self) -> bool {
+        (self.origin, self.voxel_size_m, self.dims) == (o.origin, o.voxel_size_m, o.dims)
+            && self.bricks == o.bricks
+            && self.channels == o.channels
+    }
 }
 
 /// A stencil: up to eight stored voxels (storage index, weight), unallocated corners left out.
-type Stencil = ([(usize, f64); 8], usize);
+pub(crate) type Stencil = ([(usize, f64); 8], usize);
 
 impl DirtVolume {
     /// An empty volume (no channels, no bricks) covering `[min, max]` with cubic voxels of
@@ -86,6 +83,7 @@ impl DirtVolume {
             dims,
             bricks: Bricks::new(dims),
             channels: Vec::new(),
+            sums: BrickSums::default(),
         }
     }
 
@@ -116,6 +114,7 @@ impl DirtVolume {
             origin,
             voxel_size_m,
             dims,
+            sums: BrickSums::new(out.len(), bricks.len()),
             bricks,
             channels: out,
         })
@@ -162,6 +161,7 @@ impl DirtVolume {
         }
         if let Some(s) = self.slot_or_allocate(v) {
             self.channels[channel].amount_kg[s] = kg;
+            self.sums.mark(s);
         }
     }
 
@@ -183,6 +183,7 @@ impl DirtVolume {
             for c in &mut self.channels {
                 c.amount_kg.resize(c.amount_kg.len() + BRICK_VOXELS, 0.0);
             }
+            self.sums.add_brick();
         }
         Some(s)
     }
@@ -196,6 +197,7 @@ impl DirtVolume {
             name: name.to_string(),
             amount_kg: vec![0.0; self.bricks.len() * BRICK_VOXELS],
         });
+        self.sums.add_channel();
         self.channels.len() - 1
     }
 
@@ -219,11 +221,20 @@ impl DirtVolume {
             + self.bricks.memory_bytes()
     }
 
-    /// Total amount in a channel, kilograms (over the stored bricks, in storage order).
+    /// Total amount in a channel, kilograms: each stored brick's sum (kept from the last
+    /// [`DirtVolume::refresh_sums`] for bricks not written since), summed in storage order,
+    /// so the result does not depend on the threads nor on when sums were refreshed.
     pub fn total_kg(&self, channel: usize) -> f64 {
         self.channels
             .get(channel)
-            .map_or(0.0, |c| sum_kg(&c.amount_kg))
+            .map_or(0.0, |c| self.sums.total(channel, &c.amount_kg))
+    }
+
+    /// Takes the sums of the bricks written since the last call (the ledger calls it every
+    /// step, so [`DirtVolume::total_kg`] reads the store's bricks written in that step only).
+    pub fn refresh_sums(&mut self) {
+        let data: Vec<&[f64]> = self.channels.iter().map(|c| &c.amount_kg[..]).collect();
+        self.sums.refresh(&data);
     }
 
     /// The eight voxels around `p` (clamped to the grid) and their trilinear weights.
@@ -250,7 +261,7 @@ impl DirtVolume {
 
     /// The stored voxels of the trilinear stencil at `p` and their weights (corners whose
     /// brick is not allocated hold nothing and are left out). Used to sample and to take.
-    fn stencil(&self, p: Vec3) -> Stencil {
+    pub(crate) fn stencil(&self, p: Vec3) -> Stencil {
         let mut out = [(0usize, 0f64); 8];
         let mut n = 0;
         for (c, w) in self.corners(p) {
@@ -383,6 +394,7 @@ impl DirtVolume {
         }
         for &(i, w) in &st[..n] {
             data[i] += kg * (w.max(0.0) / wsum);
+            self.sums.mark(i);
         }
         kg
     }
@@ -397,18 +409,25 @@ impl DirtVolume {
         {
             return 0.0;
         }
-        let (st, n) = self.stencil(p);
+        let st = self.stencil(p);
+        self.take_from(channel, &st, want_kg)
+    }
+
+    /// [`DirtVolume::take_at`] over a stencil already read (a valid channel and amount).
+    pub(crate) fn take_from(&mut self, channel: usize, st: &Stencil, want_kg: f64) -> f64 {
+        let (st, n) = st;
         let data = &mut self.channels[channel].amount_kg;
-        let available: f64 = st[..n].iter().map(|&(i, w)| w * data[i].max(0.0)).sum();
-        if available <= 0.0 {
+        let available: f64 = st[..*n].iter().map(|&(i, w)| w * data[i].max(0.0)).sum();
+        if !(available > 0.0 && want_kg > 0.0) {
             return 0.0;
         }
         let f = (want_kg / available).min(1.0);
         let mut taken = 0.0;
-        for &(i, w) in &st[..n] {
+        for &(i, w) in &st[..*n] {
             let before = data[i];
             let part = (f * w * before.max(0.0)).min(before.max(0.0));
             data[i] = before - part;
+            self.sums.mark(i);
             // Count what actually left the voxel (after rounding), so the books balance.
             taken += before - data[i];
         }
@@ -428,6 +447,7 @@ impl DirtVolume {
     pub fn splat_surface_area(&mut self, samples: impl IntoIterator<Item = (Vec3, f64)>) -> f64 {
         let a = self.ensure_channel(AREA_CHANNEL);
         self.channels[a].amount_kg.fill(0.0);
+        self.sums.mark_all();
         samples
             .into_iter()
             .map(|(p, area)| self.deposit_at(a, p, area))
@@ -494,6 +514,27 @@ mod tests {
         assert_eq!(one.to_bits(), fast.to_bits());
         assert_eq!(sum_kg(&[]), 0.0);
         assert_eq!(sum_kg(&[1.5, 2.0, 3.0]), 6.5);
+    }
+
+    #[test]
+    fn totals_do_not_depend_on_when_the_brick_sums_were_refreshed() {
+        let (mut v, c) = volume();
+        for i in 0..500 {
+            let p = Vec3::new(i as f32 * 0.002, 0.5, 0.3 + (i % 9) as f32 * 0.05);
+            v.deposit_at(c, p, 1e-6 * (1 + i % 3) as f64);
+        }
+        let fresh = v.total_kg(c);
+        v.refresh_sums();
+        assert_eq!(v.total_kg(c).to_bits(), fresh.to_bits());
+        // A take after the refresh: the written bricks are summed again, the rest kept.
+        v.take_at(c, Vec3::new(0.1, 0.5, 0.3), 1e-6);
+        let after = v.total_kg(c);
+        let mut w = v.clone();
+        w.refresh_sums();
+        assert_eq!(w.total_kg(c).to_bits(), after.to_bits());
+        let naive: f64 = v.channels()[c].stored_kg().iter().sum();
+        assert!((after - naive).abs() < 1e-15, "{after} vs {naive}");
+        assert!(v.bricks().len() > 1);
     }
 
     #[test]
