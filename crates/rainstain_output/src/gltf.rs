@@ -1,7 +1,7 @@
 //! Binary glTF 2.0 (`.glb`) export of dirty meshes, compact and validator-clean.
 //!
 //! One buffer; per object one mesh, one node and one material. The primitive has `POSITION`,
-//! `NORMAL` (the welded mesh's smooth normals), `TEXCOORD_0` when the mesh has UVs (flipped to
+//! `NORMAL` (the welded mesh's smooth normals, equal on both sides of a UV seam), `TEXCOORD_0` when the mesh has UVs (flipped to
 //! glTF's top-left origin), `COLOR_0` as normalized unsigned shorts (linear RGBA) when no
 //! colour texture is given, each dirt channel as an application-specific float attribute
 //! `_DIRT_<NAME>` (kg/m², glTF reserves the leading underscore for such attributes), and
@@ -22,6 +22,7 @@ use serde_json::{Value, json};
 
 use crate::atomic::{atomic_write, io_at};
 use crate::image::srgb_to_linear;
+use crate::weld::{DEFAULT_CREASE_DEG, seamless_vertex_normals};
 use crate::{OutputError, VertexChannel};
 
 /// A PNG image to embed, with the name it gets in the file.
@@ -164,12 +165,8 @@ pub fn encode_glb(objects: &[GlbObject<'_>]) -> Result<Vec<u8>, OutputError> {
             .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(l, h), &p| {
                 (l.min(p), h.max(p))
             });
-        // glTF requires unit normals; a vertex of degenerate faces only has none: give it +y.
-        let normals: Vec<Vec3> = m
-            .vertex_normals()
-            .into_iter()
-            .map(|v| if v == Vec3::ZERO { Vec3::Y } else { v })
-            .collect();
+        // The normals of the welded topology, the same on both sides of a UV seam.
+        let normals = seamless_vertex_normals(m, DEFAULT_CREASE_DEG);
         let pos = b.accessor(&vec3_bytes(&m.positions), n, "VEC3", FLOAT, ARRAY_BUFFER);
         b.accessors[pos]["min"] = json!(lo.to_array());
         b.accessors[pos]["max"] = json!(hi.to_array());

@@ -102,4 +102,6 @@ pub use volume_io::{
     VOLUME_BYTE_ORDER, VOLUME_FORMAT, VOLUME_FORMAT_VERSION, VolumeError, VolumeHeader,
     read_volume, write_volume,
 };
-pub use weld::{DEFAULT_CREASE_DEG, corner_normals, open_edge_count, weld_for_export};
+pub use weld::{
+    DEFAULT_CREASE_DEG, corner_normals, open_edge_count, seamless_vertex_normals, weld_for_export,
+};

@@ -102,6 +102,22 @@ pub fn corner_normals(mesh: &TriMesh, crease_deg: f32) -> Vec<[Vec3; 3]> {
         .collect()
 }
 
+/// One normal per vertex of `mesh` for export: the smooth normal of its position and smoothing
+/// group ([`corner_normals`]), so the copies of a vertex on the two sides of a UV seam get the
+/// same normal and an engine shows no seam. A vertex no triangle uses gets +y.
+pub fn seamless_vertex_normals(mesh: &TriMesh, crease_deg: f32) -> Vec<Vec3> {
+    let mut out = vec![Vec3::ZERO; mesh.positions.len()];
+    for (tri, normals) in mesh.triangles.iter().zip(corner_normals(mesh, crease_deg)) {
+        for (&v, n) in tri.iter().zip(normals) {
+            out[v as usize] = n;
+        }
+    }
+    // glTF requires unit normals; a vertex of degenerate faces only has none.
+    out.into_iter()
+        .map(|n| if n == Vec3::ZERO { Vec3::Y } else { n })
+        .collect()
+}
+
 /// Undirected edges used by exactly one triangle once vertices are welded by position:
 /// 0 for a watertight surface, whatever its UV seams and creases.
 pub fn open_edge_count(mesh: &TriMesh) -> usize {
@@ -156,6 +172,60 @@ mod tests {
             assert!(p.normalize().dot(n) > 0.99);
         }
         assert_eq!(open_edge_count(&welded), 0);
+    }
+
+    #[test]
+    fn the_two_sides_of_a_uv_seam_get_one_normal() {
+        // A sphere cut open along its 0/1 meridian in UV: the welded mesh keeps two vertices
+        // per seam point (different u), and each side's own normal would see half the faces.
+        let mut sphere = uv_sphere(Vec3::ZERO, 1.0, 16);
+        let uvs: Vec<Vec2> = sphere
+            .positions
+            .iter()
+            .map(|p| {
+                Vec2::new(
+                    0.5 + p.z.atan2(p.x) / std::f32::consts::TAU,
+                    0.5 + 0.5 * p.y,
+                )
+            })
+            .collect();
+        sphere.uvs = Some(uvs);
+        let mut soup = unshared(&sphere);
+        // Corners of faces that straddle the seam take u + 1 on the far side, as an unwrap does.
+        for t in 0..soup.triangles.len() {
+            let tri = soup.triangles[t];
+            let u = soup.uvs.as_mut().unwrap();
+            let us = tri.map(|i| u[i as usize].x);
+            let (lo, hi) = (
+                us.iter().cloned().fold(1.0, f32::min),
+                us.iter().cloned().fold(0.0, f32::max),
+            );
+            if hi - lo > 0.5 {
+                for i in tri {
+                    if u[i as usize].x < 0.5 {
+                        u[i as usize].x += 1.0;
+                    }
+                }
+            }
+        }
+        let welded = weld_for_export(&soup, DEFAULT_CREASE_DEG);
+        assert!(
+            welded.positions.len() > sphere.positions.len(),
+            "the seam splits vertices"
+        );
+        let per_chart = welded.vertex_normals();
+        let seamless = seamless_vertex_normals(&welded, DEFAULT_CREASE_DEG);
+        let worst = |n: &[Vec3]| {
+            welded
+                .positions
+                .iter()
+                .zip(n)
+                .map(|(p, n)| p.normalize().dot(*n))
+                .fold(1.0f32, f32::min)
+        };
+        // Each side alone leans away from the seam; both together point outwards.
+        assert!(worst(&per_chart) < 0.99, "{}", worst(&per_chart));
+        assert!(worst(&seamless) > 0.995, "{}", worst(&seamless));
     }
 
     #[test]
