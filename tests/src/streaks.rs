@@ -19,6 +19,15 @@ fn drip_band_m(scene: &Scene) -> f32 {
     scene.sph.spacing_m
 }
 
+/// The windows end this far above the ledge or ground below them, three particle spacings:
+/// the drops falling down the wall land there and splash back, and the water pooling in the
+/// corner dries there, a band along the foot that is not the sill's streaks (measured on the
+/// default facade at a 5 mm SDF: it ran across the whole window, 2–3 cm high, and held the
+/// lower floor's figure under 1 while the streaks above it were plainly vertical).
+fn foot_band_m(scene: &Scene) -> f32 {
+    3.0 * scene.sph.spacing_m
+}
+
 /// A window below one sill, on the face of object `object` (index into `scene.objects`).
 #[derive(Clone, Debug)]
 pub struct SillWindow {
@@ -32,7 +41,7 @@ pub struct SillWindow {
 
 /// The windows below the sills of `scene`, each from one particle spacing under the sill (its
 /// drip band) down: every sill of an untransformed `Facade` (the wall face z = 0, the sill's
-/// width, down to the ledge or ground below, at most [`BELOW_SILL_M`]), and every object named `sill*` in front of an untransformed `Box` named
+/// width, down to the ledge or ground below less its foot band, at most [`BELOW_SILL_M`]), and every object named `sill*` in front of an untransformed `Box` named
 /// `wall` (on the wall's front face, below the bounds of the sill's mesh in `meshes`, the
 /// scene's object meshes).
 pub fn sill_windows(scene: &Scene, meshes: &[TriMesh]) -> Vec<SillWindow> {
@@ -57,7 +66,7 @@ pub fn sill_windows(scene: &Scene, meshes: &[TriMesh]) -> Vec<SillWindow> {
                         .map(|l| l.max.y)
                         .filter(|&y| y < under)
                         .fold(0.0f32, f32::max);
-                    let height = BELOW_SILL_M.min(under - floor - 0.01);
+                    let height = BELOW_SILL_M.min(under - floor - foot_band_m(scene));
                     out.push(SillWindow {
                         name: sill.name.clone(),
                         object: i,
@@ -78,7 +87,7 @@ pub fn sill_windows(scene: &Scene, meshes: &[TriMesh]) -> Vec<SillWindow> {
                 };
                 let (lo, hi) = mesh.bounds();
                 let under = lo.y - drip_band_m(scene);
-                let height = BELOW_SILL_M.min(under - wb.min[1]);
+                let height = BELOW_SILL_M.min(under - wb.min[1] - foot_band_m(scene));
                 out.push(SillWindow {
                     name: o.name.clone(),
                     object: w,
