@@ -7,10 +7,10 @@ use rainstain_dirt::DirtVolume;
 use rainstain_mesh::TriMesh;
 use rainstain_output::{
     BakeOptions, Camera, DEFAULT_CREASE_DEG, DirtField, DirtPalette, Drawable, GlbImage, GlbObject,
-    OutputError, Paint, RenderOptions, RgbImage, Texture, UvBake, VertexChannel, auto_uvs, bake_uv,
-    encode_mask_exr, encode_mask_png, encode_png, mask_mapping, render_drawables,
-    sample_vertex_dirt, weld_for_export, write_atomically, write_glb, write_mesh_obj,
-    write_mesh_ply, write_volume,
+    GlbOptions, OutputError, Paint, RenderOptions, RgbImage, Texture, UvBake, VertexChannel,
+    auto_uvs, bake_uv, encode_mask_exr, encode_mask_png, encode_png, mask_mapping,
+    render_drawables, sample_vertex_dirt, weld_for_export, write_atomically, write_glb_with,
+    write_mesh_obj, write_mesh_ply, write_volume,
 };
 use rainstain_scene::Scene;
 
@@ -418,7 +418,10 @@ pub fn write_outputs(
             )
             .collect();
         let path = dir.join("dirt.glb");
-        write_glb(&path, &objects)?;
+        let options = GlbOptions {
+            quantized: o.glb_quantized,
+        };
+        write_glb_with(&path, &objects, &options)?;
         written.push(path);
     }
     Ok(written)

@@ -151,6 +151,43 @@ fn the_default_facade_exports_its_own_topology_compactly() {
 }
 
 #[test]
+fn the_quantized_facade_is_smaller_and_valid() {
+    let mut scene = Scene::default_scene();
+    scene.outputs.png = false;
+    scene.outputs.texture_px = 512;
+    let mesh = object_meshes(&scene).unwrap().remove(0);
+    let plain = tempfile::tempdir().unwrap();
+    write(&scene, &mesh, plain.path());
+    scene.outputs.glb_quantized = true;
+    let dir = tempfile::tempdir().unwrap();
+    write(&scene, &mesh, dir.path());
+    let glb = dir.path().join("dirt.glb");
+    let bytes = std::fs::read(&glb).unwrap();
+    // The gltf crate (1.4) refuses a required extension it does not know: read it unvalidated.
+    let g = gltf::Gltf::from_slice_without_validation(&bytes).unwrap();
+    let q = g.blob.as_ref().unwrap().len();
+    let full = gltf::Gltf::from_slice(&std::fs::read(plain.path().join("dirt.glb")).unwrap())
+        .unwrap()
+        .blob
+        .unwrap()
+        .len();
+    eprintln!("facade binary chunk: {full} bytes, {q} quantized");
+    assert!(q < full, "{q} vs {full}");
+    assert!(
+        g.extensions_required()
+            .any(|e| e == "KHR_mesh_quantization")
+    );
+    let prim = g.meshes().next().unwrap().primitives().next().unwrap();
+    let pos = prim.get(&gltf::Semantic::Positions).unwrap();
+    assert_eq!(pos.data_type(), gltf::accessor::DataType::U16);
+    if let Some(report) = khronos_validator(&glb) {
+        eprintln!("{report}");
+        assert_eq!(report["errors"], 0, "{report}");
+        assert_eq!(report["warnings"], 0, "{report}");
+    }
+}
+
+#[test]
 fn the_dense_remesh_is_watertight_where_the_input_is() {
     let mut scene = Scene::default_scene();
     scene.outputs.dense_mesh = true;

@@ -12,15 +12,21 @@
 //! twice). The linear masks are embedded too and named from the material's `extras`:
 //! `{"rainstain_masks": {"<channel>": <texture index>}}`, as glTF has no material slot for
 //! them. The material is non-metallic and rough.
+//!
+//! With [`GlbOptions::quantized`] the geometry is written in `KHR_mesh_quantization`'s integer
+//! forms (listed as required): positions as 16-bit integers whose step and origin the node's
+//! uniform `scale` and `translation` carry, normals as normalized 16-bit, UVs in 0..1 as
+//! normalized 16-bit.
 
 use std::io::Write;
 use std::path::Path;
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use rainstain_mesh::TriMesh;
 use serde_json::{Value, json};
 
 use crate::atomic::{atomic_write, io_at};
+use crate::gltf_quantize as quantize;
 use crate::image::srgb_to_linear;
 use crate::weld::{DEFAULT_CREASE_DEG, seamless_vertex_normals};
 use crate::{OutputError, VertexChannel};
@@ -55,6 +61,7 @@ const GLB_MAGIC: u32 = 0x4654_6C67; // "glTF"
 const CHUNK_JSON: u32 = 0x4E4F_534A; // "JSON"
 const CHUNK_BIN: u32 = 0x004E_4942; // "BIN\0"
 const FLOAT: u32 = 5126;
+const SHORT: u32 = 5122;
 const UNSIGNED_SHORT: u32 = 5123;
 const UNSIGNED_INT: u32 = 5125;
 const ARRAY_BUFFER: u32 = 34962;
@@ -63,9 +70,26 @@ const LINEAR: u32 = 9729;
 const LINEAR_MIPMAP_LINEAR: u32 = 9987;
 const CLAMP_TO_EDGE: u32 = 33071;
 
+/// How a GLB is written.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct GlbOptions {
+    /// Geometry in `KHR_mesh_quantization`'s integer forms (see the module docs); half the
+    /// vertex bytes. Readers without the extension refuse such a file (it is required).
+    pub quantized: bool,
+}
+
 /// Writes `objects` as one binary glTF 2.0 file, atomically.
 pub fn write_glb(path: &Path, objects: &[GlbObject<'_>]) -> Result<(), OutputError> {
-    let bytes = encode_glb(objects).map_err(|e| e.at(path))?;
+    write_glb_with(path, objects, &GlbOptions::default())
+}
+
+/// [`write_glb`] with options.
+pub fn write_glb_with(
+    path: &Path,
+    objects: &[GlbObject<'_>],
+    options: &GlbOptions,
+) -> Result<(), OutputError> {
+    let bytes = encode_glb_with(objects, options).map_err(|e| e.at(path))?;
     atomic_write(path, |w| w.write_all(&bytes).map_err(io_at(path)))
 }
 
@@ -98,6 +122,14 @@ impl Builder {
         self.accessors
             .push(json!({"bufferView": view, "componentType": comp, "count": count, "type": ty}));
         self.accessors.len() - 1
+    }
+
+    /// A vertex accessor over padded elements `stride` bytes apart (quantized data).
+    fn strided(&mut self, bytes: &[u8], count: usize, ty: &str, comp: u32, stride: usize) -> usize {
+        let a = self.accessor(bytes, count, ty, comp, ARRAY_BUFFER);
+        let view = self.accessors[a]["bufferView"].as_u64().unwrap_or(0) as usize;
+        self.views[view]["byteStride"] = json!(stride);
+        a
     }
 
     /// Embeds a PNG as image and texture (sampler 0); returns the texture index.
@@ -147,6 +179,14 @@ fn check(k: usize, o: &GlbObject<'_>) -> Result<(), OutputError> {
 
 /// Encodes `objects` as binary glTF 2.0 in memory.
 pub fn encode_glb(objects: &[GlbObject<'_>]) -> Result<Vec<u8>, OutputError> {
+    encode_glb_with(objects, &GlbOptions::default())
+}
+
+/// [`encode_glb`] with options.
+pub fn encode_glb_with(
+    objects: &[GlbObject<'_>],
+    options: &GlbOptions,
+) -> Result<Vec<u8>, OutputError> {
     if objects.is_empty() {
         return Err(OutputError::Invalid("no objects to export".into()));
     }
@@ -167,19 +207,50 @@ pub fn encode_glb(objects: &[GlbObject<'_>]) -> Result<Vec<u8>, OutputError> {
             });
         // The normals of the welded topology, the same on both sides of a UV seam.
         let normals = seamless_vertex_normals(m, DEFAULT_CREASE_DEG);
-        let pos = b.accessor(&vec3_bytes(&m.positions), n, "VEC3", FLOAT, ARRAY_BUFFER);
-        b.accessors[pos]["min"] = json!(lo.to_array());
-        b.accessors[pos]["max"] = json!(hi.to_array());
-        let nor = b.accessor(&vec3_bytes(&normals), n, "VEC3", FLOAT, ARRAY_BUFFER);
+        let mut node = json!({});
+        let (pos, nor) = if options.quantized {
+            let q = quantize::positions(&m.positions, lo, hi);
+            let pos = b.strided(&q.bytes, n, "VEC3", UNSIGNED_SHORT, quantize::STRIDE_3X16);
+            b.accessors[pos]["min"] = json!(q.min);
+            b.accessors[pos]["max"] = json!(q.max);
+            node["translation"] = json!(q.translation.to_array());
+            node["scale"] = json!([q.scale, q.scale, q.scale]);
+            let nor = b.strided(
+                &quantize::normals(&normals),
+                n,
+                "VEC3",
+                SHORT,
+                quantize::STRIDE_3X16,
+            );
+            b.accessors[nor]["normalized"] = json!(true);
+            (pos, nor)
+        } else {
+            let pos = b.accessor(&vec3_bytes(&m.positions), n, "VEC3", FLOAT, ARRAY_BUFFER);
+            b.accessors[pos]["min"] = json!(lo.to_array());
+            b.accessors[pos]["max"] = json!(hi.to_array());
+            let nor = b.accessor(&vec3_bytes(&normals), n, "VEC3", FLOAT, ARRAY_BUFFER);
+            (pos, nor)
+        };
         let mut attributes = json!({"POSITION": pos, "NORMAL": nor});
         if let Some(uvs) = &m.uvs {
             // OBJ's v = 0 is the bottom of the image, glTF's the top.
-            let flipped: Vec<u8> = uvs
-                .iter()
-                .flat_map(|uv| [uv.x, 1.0 - uv.y])
-                .flat_map(f32::to_le_bytes)
-                .collect();
-            attributes["TEXCOORD_0"] = json!(b.accessor(&flipped, n, "VEC2", FLOAT, ARRAY_BUFFER));
+            let flipped: Vec<Vec2> = uvs.iter().map(|uv| Vec2::new(uv.x, 1.0 - uv.y)).collect();
+            let quantized = options.quantized.then(|| quantize::uvs(&flipped)).flatten();
+            attributes["TEXCOORD_0"] = json!(match quantized {
+                Some(bytes) => {
+                    let a = b.accessor(&bytes, n, "VEC2", UNSIGNED_SHORT, ARRAY_BUFFER);
+                    b.accessors[a]["normalized"] = json!(true);
+                    a
+                }
+                None => {
+                    let bytes: Vec<u8> = flipped
+                        .iter()
+                        .flat_map(|t| [t.x, t.y])
+                        .flat_map(f32::to_le_bytes)
+                        .collect();
+                    b.accessor(&bytes, n, "VEC2", FLOAT, ARRAY_BUFFER)
+                }
+            });
         }
         if o.preview.is_none() {
             let rgba: Vec<u8> = o
@@ -259,7 +330,9 @@ pub fn encode_glb(objects: &[GlbObject<'_>]) -> Result<Vec<u8>, OutputError> {
             "name": name,
             "primitives": [{"attributes": attributes, "indices": ind, "material": k, "mode": 4}]
         }));
-        nodes.push(json!({"name": name, "mesh": k}));
+        node["name"] = json!(name);
+        node["mesh"] = json!(k);
+        nodes.push(node);
     }
 
     let mut doc = json!({
@@ -273,6 +346,10 @@ pub fn encode_glb(objects: &[GlbObject<'_>]) -> Result<Vec<u8>, OutputError> {
         "bufferViews": b.views,
         "accessors": b.accessors,
     });
+    if options.quantized {
+        doc["extensionsUsed"] = json!(["KHR_mesh_quantization"]);
+        doc["extensionsRequired"] = json!(["KHR_mesh_quantization"]);
+    }
     if !b.textures.is_empty() {
         doc["images"] = json!(b.images);
         doc["textures"] = json!(b.textures);
@@ -412,6 +489,68 @@ mod tests {
         assert!(prim.get(&::gltf::Semantic::Colors(0)).is_none());
         let extras: Value = serde_json::from_str(mat.extras().as_ref().unwrap().get()).unwrap();
         assert_eq!(extras["rainstain_masks"]["insoluble"], 1);
+    }
+
+    #[test]
+    fn quantized_geometry_comes_back_within_half_a_step() {
+        let m = tri(true);
+        let cols = vec![Vec3::new(1.0, 0.5, 0.25); 3];
+        let o = GlbObject {
+            mesh: &m,
+            colours: &cols,
+            channels: &[],
+            preview: None,
+            masks: &[],
+        };
+        let plain = encode_glb(&[o]).unwrap();
+        let bytes = encode_glb_with(&[o], &GlbOptions { quantized: true }).unwrap();
+        // The gltf crate (1.4) does not know KHR_mesh_quantization: read it unvalidated.
+        let g = gltf::Gltf::from_slice_without_validation(&bytes).unwrap();
+        let full = gltf::Gltf::from_slice(&plain).unwrap();
+        // Vertex data 60 bytes instead of 96 (the colours and indices stay).
+        assert_eq!(
+            full.blob.as_ref().unwrap().len() - g.blob.as_ref().unwrap().len(),
+            36
+        );
+        assert_eq!(
+            g.extensions_required().collect::<Vec<_>>(),
+            ["KHR_mesh_quantization"]
+        );
+        let node = g.nodes().next().unwrap();
+        let (t, _, scale) = node.transform().decomposed();
+        let blob = g.blob.as_deref().unwrap();
+        let prim = g.meshes().next().unwrap().primitives().next().unwrap();
+        let read =
+            |sem: gltf::Semantic, k: usize| -> (gltf::accessor::DataType, bool, Vec<[u8; 2]>) {
+                let a = prim.get(&sem).unwrap();
+                let v = a.view().unwrap();
+                let stride = v.stride().unwrap_or(a.size());
+                let at = v.offset() + a.offset() + k * stride;
+                let e = (0..a.dimensions().multiplicity())
+                    .map(|c| [blob[at + 2 * c], blob[at + 2 * c + 1]])
+                    .collect();
+                (a.data_type(), a.normalized(), e)
+            };
+        for (k, p) in m.positions.iter().enumerate() {
+            let (ty, normalized, e) = read(gltf::Semantic::Positions, k);
+            assert_eq!((ty, normalized), (gltf::accessor::DataType::U16, false));
+            let back = Vec3::from_array(
+                [0, 1, 2].map(|c| u16::from_le_bytes(e[c]) as f32 * scale[c] + t[c]),
+            );
+            assert!(
+                (back - *p).abs().max_element() <= 0.51 * scale[0],
+                "{back} vs {p}"
+            );
+            let (ty, normalized, e) = read(gltf::Semantic::Normals, k);
+            assert_eq!((ty, normalized), (gltf::accessor::DataType::I16, true));
+            let n = Vec3::from_array([0, 1, 2].map(|c| i16::from_le_bytes(e[c]) as f32 / 32767.0));
+            assert!((n.length() - 1.0).abs() < 1e-4, "{n}");
+            let (ty, normalized, e) = read(gltf::Semantic::TexCoords(0), k);
+            assert_eq!((ty, normalized), (gltf::accessor::DataType::U16, true));
+            let uv = m.uvs.as_ref().unwrap()[k];
+            let v = u16::from_le_bytes(e[1]) as f32 / 65535.0;
+            assert!((v - (1.0 - uv.y)).abs() < 1e-4);
+        }
     }
 
     #[test]

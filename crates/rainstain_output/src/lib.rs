@@ -59,6 +59,7 @@ mod camera;
 mod error;
 mod font;
 mod gltf;
+mod gltf_quantize;
 mod image;
 mod masks;
 mod obj;
@@ -78,7 +79,10 @@ pub use atomic::{atomic_write, write_atomically};
 pub use camera::{Camera, DEFAULT_FOV_Y_DEG};
 pub use error::OutputError;
 pub use font::{GLYPH_PX, draw_text, text_size};
-pub use gltf::{GlbImage, GlbObject, encode_glb, gltf_attribute_name, write_glb};
+pub use gltf::{
+    GlbImage, GlbObject, GlbOptions, encode_glb, encode_glb_with, gltf_attribute_name, write_glb,
+    write_glb_with,
+};
 pub use image::RgbImage;
 pub use masks::{MaskMapping, encode_mask_exr, encode_mask_png, mask_mapping};
 pub use obj::write_mesh_obj;

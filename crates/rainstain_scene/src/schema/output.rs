@@ -56,6 +56,11 @@ pub struct Outputs {
     /// Export a dense remesh (every edge split down to the dirt voxel size, watertight where
     /// the input is) instead of the input's own topology. Default `false`.
     pub dense_mesh: bool,
+    /// Quantize the GLB's geometry (`KHR_mesh_quantization`): positions as 16-bit integers
+    /// with the scale in the node, normals as 8-bit, UVs as 16-bit; the vertex data shrink by
+    /// half (the textures, most of a file, stay as they are). Blender and the common engines
+    /// read it; a reader without the extension refuses the file. Default `false`.
+    pub glb_quantized: bool,
     /// The raw dirt volume (3-D texture). Default `true`.
     pub volume: bool,
     /// `stats.json`: timings, particle counts, dirt conservation. Default `true`.
@@ -81,6 +86,7 @@ impl Default for Outputs {
             uv_texture: true,
             texture_px: 2048,
             dense_mesh: false,
+            glb_quantized: false,
             volume: true,
             stats: true,
             particles_every_steps: None,
