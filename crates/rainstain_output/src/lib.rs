@@ -16,6 +16,17 @@
 //!   linear), [`encode_mask_exr`] (kg/m²) and [`mask_mapping`] (the sidecar).
 //! - [`write_volume`] / [`read_volume`]: the dirt volume as a RON header plus raw f64 data.
 //!
+//! # Where to add an output format
+//!
+//! A writer here, in its own file, that encodes in memory and writes through
+//! [`write_atomically`] (or [`atomic_write`]) so a failed run leaves no partial file, and whose
+//! errors name the file ([`OutputError::at`]); it reads dirt only through [`DirtField`] /
+//! [`surface_density_kg_m2`] (kg/m²), as the renderer and the bakes do. It is called from the
+//! facade's `rainstain::export::write_outputs` (end outputs; each path it writes goes into
+//! stats.json's `files`) or `rainstain::run::OutputPlan` (outputs during the run), with its
+//! switch in the scene's `outputs` section (`rainstain_scene::Outputs`, documented in
+//! `scenes/reference.ron`). Example: [`write_glb_with`] and `outputs.glb_quantized`.
+//!
 //! Every file is written through [`atomic_write`]: a temporary file in the same directory,
 //! synced and renamed, so an interrupted run never leaves a truncated output. Errors name the
 //! file ([`OutputError`], [`VolumeError`]); bad input is an error, never a panic.
