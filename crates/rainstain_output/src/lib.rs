@@ -16,6 +16,17 @@
 //!   linear), [`encode_mask_exr`] (kg/m²) and [`mask_mapping`] (the sidecar).
 //! - [`write_volume`] / [`read_volume`]: the dirt volume as a RON header plus raw f64 data.
 //!
+//! # Where to add an output format
+//!
+//! A writer here, in its own file, that encodes in memory and writes through
+//! [`write_atomically`] (or [`atomic_write`]) so a failed run leaves no partial file, and whose
+//! errors name the file ([`OutputError::at`]); it reads dirt only through [`DirtField`] /
+//! [`surface_density_kg_m2`] (kg/m²), as the renderer and the bakes do. It is called from the
+//! facade's `rainstain::export::write_outputs` (end outputs; each path it writes goes into
+//! stats.json's `files`) or `rainstain::run::OutputPlan` (outputs during the run), with its
+//! switch in the scene's `outputs` section (`rainstain_scene::Outputs`, documented in
+//! `scenes/reference.ron`). Example: [`write_glb_with`] and `outputs.glb_quantized`.
+//!
 //! Every file is written through [`atomic_write`]: a temporary file in the same directory,
 //! synced and renamed, so an interrupted run never leaves a truncated output. Errors name the
 //! file ([`OutputError`], [`VolumeError`]); bad input is an error, never a panic.
@@ -59,6 +70,7 @@ mod camera;
 mod error;
 mod font;
 mod gltf;
+mod gltf_quantize;
 mod image;
 mod masks;
 mod obj;
@@ -78,7 +90,10 @@ pub use atomic::{atomic_write, write_atomically};
 pub use camera::{Camera, DEFAULT_FOV_Y_DEG};
 pub use error::OutputError;
 pub use font::{GLYPH_PX, draw_text, text_size};
-pub use gltf::{GlbImage, GlbObject, encode_glb, gltf_attribute_name, write_glb};
+pub use gltf::{
+    GlbImage, GlbObject, GlbOptions, encode_glb, encode_glb_with, gltf_attribute_name, write_glb,
+    write_glb_with,
+};
 pub use image::RgbImage;
 pub use masks::{MaskMapping, encode_mask_exr, encode_mask_png, mask_mapping};
 pub use obj::write_mesh_obj;
@@ -102,4 +117,6 @@ pub use volume_io::{
     VOLUME_BYTE_ORDER, VOLUME_FORMAT, VOLUME_FORMAT_VERSION, VolumeError, VolumeHeader,
     read_volume, write_volume,
 };
-pub use weld::{DEFAULT_CREASE_DEG, corner_normals, open_edge_count, weld_for_export};
+pub use weld::{
+    DEFAULT_CREASE_DEG, corner_normals, open_edge_count, seamless_vertex_normals, weld_for_export,
+};
