@@ -74,11 +74,22 @@ fn run_settings() {
         "got 1.5",
     );
     accepts(&["resolution.dirt_cell_fraction=0.125"]);
-    rejects(
-        &["resolution.dirt_voxel_ratio=1"],
-        "resolution.dirt_voxel_ratio",
-        "dirt_cell_fraction",
+    // The removed field: refused in a scene file with what to write instead, and `--set`
+    // lists the field that replaced it.
+    let mut old = Scene::default_scene();
+    old.resolution.dirt_voxel_ratio = Some(1.0);
+    let e = old.validate().err().unwrap_or_default();
+    assert!(
+        e.iter().any(|e| {
+            let s = e.to_string();
+            s.contains("resolution.dirt_voxel_ratio") && s.contains("dirt_cell_fraction: F")
+        }),
+        "{e:?}"
     );
+    let set = Scene::default_scene()
+        .apply_override("resolution.dirt_voxel_ratio=1")
+        .unwrap_err();
+    assert!(set.to_string().contains("dirt_cell_fraction"), "{set}");
     rejects(
         &["ground.height_m=-1"],
         "ground.height_m",
