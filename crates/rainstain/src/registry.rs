@@ -30,7 +30,7 @@ use bevy_app::App;
 use bevy_ecs::component::{Component, Mutable};
 use bevy_ecs::prelude::*;
 use rainstain_emit::{Emitter, EmitterEntity, add_emitter};
-use rainstain_scene::KindParams;
+use rainstain_scene::{DirtModel, EmitterSection, KindParams};
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 
@@ -228,6 +228,30 @@ impl Registry {
     /// The registered dirt model kinds.
     pub fn dirt_model_kinds(&self) -> &[DirtModelKind] {
         &self.dirt_models
+    }
+
+    /// Every registered kind with its defaults, as the scene entries that reach it: a built-in
+    /// kind by its own section (`Rain(...)`: typed, so enum values such as `MmPerHour(50.0)`
+    /// read back), any other as `Plugin(kind: "NAME", params: (...))`, under `emitters:` and
+    /// `dirt:`. The reference for the kinds `scenes/reference.ron` cannot know (an embedding
+    /// app's own); `rainstain kinds` prints it for the standard registry.
+    pub fn describe(&self) -> String {
+        fn entry(name: &str, defaults: &str, built_in: &[&str]) -> String {
+            if built_in.contains(&name) {
+                format!("    {name}{defaults},\n")
+            } else {
+                format!("    Plugin(kind: {name:?}, params: {defaults}),\n")
+            }
+        }
+        let mut out = String::from("emitters: [\n");
+        for k in &self.emitters {
+            out += &entry(k.name, &k.defaults_ron, EmitterSection::VARIANTS);
+        }
+        out += "],\ndirt: [\n";
+        for k in &self.dirt_models {
+            out += &entry(k.name, &k.defaults_ron, DirtModel::VARIANTS);
+        }
+        out + "],\n"
     }
 
     /// The kinds a checkpoint saves, in the order it saves and restores them.

@@ -119,3 +119,45 @@ fn a_dirt_model_listed_twice_is_an_error_naming_the_second() {
     assert_eq!(errors[0].field(), Some("dirt.2"));
     assert!(errors[0].to_string().contains("dirt.0"), "{}", errors[0]);
 }
+
+#[test]
+fn every_entry_that_describe_prints_builds_as_a_scene_entry() {
+    // What `rainstain kinds` prints: each line is a scene entry a user can paste.
+    let text = Registry::standard().describe();
+    let (emitters, dirt) = text.split_once("dirt: [").unwrap();
+    let entries = |block: &str| -> Vec<String> {
+        block
+            .lines()
+            .map(str::trim)
+            .filter(|l| l.ends_with("),"))
+            .map(|l| l.trim_end_matches(',').to_string())
+            .collect()
+    };
+    let emitters = entries(emitters);
+    assert_eq!(
+        emitters.len(),
+        Registry::standard().emitter_kinds().len(),
+        "{text}"
+    );
+    for e in &emitters {
+        let scene = scene_with(e);
+        let mut app = build_app(&scene).unwrap_or_else(|err| panic!("{e}: {err}"));
+        let world = app.world_mut();
+        let n = world
+            .query::<&rainstain::emit::EmitterEntity>()
+            .iter(world)
+            .count();
+        assert_eq!(n, 1, "{e}");
+    }
+    let dirt = entries(dirt);
+    assert_eq!(
+        dirt.len(),
+        Registry::standard().dirt_model_kinds().len(),
+        "{text}"
+    );
+    for d in &dirt {
+        let scene = Scene::from_str(&format!("(duration_s: 0.5, dirt: [{d}])"), "kinds.ron")
+            .unwrap_or_else(|err| panic!("{d}: {err}"));
+        let _app = build_app(&scene).unwrap_or_else(|err| panic!("{d}: {err}"));
+    }
+}

@@ -31,6 +31,9 @@ enum Command {
     Render(render_cmd::RenderArgs),
     /// The benchmarks: dam break (JSON lines), SDF build, boundary methods.
     Bench(bench_cmd::BenchArgs),
+    /// Lists the registered emitter and dirt model kinds with their defaults, as scene entries
+    /// (`Plugin(kind: "NAME", params: (...))`).
+    Kinds,
 }
 
 fn main() -> ExitCode {
@@ -59,6 +62,10 @@ fn main() -> ExitCode {
         Command::Run(args) => run_cmd::run(args, interrupt),
         Command::Render(args) => render_cmd::run(args),
         Command::Bench(args) => bench_cmd::run(args),
+        Command::Kinds => {
+            print!("{}", rainstain::registry::Registry::standard().describe());
+            Ok(())
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
