@@ -40,8 +40,11 @@ use crate::{SdfGrid, TriMesh};
 #[derive(Clone, Debug, PartialEq)]
 pub struct SdfSettings {
     /// Nodes along the longest axis of the grid box (clamped to 4..=1024; 64..256 is
-    /// typical). Memory is 4 bytes per node.
+    /// typical), used when `cell_m` is `None`. Memory is 4 bytes per node.
     pub max_nodes: u32,
+    /// Node spacing, metres: when set it wins over `max_nodes` (each axis gets as many
+    /// nodes as the box needs, at most [`MAX_AXIS_NODES`]; more is an error, not a clamp).
+    pub cell_m: Option<f32>,
     /// Margin added around the mesh bounds on every side, metres. Use at least the SPH
     /// support radius h so particles near the mesh are inside the grid.
     pub margin_m: f32,
@@ -55,12 +58,17 @@ impl Default for SdfSettings {
     fn default() -> Self {
         Self {
             max_nodes: 128,
+            cell_m: None,
             margin_m: 0.05,
             band_cells: 3.0,
             winding_beta: 2.0,
         }
     }
 }
+
+/// The most nodes along one axis when the node spacing is given ([`SdfSettings::cell_m`]):
+/// the build is dense, ~10 bytes per node while it runs.
+pub const MAX_AXIS_NODES: u32 = 2048;
 
 /// Why an SDF could not be built.
 #[derive(Debug, thiserror::Error)]
@@ -123,8 +131,26 @@ impl SdfGrid {
         if !lo.is_finite() || !hi.is_finite() || !ext.is_finite() || ext.max_element() <= 0.0 {
             return Err(bad(format!("box {lo}..{hi}")));
         }
-        let n = s.max_nodes.clamp(4, 1024);
-        let cell = ext.max_element() / (n - 1) as f32;
+        let (cell, n) = match s.cell_m {
+            Some(cell) => {
+                let need = (ext.max_element() / cell).ceil() + 1.0;
+                if !(cell > 0.0 && cell.is_finite()) {
+                    return Err(bad(format!("node spacing {cell} m")));
+                }
+                if !(need <= MAX_AXIS_NODES as f32) {
+                    return Err(bad(format!(
+                        "a node spacing of {cell} m needs {need} nodes along the box's longest \
+                         side ({} m), more than {MAX_AXIS_NODES}",
+                        ext.max_element()
+                    )));
+                }
+                (cell, need as u32)
+            }
+            None => {
+                let n = s.max_nodes.clamp(4, 1024);
+                (ext.max_element() / (n - 1) as f32, n)
+            }
+        };
         if !(cell > 0.0 && cell.is_finite()) {
             return Err(bad(format!("cell size {cell}")));
         }
@@ -160,7 +186,7 @@ impl SdfGrid {
 }
 
 /// Triangles with in-range indices and finite corners (others are skipped, never panic).
-fn valid_triangles(mesh: &TriMesh) -> Vec<[Vec3; 3]> {
+pub(super) fn valid_triangles(mesh: &TriMesh) -> Vec<[Vec3; 3]> {
     let n = mesh.positions.len();
     mesh.triangles
         .iter()

@@ -101,36 +101,59 @@ impl SdfGrid {
         let c101 = v[base + 1 + sz];
         let c011 = v[base + sy + sz];
 
-        let (fx, fy, fz) = (f.x, f.y, f.z);
-        let x00 = c000 + (c100 - c000) * fx;
-        let x10 = c010 + (c110 - c010) * fx;
-        let x01 = c001 + (c101 - c001) * fx;
-        let x11 = c011 + (c111 - c011) * fx;
-        let y0 = x00 + (x10 - x00) * fy;
-        let y1 = x01 + (x11 - x01) * fy;
-        let value = y0 + (y1 - y0) * fz;
-
-        let (gy, gz) = (1.0 - fy, 1.0 - fz);
-        let dx = gy * gz * (c100 - c000)
-            + fy * gz * (c110 - c010)
-            + gy * fz * (c101 - c001)
-            + fy * fz * (c111 - c011);
-        let dy = (1.0 - fz) * (x10 - x00) + fz * (x11 - x01);
-        let dz = y1 - y0;
-        let mut grad = Vec3::new(dx, dy, dz);
-
-        let out = (g - gc) * self.cell_m;
-        let out_len = out.length();
-        let dist = if out_len > 0.0 {
-            // Clamped axes do not change the value any more.
-            let clamped = out.cmpne(Vec3::ZERO);
-            grad = Vec3::select(clamped, Vec3::ZERO, grad).normalize_or_zero() + out / out_len;
-            value + out_len
-        } else {
-            value
-        };
-        (dist, grad.try_normalize().unwrap_or(Vec3::Y))
+        let (value, grad) = trilinear([c000, c100, c010, c110, c001, c101, c011, c111], f);
+        extend_outside(value, grad, g, gc, self.cell_m)
     }
+}
+
+/// Value and (unnormalised) gradient, per cell unit, of the trilinear interpolant of a cell's
+/// corners `[c000, c100, c010, c110, c001, c101, c011, c111]` at fractions `f` in the cell.
+/// Shared by [`SdfGrid`] and [`SparseSdf`](super::SparseSdf) so both answer bit for bit alike.
+#[inline(always)]
+pub(super) fn trilinear(c: [f32; 8], f: Vec3) -> (f32, Vec3) {
+    let [c000, c100, c010, c110, c001, c101, c011, c111] = c;
+    let (fx, fy, fz) = (f.x, f.y, f.z);
+    let x00 = c000 + (c100 - c000) * fx;
+    let x10 = c010 + (c110 - c010) * fx;
+    let x01 = c001 + (c101 - c001) * fx;
+    let x11 = c011 + (c111 - c011) * fx;
+    let y0 = x00 + (x10 - x00) * fy;
+    let y1 = x01 + (x11 - x01) * fy;
+    let value = y0 + (y1 - y0) * fz;
+
+    let (gy, gz) = (1.0 - fy, 1.0 - fz);
+    let dx = gy * gz * (c100 - c000)
+        + fy * gz * (c110 - c010)
+        + gy * fz * (c101 - c001)
+        + fy * fz * (c111 - c011);
+    let dy = (1.0 - fz) * (x10 - x00) + fz * (x11 - x01);
+    let dz = y1 - y0;
+    (value, Vec3::new(dx, dy, dz))
+}
+
+/// The answer at a point `g` (grid units) from the interpolant at its clamp `gc` into the
+/// node box: inside, the value itself; outside, `value + |p - q|` with the exact gradient of
+/// that expression (see [`SdfGrid::distance_and_normal`]).
+#[inline(always)]
+pub(super) fn extend_outside(
+    value: f32,
+    grad: Vec3,
+    g: Vec3,
+    gc: Vec3,
+    cell_m: f32,
+) -> (f32, Vec3) {
+    let mut grad = grad;
+    let out = (g - gc) * cell_m;
+    let out_len = out.length();
+    let dist = if out_len > 0.0 {
+        // Clamped axes do not change the value any more.
+        let clamped = out.cmpne(Vec3::ZERO);
+        grad = Vec3::select(clamped, Vec3::ZERO, grad).normalize_or_zero() + out / out_len;
+        value + out_len
+    } else {
+        value
+    };
+    (dist, grad.try_normalize().unwrap_or(Vec3::Y))
 }
 
 impl SignedDistance for SdfGrid {

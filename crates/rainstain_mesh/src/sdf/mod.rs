@@ -1,4 +1,5 @@
-//! Signed distances: the sampled [`SdfGrid`] built from meshes, analytic walls, unions.
+//! Signed distances: the sampled [`SdfGrid`] built from meshes and its narrow-band
+//! [`SparseSdf`], analytic walls, unions.
 //!
 //! Convention everywhere: distance is positive in the fluid (outside solids, inside the
 //! domain box), negative in solids, metres; the normal is the unit gradient, pointing into
@@ -7,13 +8,17 @@
 mod build;
 mod geom;
 mod grid;
+mod sparse;
+mod thin;
 mod winding;
 
 use glam::Vec3;
 
-pub use build::{SdfError, SdfSettings};
+pub use build::{MAX_AXIS_NODES, SdfError, SdfSettings};
 pub use geom::{point_segment_dist2, point_triangle_dist2};
 pub use grid::SdfGrid;
+pub use sparse::SparseSdf;
+pub use thin::{ThinPart, thinnest_part};
 pub use winding::WindingTree;
 
 /// Anything that answers signed distance and normal at a point (metres).

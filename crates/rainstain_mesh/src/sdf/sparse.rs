@@ -1,0 +1,267 @@
+//! Narrow-band sparse storage of a sampled SDF: memory follows the surface, not the box.
+//!
+//! The node lattice is cut into bricks of 8 × 8 × 8 nodes. A brick is stored (all 512 of its
+//! nodes) when any node of it, or of the layer of nodes around it, is closer to the surface
+//! than the band; every other brick keeps one value, its clamped distance (the sign and the
+//! smallest |d| of its nodes, at least the band).
+//!
+//! What that guarantees (tested against the dense grid in `tests/sdf_sparse.rs`):
+//! * where the dense grid answers `|d| < band_m`, [`SparseSdf`] gives the same answer bit for
+//!   bit: such a cell has a corner nearer than the band, the layer rule stores every brick its
+//!   corners lie in, and the corners go through the same arithmetic ([`trilinear`]);
+//! * elsewhere the sign is the dense grid's and `|d| ≥ band_m`: every corner of such a cell is
+//!   at least the band from the surface, and so is the value a left-out brick stands in with;
+//!   the corners share one sign (a sign change between nodes means a surface within a cell,
+//!   inside the band; a brick whose nodes change sign anyway, as in an open mesh's hole, is
+//!   stored). The normal there is the gradient of that clamped field (`+Y` where it is flat).
+//!
+//! Hand-written: on crates.io `vdb-rs` (0.6) only reads `.vdb` files (no building, no
+//! interpolating lookups) and no maintained sparse-grid crate with trilinear queries was
+//! found. A cell inside one brick (7 in 8 along each axis) costs one table lookup more than
+//! the dense grid; a cell across a brick face looks each corner up.
+
+use glam::{UVec3, Vec3};
+use rayon::prelude::*;
+
+use super::SignedDistance;
+use super::grid::{SdfGrid, extend_outside, trilinear};
+
+/// Nodes per brick along each axis.
+const SIDE: u32 = 8;
+/// Stored nodes per brick.
+const BRICK: usize = (SIDE * SIDE * SIDE) as usize;
+/// Table entry of a brick outside the band.
+const FAR: u32 = u32::MAX;
+
+/// A narrow-band sparse SDF: the same node lattice as the [`SdfGrid`] it was made from
+/// (`origin`, `cell_m`, `dims`), exact within `band_m` of the surface. Metres, positive in
+/// the fluid.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SparseSdf {
+    /// Position of node (0, 0, 0), metres.
+    pub origin: Vec3,
+    /// Node spacing, metres.
+    pub cell_m: f32,
+    /// Nodes along each axis of the full lattice.
+    pub dims: UVec3,
+    /// Width of the stored band, metres: answers with `|d| < band_m` are exact.
+    pub band_m: f32,
+    /// Bricks along each axis.
+    bricks_dims: UVec3,
+    /// Per brick (x fastest): its slot in `bricks`, or [`FAR`].
+    table: Vec<u32>,
+    /// Per brick: the clamped distance a left-out brick answers with, metres.
+    fill: Vec<f32>,
+    /// The stored bricks, [`BRICK`] nodes each, x fastest.
+    bricks: Vec<f32>,
+}
+
+impl SparseSdf {
+    /// Keeps the bricks of `grid` that reach within `band_m` of the surface (`band_m` is
+    /// raised to two cells if smaller).
+    pub fn from_grid(grid: &SdfGrid, band_m: f32) -> SparseSdf {
+        let dims = grid.dims;
+        let band_m = band_m.max(2.0 * grid.cell_m);
+        let total = dims.x as usize * dims.y as usize * dims.z as usize;
+        let mut out = SparseSdf {
+            origin: grid.origin,
+            cell_m: grid.cell_m,
+            dims: UVec3::ZERO,
+            band_m,
+            bricks_dims: UVec3::ZERO,
+            table: Vec::new(),
+            fill: Vec::new(),
+            bricks: Vec::new(),
+        };
+        if dims.min_element() < 2 || grid.values.len() != total {
+            return out;
+        }
+        let top = dims - UVec3::ONE;
+        let bd = (dims + UVec3::splat(SIDE - 1)) / SIDE;
+        let node = |n: UVec3| {
+            let n = n.min(top);
+            grid.node(n.x, n.y, n.z)
+        };
+        let ids: Vec<UVec3> = (0..bd.z)
+            .flat_map(|k| (0..bd.y).flat_map(move |j| (0..bd.x).map(move |i| UVec3::new(i, j, k))))
+            .collect();
+        let kept: Vec<(f32, Option<Vec<f32>>)> = ids
+            .par_iter()
+            .map(|&b| {
+                let lo = b * SIDE;
+                // The brick and the layer around it: a cell with a corner in the band may
+                // have its other corners in this brick.
+                let (rlo, rhi) = (
+                    lo.max(UVec3::ONE) - UVec3::ONE,
+                    (lo + UVec3::splat(SIDE)).min(top),
+                );
+                let mut near = false;
+                for k in rlo.z..=rhi.z {
+                    for j in rlo.y..=rhi.y {
+                        for i in rlo.x..=rhi.x {
+                            near |= node(UVec3::new(i, j, k)).abs() < band_m;
+                        }
+                    }
+                }
+                let mut own = Vec::with_capacity(BRICK);
+                let mut least = f32::INFINITY;
+                let inside = node(lo).is_sign_negative();
+                for k in 0..SIDE {
+                    for j in 0..SIDE {
+                        for i in 0..SIDE {
+                            let n = lo + UVec3::new(i, j, k);
+                            let d = node(n);
+                            if n.cmple(top).all() {
+                                least = least.min(d.abs());
+                                // A sign change far from the surface (an open mesh's hole)
+                                // is stored too, so a left-out brick has one sign.
+                                near |= d.is_sign_negative() != inside;
+                            }
+                            own.push(d);
+                        }
+                    }
+                }
+                let fill = if inside { -least } else { least };
+                (fill, near.then_some(own))
+            })
+            .collect();
+        for (fill, own) in kept {
+            out.fill.push(fill);
+            match own {
+                Some(v) => {
+                    out.table.push((out.bricks.len() / BRICK) as u32);
+                    out.bricks.extend_from_slice(&v);
+                }
+                None => out.table.push(FAR),
+            }
+        }
+        out.dims = dims;
+        out.bricks_dims = bd;
+        out
+    }
+
+    /// Bytes held by the field's arrays.
+    pub fn memory_bytes(&self) -> usize {
+        4 * (self.table.len() + self.fill.len() + self.bricks.len())
+    }
+
+    /// Bytes the dense grid of the same lattice holds.
+    pub fn dense_bytes(&self) -> usize {
+        4 * self.dims.x as usize * self.dims.y as usize * self.dims.z as usize
+    }
+
+    /// `(stored bricks, all bricks)`.
+    pub fn brick_counts(&self) -> (usize, usize) {
+        (self.bricks.len() / BRICK, self.table.len())
+    }
+
+    /// The box covered by the nodes, `(min, max)` in metres.
+    pub fn bounds(&self) -> (Vec3, Vec3) {
+        let ext = (self.dims.max(UVec3::ONE) - UVec3::ONE).as_vec3() * self.cell_m;
+        (self.origin, self.origin + ext)
+    }
+
+    /// Signed distance (metres) and unit normal at `p`: as
+    /// [`SdfGrid::distance_and_normal`] within the band; outside it, from the clamped field
+    /// (see the module docs). No allocation, no panics; an empty field answers `f32::MAX`, `+Y`.
+    #[inline]
+    pub fn distance_and_normal(&self, p: Vec3) -> (f32, Vec3) {
+        let d = self.dims;
+        if d.x < 2 || d.y < 2 || d.z < 2 {
+            return (f32::MAX, Vec3::Y);
+        }
+        let inv = 1.0 / self.cell_m;
+        let g = (p - self.origin) * inv;
+        let top = (d - UVec3::ONE).as_vec3();
+        // NaN input clamps to NaN; map it to the origin corner so indexing stays in range.
+        let gc = g.clamp(Vec3::ZERO, top);
+        let gc = if gc.is_nan() { Vec3::ZERO } else { gc };
+        let cell = gc.floor().min(top - Vec3::ONE);
+        let f = gc - cell;
+        let c = cell.as_uvec3();
+        let b = c / SIDE;
+        let l = c - b * SIDE;
+        let corners = if l.max_element() < SIDE - 1 {
+            // All eight corners in one brick.
+            let Some(&slot) = self.table.get(self.brick_index(b)) else {
+                return (f32::MAX, Vec3::Y);
+            };
+            if slot == FAR {
+                [self.fill[self.brick_index(b)]; 8]
+            } else {
+                let base = slot as usize * BRICK + local(l);
+                let (sy, sz) = (SIDE as usize, (SIDE * SIDE) as usize);
+                let v = &self.bricks;
+                let Some(&c111) = v.get(base + 1 + sy + sz) else {
+                    return (f32::MAX, Vec3::Y);
+                };
+                // All smaller offsets are in range once the largest is.
+                [
+                    v[base],
+                    v[base + 1],
+                    v[base + sy],
+                    v[base + 1 + sy],
+                    v[base + sz],
+                    v[base + 1 + sz],
+                    v[base + sy + sz],
+                    c111,
+                ]
+            }
+        } else {
+            self.corners_across(c)
+        };
+        let (value, grad) = trilinear(corners, f);
+        extend_outside(value, grad, g, gc, self.cell_m)
+    }
+
+    #[inline(always)]
+    fn brick_index(&self, b: UVec3) -> usize {
+        let bd = self.bricks_dims;
+        b.x as usize + bd.x as usize * (b.y as usize + bd.y as usize * b.z as usize)
+    }
+
+    /// The eight corners of cell `c` one by one (a cell across a brick face).
+    #[cold]
+    fn corners_across(&self, c: UVec3) -> [f32; 8] {
+        let at = |i: u32, j: u32, k: u32| self.node(c + UVec3::new(i, j, k));
+        [
+            at(0, 0, 0),
+            at(1, 0, 0),
+            at(0, 1, 0),
+            at(1, 1, 0),
+            at(0, 0, 1),
+            at(1, 0, 1),
+            at(0, 1, 1),
+            at(1, 1, 1),
+        ]
+    }
+
+    /// The value at node `n`: stored, or its brick's clamped distance (`f32::MAX` outside).
+    #[inline]
+    fn node(&self, n: UVec3) -> f32 {
+        let b = n / SIDE;
+        let bi = self.brick_index(b);
+        match self.table.get(bi) {
+            Some(&FAR) => self.fill[bi],
+            Some(&slot) => self
+                .bricks
+                .get(slot as usize * BRICK + local(n - b * SIDE))
+                .copied()
+                .unwrap_or(f32::MAX),
+            None => f32::MAX,
+        }
+    }
+}
+
+/// Index of local node `l` inside a brick, x fastest.
+#[inline(always)]
+fn local(l: UVec3) -> usize {
+    (l.x + SIDE * (l.y + SIDE * l.z)) as usize
+}
+
+impl SignedDistance for SparseSdf {
+    #[inline]
+    fn distance_and_normal(&self, p: Vec3) -> (f32, Vec3) {
+        SparseSdf::distance_and_normal(self, p)
+    }
+}

@@ -1,0 +1,161 @@
+//! The narrow-band [`SparseSdf`] against the dense [`SdfGrid`] it is made from, on the default
+//! facade and the Stanford bunny (skipped without the shared models), and the thin-part probe.
+
+use std::path::PathBuf;
+
+use glam::{Vec2, Vec3};
+use rainstain_mesh::{
+    FacadeParams, LoadSettings, SdfGrid, SdfSettings, SparseSdf, TriMesh, box_mesh, facade,
+    load_obj, thinnest_part,
+};
+
+/// Deterministic points in `(lo, hi)` (a small LCG: no test-only dependency).
+fn points(lo: Vec3, hi: Vec3, n: usize) -> Vec<Vec3> {
+    let mut s: u64 = 0x9E37_79B9_7F4A_7C15;
+    let mut r = move || {
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (s >> 40) as f32 / (1u64 << 24) as f32
+    };
+    (0..n)
+        .map(|_| lo + (hi - lo) * Vec3::new(r(), r(), r()))
+        .collect()
+}
+
+/// Inside the band the two agree bit for bit; outside, the sign agrees and |d| ≥ band.
+/// Returns how many points fell in the band.
+fn agree(dense: &SdfGrid, sparse: &SparseSdf, what: &str) -> usize {
+    let (lo, hi) = dense.bounds();
+    // A little outside the node box too, where both extend the field the same way.
+    let pad = Vec3::splat(4.0 * dense.cell_m);
+    let mut in_band = 0;
+    for p in points(lo - pad, hi + pad, 200_000) {
+        let (d, n) = dense.distance_and_normal(p);
+        let (s, m) = sparse.distance_and_normal(p);
+        if d.abs() < sparse.band_m {
+            in_band += 1;
+            assert_eq!(
+                (d.to_bits(), n.to_array().map(f32::to_bits)),
+                (s.to_bits(), m.to_array().map(f32::to_bits)),
+                "{what} at {p}: dense {d} {n}, sparse {s} {m}"
+            );
+        } else {
+            assert_eq!(
+                d < 0.0,
+                s < 0.0,
+                "{what} at {p}: sign, dense {d}, sparse {s}"
+            );
+            assert!(
+                s.abs() >= sparse.band_m,
+                "{what} at {p}: |{s}| < band {}",
+                sparse.band_m
+            );
+            assert!((m.length() - 1.0).abs() < 1e-3, "{what} at {p}: normal {m}");
+        }
+    }
+    let (kept, all) = sparse.brick_counts();
+    eprintln!(
+        "{what}: dims {}, {kept} of {all} bricks kept, {:.2} MB sparse vs {:.2} MB dense, \
+         {in_band} of 200000 points in the band",
+        dense.dims,
+        sparse.memory_bytes() as f64 / 1e6,
+        sparse.dense_bytes() as f64 / 1e6
+    );
+    assert!(
+        in_band > 1000,
+        "{what}: too few points near the surface to test"
+    );
+    in_band
+}
+
+/// The facade of `scenes/default.ron` (as `rainstain::facade_params` lays it out).
+fn default_facade() -> TriMesh {
+    facade(&FacadeParams {
+        width: 1.2,
+        height: 1.6,
+        thickness: 0.2,
+        columns: 2,
+        rows: 2,
+        window: Vec2::new(0.3, 0.4),
+        window_recess: 0.04,
+        sill_depth: 0.03,
+        sill_height: 0.03,
+        sill_slope_deg: 10.0,
+        window_bottom: Some(0.3),
+        sill_overhang: 0.06,
+        cornice: Vec2::new(0.05, 0.06),
+        ledge: FacadeParams::default().ledge,
+    })
+}
+
+#[test]
+fn sparse_matches_dense_on_the_facade() {
+    let mesh = default_facade();
+    // The default scene's walls: 1 cm particles, h = 2 cm, margin 2h, band h + 2 nodes; 8 mm
+    // nodes keep the test quick (the default is 5 mm).
+    let settings = SdfSettings {
+        cell_m: Some(0.008),
+        margin_m: 0.04,
+        ..Default::default()
+    };
+    let dense = SdfGrid::build(&mesh, &settings).unwrap();
+    let sparse = SparseSdf::from_grid(&dense, 0.02 + 2.0 * 0.008);
+    agree(&dense, &sparse, "facade");
+    // The facade's box is mostly near its surface: sparse storage must still not cost more.
+    assert!(sparse.memory_bytes() < sparse.dense_bytes());
+}
+
+fn bunny() -> Option<TriMesh> {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/models/stanford-bunny-closed.obj");
+    if !path.is_file() {
+        eprintln!("skipping: ../shared/models not found");
+        return None;
+    }
+    let settings = LoadSettings {
+        merge: true,
+        // As scenes/bunny.ron places it: 0.6 m high on the ground.
+        fit_into: Some((Vec3::new(-0.35, 0.0, -0.3), Vec3::new(0.35, 0.6, 0.3))),
+        ..Default::default()
+    };
+    Some(load_obj(&path, &settings).unwrap().0.remove(0))
+}
+
+#[test]
+fn sparse_matches_dense_on_the_bunny() {
+    let Some(mesh) = bunny() else { return };
+    let settings = SdfSettings {
+        cell_m: Some(0.005),
+        margin_m: 0.04,
+        ..Default::default()
+    };
+    let dense = SdfGrid::build(&mesh, &settings).unwrap();
+    let sparse = SparseSdf::from_grid(&dense, 0.02 + 2.0 * 0.005);
+    agree(&dense, &sparse, "bunny");
+}
+
+#[test]
+fn a_slab_of_one_and_a_half_nodes_is_found_and_thick_parts_are_not() {
+    let node = 0.005;
+    let slab = box_mesh(Vec3::ZERO, Vec3::new(0.5, 1.5 * node, 0.4));
+    let thin = thinnest_part(&slab, 2.0 * node).expect("the slab is thinner than two nodes");
+    assert!(
+        (thin.thickness_m - 1.5 * node).abs() < 1e-5,
+        "{}",
+        thin.thickness_m
+    );
+    // A 3-node slab passes.
+    let slab = box_mesh(Vec3::ZERO, Vec3::new(0.5, 3.0 * node, 0.4));
+    assert_eq!(thinnest_part(&slab, 2.0 * node), None);
+    // The default facade is a union of overlapping boxes: its overlaps are not thin parts, and
+    // its thinnest part (1.9 cm, measured) passes at the default 5 mm nodes.
+    let f = default_facade();
+    assert_eq!(thinnest_part(&f, 2.0 * node), None);
+    let sill = thinnest_part(&f, 0.1).expect("parts thinner than 10 cm");
+    eprintln!("facade's thinnest part: {sill:?}");
+    assert!(
+        sill.thickness_m > 0.015 && sill.thickness_m < 0.05,
+        "{sill:?}"
+    );
+}
