@@ -102,8 +102,8 @@ fn sparse_matches_dense_on_the_facade() {
     let dense = SdfGrid::build(&mesh, &settings).unwrap();
     let sparse = SparseSdf::from_grid(&dense, 0.02 + 2.0 * 0.008);
     agree(&dense, &sparse, "facade");
-    // The facade's box is mostly near its surface: sparse storage must still not cost more.
-    assert!(sparse.memory_bytes() < sparse.dense_bytes());
+    // No memory bound here: at 8 mm nodes nearly every brick of the facade's box is near its
+    // surface (at the default 5 mm: 22.5 MB sparse, 25.9 MB dense, `sdf_lookup_bench`).
 }
 
 fn bunny() -> Option<TriMesh> {
@@ -133,6 +133,8 @@ fn sparse_matches_dense_on_the_bunny() {
     let dense = SdfGrid::build(&mesh, &settings).unwrap();
     let sparse = SparseSdf::from_grid(&dense, 0.02 + 2.0 * 0.005);
     agree(&dense, &sparse, "bunny");
+    // Memory follows the surface: the bunny's box is mostly far from it.
+    assert!(sparse.memory_bytes() * 3 < sparse.dense_bytes() * 2);
 }
 
 #[test]

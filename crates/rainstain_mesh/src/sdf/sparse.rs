@@ -1,14 +1,15 @@
 //! Narrow-band sparse storage of a sampled SDF: memory follows the surface, not the box.
 //!
-//! The node lattice is cut into bricks of 8 × 8 × 8 nodes. A brick is stored (all 512 of its
-//! nodes) when any node of it, or of the layer of nodes around it, is closer to the surface
-//! than the band; every other brick keeps one value, its clamped distance (the sign and the
-//! smallest |d| of its nodes, at least the band).
+//! The lattice's cells are cut into bricks of 8 × 8 × 8. A brick is stored, with all 9³ nodes
+//! of its cells' corners (the far faces are repeated in the next brick, so that a lookup reads
+//! one brick), when any of those nodes is closer to the surface than the band; every other
+//! brick keeps one value, its clamped distance (its nodes' sign and smallest |d|, at least the
+//! band).
 //!
 //! What that guarantees (tested against the dense grid in `tests/sdf_sparse.rs`):
 //! * where the dense grid answers `|d| < band_m`, [`SparseSdf`] gives the same answer bit for
-//!   bit: such a cell has a corner nearer than the band, the layer rule stores every brick its
-//!   corners lie in, and the corners go through the same arithmetic ([`trilinear`]);
+//!   bit: such a cell has a corner nearer than the band, so its brick is stored, and the
+//!   corners go through the same arithmetic ([`trilinear`]);
 //! * elsewhere the sign is the dense grid's and `|d| ≥ band_m`: every corner of such a cell is
 //!   at least the band from the surface, and so is the value a left-out brick stands in with;
 //!   the corners share one sign (a sign change between nodes means a surface within a cell,
@@ -17,8 +18,10 @@
 //!
 //! Hand-written: on crates.io `vdb-rs` (0.6) only reads `.vdb` files (no building, no
 //! interpolating lookups) and no maintained sparse-grid crate with trilinear queries was
-//! found. A cell inside one brick (7 in 8 along each axis) costs one table lookup more than
-//! the dense grid; a cell across a brick face looks each corner up.
+//! found. A lookup costs one table lookup more than the dense grid (measured in
+//! `tests/sdf_lookup_bench.rs`). Bricks of 8³ nodes without the repeated faces would take 30 %
+//! less memory, but a third of the cells then straddle bricks: measured 1.58× the dense
+//! lookup time on the facade, against this layout's (see the benchmark).
 
 use glam::{UVec3, Vec3};
 use rayon::prelude::*;
@@ -26,10 +29,12 @@ use rayon::prelude::*;
 use super::SignedDistance;
 use super::grid::{SdfGrid, extend_outside, trilinear};
 
-/// Nodes per brick along each axis.
+/// Cells per brick along each axis.
 const SIDE: u32 = 8;
+/// Stored nodes per brick along each axis (the cells' corners).
+const NODES: u32 = SIDE + 1;
 /// Stored nodes per brick.
-const BRICK: usize = (SIDE * SIDE * SIDE) as usize;
+const BRICK: usize = (NODES * NODES * NODES) as usize;
 /// Table entry of a brick outside the band.
 const FAR: u32 = u32::MAX;
 
@@ -77,7 +82,7 @@ impl SparseSdf {
             return out;
         }
         let top = dims - UVec3::ONE;
-        let bd = (dims + UVec3::splat(SIDE - 1)) / SIDE;
+        let bd = (top + UVec3::splat(SIDE - 1)) / SIDE;
         let node = |n: UVec3| {
             let n = n.min(top);
             grid.node(n.x, n.y, n.z)
@@ -89,34 +94,18 @@ impl SparseSdf {
             .par_iter()
             .map(|&b| {
                 let lo = b * SIDE;
-                // The brick and the layer around it: a cell with a corner in the band may
-                // have its other corners in this brick.
-                let (rlo, rhi) = (
-                    lo.max(UVec3::ONE) - UVec3::ONE,
-                    (lo + UVec3::splat(SIDE)).min(top),
-                );
-                let mut near = false;
-                for k in rlo.z..=rhi.z {
-                    for j in rlo.y..=rhi.y {
-                        for i in rlo.x..=rhi.x {
-                            near |= node(UVec3::new(i, j, k)).abs() < band_m;
-                        }
-                    }
-                }
-                let mut own = Vec::with_capacity(BRICK);
-                let mut least = f32::INFINITY;
                 let inside = node(lo).is_sign_negative();
-                for k in 0..SIDE {
-                    for j in 0..SIDE {
-                        for i in 0..SIDE {
-                            let n = lo + UVec3::new(i, j, k);
-                            let d = node(n);
-                            if n.cmple(top).all() {
-                                least = least.min(d.abs());
-                                // A sign change far from the surface (an open mesh's hole)
-                                // is stored too, so a left-out brick has one sign.
-                                near |= d.is_sign_negative() != inside;
-                            }
+                let (mut near, mut least) = (false, f32::INFINITY);
+                let mut own = Vec::with_capacity(BRICK);
+                for k in 0..NODES {
+                    for j in 0..NODES {
+                        for i in 0..NODES {
+                            // Past the lattice's last node the brick repeats it (never read).
+                            let d = node(lo + UVec3::new(i, j, k));
+                            least = least.min(d.abs());
+                            // A sign change far from the surface (an open mesh's hole) is
+                            // stored too, so a left-out brick has one sign.
+                            near |= d.abs() < band_m || d.is_sign_negative() != inside;
                             own.push(d);
                         }
                     }
@@ -180,35 +169,31 @@ impl SparseSdf {
         let f = gc - cell;
         let c = cell.as_uvec3();
         let b = c / SIDE;
-        let l = c - b * SIDE;
-        let corners = if l.max_element() < SIDE - 1 {
-            // All eight corners in one brick.
-            let Some(&slot) = self.table.get(self.brick_index(b)) else {
+        let bi = self.brick_index(b);
+        let Some(&slot) = self.table.get(bi) else {
+            return (f32::MAX, Vec3::Y);
+        };
+        let corners = if slot == FAR {
+            [self.fill[bi]; 8]
+        } else {
+            let l = c - b * SIDE;
+            let (sy, sz) = (NODES as usize, (NODES * NODES) as usize);
+            let base = slot as usize * BRICK + l.x as usize + sy * l.y as usize + sz * l.z as usize;
+            let v = &self.bricks;
+            let Some(&c111) = v.get(base + 1 + sy + sz) else {
                 return (f32::MAX, Vec3::Y);
             };
-            if slot == FAR {
-                [self.fill[self.brick_index(b)]; 8]
-            } else {
-                let base = slot as usize * BRICK + local(l);
-                let (sy, sz) = (SIDE as usize, (SIDE * SIDE) as usize);
-                let v = &self.bricks;
-                let Some(&c111) = v.get(base + 1 + sy + sz) else {
-                    return (f32::MAX, Vec3::Y);
-                };
-                // All smaller offsets are in range once the largest is.
-                [
-                    v[base],
-                    v[base + 1],
-                    v[base + sy],
-                    v[base + 1 + sy],
-                    v[base + sz],
-                    v[base + 1 + sz],
-                    v[base + sy + sz],
-                    c111,
-                ]
-            }
-        } else {
-            self.corners_across(c)
+            // All smaller offsets are in range once the largest is.
+            [
+                v[base],
+                v[base + 1],
+                v[base + sy],
+                v[base + 1 + sy],
+                v[base + sz],
+                v[base + 1 + sz],
+                v[base + sy + sz],
+                c111,
+            ]
         };
         let (value, grad) = trilinear(corners, f);
         extend_outside(value, grad, g, gc, self.cell_m)
@@ -219,44 +204,6 @@ impl SparseSdf {
         let bd = self.bricks_dims;
         b.x as usize + bd.x as usize * (b.y as usize + bd.y as usize * b.z as usize)
     }
-
-    /// The eight corners of cell `c` one by one (a cell across a brick face).
-    #[cold]
-    fn corners_across(&self, c: UVec3) -> [f32; 8] {
-        let at = |i: u32, j: u32, k: u32| self.node(c + UVec3::new(i, j, k));
-        [
-            at(0, 0, 0),
-            at(1, 0, 0),
-            at(0, 1, 0),
-            at(1, 1, 0),
-            at(0, 0, 1),
-            at(1, 0, 1),
-            at(0, 1, 1),
-            at(1, 1, 1),
-        ]
-    }
-
-    /// The value at node `n`: stored, or its brick's clamped distance (`f32::MAX` outside).
-    #[inline]
-    fn node(&self, n: UVec3) -> f32 {
-        let b = n / SIDE;
-        let bi = self.brick_index(b);
-        match self.table.get(bi) {
-            Some(&FAR) => self.fill[bi],
-            Some(&slot) => self
-                .bricks
-                .get(slot as usize * BRICK + local(n - b * SIDE))
-                .copied()
-                .unwrap_or(f32::MAX),
-            None => f32::MAX,
-        }
-    }
-}
-
-/// Index of local node `l` inside a brick, x fastest.
-#[inline(always)]
-fn local(l: UVec3) -> usize {
-    (l.x + SIDE * (l.y + SIDE * l.z)) as usize
 }
 
 impl SignedDistance for SparseSdf {
