@@ -287,7 +287,7 @@ fn scene_parser_survives_mutations_of_the_default_scene() {
             // A few valid mutants are built into apps too, at the coarsest SDF.
             if valid <= 12 {
                 let mut scene = Scene::from_str(&text, "fuzz.ron").unwrap();
-                scene.resolution.sdf_nodes = rainstain::scene::MIN_SDF_NODES;
+                scene.resolution.sdf_nodes = Some(rainstain::scene::MIN_SDF_NODES);
                 let built = no_panic("build_app", text.as_bytes(), || {
                     rainstain::build_app(&scene)
                 });

@@ -65,6 +65,7 @@ pub mod saved_scene;
 pub mod scene_build;
 pub mod scene_emitters;
 pub mod subdivide;
+pub mod wall_sdf;
 pub mod weather;
 
 pub use plugins::RainstainPlugins;

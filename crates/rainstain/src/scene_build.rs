@@ -7,8 +7,8 @@ use bevy_app::{App, PluginGroup};
 use glam::{Affine3A, Vec2, Vec3};
 use rainstain_dirt::{DirtPlugin, DirtVolumeSettings, Evaporation};
 use rainstain_mesh::{
-    FacadeParams, LoadSettings, MeshTransform, SdfSettings, TriMesh, box_mesh, facade, ground_slab,
-    incline, load_obj, uv_sphere,
+    FacadeParams, LoadSettings, MeshTransform, TriMesh, box_mesh, facade, ground_slab, incline,
+    load_obj, uv_sphere,
 };
 use rainstain_scene::{BoundaryMethod, Eos, Scene, Shape, TimeStep};
 use rainstain_sph::{
@@ -22,6 +22,7 @@ pub use crate::scene_emitters::{event_seed, spawn_event_emitters};
 use crate::build_error::field_err;
 use crate::registry::Registry;
 use crate::scene_emitters::spawn_emitters;
+use crate::wall_sdf::wall_sdf;
 
 /// The SPH parameters of a scene.
 pub fn sph_params(scene: &Scene) -> SphParams {
@@ -247,8 +248,8 @@ fn add_plugins(app: &mut App, scene: &Scene, registry: &Registry) -> Result<(), 
     Ok(())
 }
 
-/// One wall per object (its SDF at the scene's resolution) and the ground slab, with the
-/// finest SDF cell, metres.
+/// One wall per object (its SDF at the scene's resolution, see [`wall_sdf`]) and the ground
+/// slab, with the finest SDF cell, metres.
 fn build_walls(
     scene: &Scene,
     meshes: Vec<TriMesh>,
@@ -256,21 +257,19 @@ fn build_walls(
     h: f32,
 ) -> Result<(Vec<Wall>, f32), BuildError> {
     let mut sdf_cell = f32::INFINITY;
-    let settings = SdfSettings {
-        max_nodes: scene.resolution.sdf_nodes,
-        margin_m: 2.0 * h,
-        ..Default::default()
-    };
     let mut walls = Vec::new();
-    for (i, mesh) in meshes.into_iter().enumerate() {
-        let sdf = rainstain_mesh::SdfGrid::build(&mesh, &settings)
-            .map_err(|e| field_err(format!("objects.{i}"), e.to_string()))?;
-        sdf_cell = sdf_cell.min(sdf.cell_m);
+    let mut add = |name: String, field: &str, mesh: TriMesh| -> Result<(), BuildError> {
+        let built = wall_sdf(scene, &mesh, field, h)?;
+        sdf_cell = sdf_cell.min(built.sdf.cell_m);
         walls.push(Wall {
-            name: mesh.name.clone(),
-            sdf: Arc::new(sdf),
+            name,
+            sdf: Arc::new(built.sdf),
             mesh: Some(Arc::new(mesh)),
         });
+        Ok(())
+    };
+    for (i, mesh) in meshes.into_iter().enumerate() {
+        add(mesh.name.clone(), &format!("objects.{i}"), mesh)?;
     }
     // The ground is a slab over the domain's footprint rather than an endless plane: as a mesh
     // it gets a dirt volume, so water resting on it evaporates (and leaves its dirt there, as
@@ -282,13 +281,7 @@ fn build_walls(
             g.height_m,
             4.0 * h,
         );
-        let sdf = rainstain_mesh::SdfGrid::build(&slab, &settings)
-            .map_err(|e| field_err("ground", e.to_string()))?;
-        walls.push(Wall {
-            name: "ground".into(),
-            sdf: Arc::new(sdf),
-            mesh: Some(Arc::new(slab)),
-        });
+        add("ground".into(), "ground", slab)?;
     }
     Ok((walls, sdf_cell))
 }

@@ -75,7 +75,8 @@ impl Scene {
     /// force and viscous bounds ([`Sph::stable_dt_s`](crate::Sph::stable_dt_s)); min < max for
     /// every box; emitters that emit something (area, rate, start/stop, inside the domain);
     /// analytic objects and fit boxes that meet the domain; finite numbers everywhere;
-    /// `threads >= 1`; `resolution.sdf_nodes` in 8 ..= 1024. What needs a loaded mesh (a mesh
+    /// `threads >= 1`; `resolution.sdf_nodes` in 8 ..= 1024 when set;
+    /// `resolution.sdf_spacing_fraction` in (0, 1]. What needs a loaded mesh (a mesh
     /// outside the domain, one that is not watertight) is left to load time.
     ///
     /// ```
@@ -124,11 +125,19 @@ impl Scene {
             c.fail("threads", "must be >= 1 (or None for one per core), got 0");
         }
         c.ordered("domain", &self.domain.min, &self.domain.max);
-        let n = self.resolution.sdf_nodes;
-        if !(MIN_SDF_NODES..=MAX_SDF_NODES).contains(&n) {
+        if let Some(n) = self.resolution.sdf_nodes
+            && !(MIN_SDF_NODES..=MAX_SDF_NODES).contains(&n)
+        {
             c.fail(
                 "resolution.sdf_nodes",
-                format!("must be in {MIN_SDF_NODES} ..= {MAX_SDF_NODES}, got {n}"),
+                format!("must be in {MIN_SDF_NODES} ..= {MAX_SDF_NODES} (or None), got {n}"),
+            );
+        }
+        let f = self.resolution.sdf_spacing_fraction;
+        if f.is_finite() && !(f > 0.0 && f <= 1.0) {
+            c.fail(
+                "resolution.sdf_spacing_fraction",
+                format!("must be > 0 and <= 1 (the SDF node spacing over sph.spacing_m), got {f}"),
             );
         }
         c.positive(

@@ -36,7 +36,7 @@ fn nested_fields() {
     assert_eq!(scene.sph.eos, Eos::Tait { gamma: 3.0 });
     assert_eq!(scene.sph.gravity_m_s2, [0.0, -1.62, 0.0]);
     assert_eq!(scene.evaporation, Evaporation::RatePerS(0.5));
-    assert_eq!(scene.resolution.sdf_nodes, 128);
+    assert_eq!(scene.resolution.sdf_nodes, Some(128));
 }
 
 #[test]

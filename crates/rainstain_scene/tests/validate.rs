@@ -63,6 +63,19 @@ fn run_settings() {
         "resolution.sdf_nodes",
         "got 4096",
     );
+    accepts(&["resolution.sdf_nodes=None"]);
+    rejects(
+        &["resolution.sdf_spacing_fraction=0"],
+        "resolution.sdf_spacing_fraction",
+        "must be > 0 and <= 1",
+    );
+    rejects(
+        &["resolution.sdf_spacing_fraction=1.5"],
+        "resolution.sdf_spacing_fraction",
+        "got 1.5",
+    );
+    accepts(&["resolution.sdf_spacing_fraction=1"]);
+    accepts(&["resolution.sdf_spacing_fraction=0.25"]);
     rejects(
         &["resolution.dirt_voxel_ratio=0"],
         "resolution.dirt_voxel_ratio",

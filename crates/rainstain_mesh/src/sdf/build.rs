@@ -66,9 +66,11 @@ impl Default for SdfSettings {
     }
 }
 
-/// The most nodes along one axis when the node spacing is given ([`SdfSettings::cell_m`]):
-/// the build is dense, ~10 bytes per node while it runs.
+/// The most nodes along one axis when the node spacing is given ([`SdfSettings::cell_m`]).
 pub const MAX_AXIS_NODES: u32 = 2048;
+/// The most nodes in all when the node spacing is given: the build is dense, ~10 bytes per
+/// node while it runs (1.3 GB here), however sparse the field it leaves.
+pub const MAX_TOTAL_NODES: u64 = 1 << 27;
 
 /// Why an SDF could not be built.
 #[derive(Debug, thiserror::Error)]
@@ -142,6 +144,14 @@ impl SdfGrid {
                         "a node spacing of {cell} m needs {need} nodes along the box's longest \
                          side ({} m), more than {MAX_AXIS_NODES}",
                         ext.max_element()
+                    )));
+                }
+                let total = ((ext / cell).ceil() + 1.0).as_dvec3();
+                let total = total.x * total.y * total.z;
+                if !(total <= MAX_TOTAL_NODES as f64) {
+                    return Err(bad(format!(
+                        "a node spacing of {cell} m needs {total:.3e} nodes over the box {ext} m, \
+                         more than {MAX_TOTAL_NODES}"
                     )));
                 }
                 (cell, need as u32)

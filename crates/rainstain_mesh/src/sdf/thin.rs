@@ -22,14 +22,17 @@ pub struct ThinPart {
     pub at: Vec3,
 }
 
-/// The thinnest part of `mesh` thinner than `below_m`, if any.
+/// The thinnest part of `mesh` thinner than `below_m`, if any: the smallest thickness shared
+/// or undercut by faces of at least `(below_m / 2)²` in all (about one node across when
+/// `below_m` is two nodes).
 ///
 /// From each triangle's centroid a ray goes into the solid (against the face's outward side)
 /// and the distance to where it leaves the solid is the local thickness. "Inside" is the
 /// generalized winding number (> 0.5), so faces with the solid on both sides (where the boxes
 /// of a union overlap) or on neither (an open sheet) are skipped, and a ray only leaves where
 /// the winding number beyond the hit says outside: overlapping parts do not count as thin.
-/// The answer does not depend on the thread count (ties go to the lowest triangle).
+/// The answer does not depend on the thread count (faces are taken in thickness, then index,
+/// order).
 pub fn thinnest_part(mesh: &TriMesh, below_m: f32) -> Option<ThinPart> {
     if !(below_m > 0.0 && below_m.is_finite()) {
         return None;
@@ -66,41 +69,56 @@ pub fn thinnest_part(mesh: &TriMesh, below_m: f32) -> Option<ThinPart> {
         .filter_map(|(n, t)| {
             let normal = (t[1] - t[0]).cross(t[2] - t[0]).try_normalize()?;
             let c = (t[0] + t[1] + t[2]) / 3.0;
-            // Into the solid: the side the winding number calls inside, if exactly one is.
-            let dir = match (inside(c - eps * normal), inside(c + eps * normal)) {
-                (true, false) => -normal,
-                (false, true) => normal,
-                _ => return None,
-            };
-            let end = c + below_m * dir;
-            let (a, b) = (key(c.min(end)), key(c.max(end)));
-            let mut hits = Vec::new();
-            for z in a.z..=b.z {
-                for y in a.y..=b.y {
-                    for x in a.x..=b.x {
-                        for &m in bins.get(&IVec3::new(x, y, z)).into_iter().flatten() {
-                            if m as usize == n {
-                                continue;
-                            }
-                            if let Some(s) = ray_triangle(c, dir, &tris[m as usize])
-                                && s > eps
-                                && s < below_m
-                            {
-                                hits.push(s);
+            let hits = |dir: Vec3| -> Vec<f32> {
+                let end = c + below_m * dir;
+                let (a, b) = (key(c.min(end)), key(c.max(end)));
+                let mut hits = Vec::new();
+                for z in a.z..=b.z {
+                    for y in a.y..=b.y {
+                        for x in a.x..=b.x {
+                            for &m in bins.get(&IVec3::new(x, y, z)).into_iter().flatten() {
+                                if m as usize == n {
+                                    continue;
+                                }
+                                if let Some(s) = ray_triangle(c, dir, &tris[m as usize])
+                                    && s > eps
+                                    && s < below_m
+                                {
+                                    hits.push(s);
+                                }
                             }
                         }
                     }
                 }
+                hits
+            };
+            // Rays first (cheap); the winding number only where a ray met something.
+            let (back, front) = (hits(-normal), hits(normal));
+            if back.is_empty() && front.is_empty() {
+                return None;
             }
+            // Into the solid: the side the winding number calls inside, if exactly one is.
+            let (dir, mut hits) = match (inside(c - eps * normal), inside(c + eps * normal)) {
+                (true, false) => (-normal, back),
+                (false, true) => (normal, front),
+                _ => return None,
+            };
             hits.sort_unstable_by(f32::total_cmp);
             hits.dedup();
             let exit = hits.into_iter().find(|&s| !inside(c + (s + eps) * dir))?;
-            Some((exit, n, c))
+            let area = 0.5 * (t[1] - t[0]).cross(t[2] - t[0]).length();
+            Some((exit, n, c, area))
         })
-        .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))?;
-    Some(ThinPart {
-        thickness_m: found.0,
-        at: found.2,
+        .collect::<Vec<_>>();
+    // A part is a patch at least a node across: the thinnest thickness that faces of
+    // (below_m / 2)² in all share or undercut. Specks (a scan's folded triangle) do not count.
+    let mut found = found;
+    found.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let patch = 0.25 * below_m * below_m;
+    let mut area = 0.0;
+    found.into_iter().find_map(|(thickness_m, _, at, a)| {
+        area += a;
+        (area >= patch).then_some(ThinPart { thickness_m, at })
     })
 }
 

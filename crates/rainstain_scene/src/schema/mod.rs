@@ -157,9 +157,14 @@ impl Domain {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Resolution {
-    /// SDF grid nodes along the longest side of the objects' bounding box (the paper's 64³);
-    /// the other sides get the same cell size. 8 ..= 1024. Default `64`.
-    pub sdf_nodes: u32,
+    /// SDF node spacing as a fraction of `sph.spacing_m`: `0.5` = two nodes per particle
+    /// spacing. > 0 and <= 1. Used unless `sdf_nodes` is set; an object with a part thinner
+    /// than two nodes gets finer nodes (see `rainstain::build_app`). Default `0.5`.
+    pub sdf_spacing_fraction: f32,
+    /// Explicit override: SDF grid nodes along the longest side of each object's bounding box
+    /// (the paper's 64³), the other sides at the same cell size, 8 ..= 1024. When set it wins
+    /// over `sdf_spacing_fraction`, and thin parts only warn. Default `None`.
+    pub sdf_nodes: Option<u32>,
     /// Dirt voxel edge divided by the SDF cell edge: `1.0` = same grid, `0.5` = dirt voxels twice
     /// as fine. Must be > 0. Default `1.0`.
     pub dirt_voxel_ratio: f32,
@@ -168,7 +173,8 @@ pub struct Resolution {
 impl Default for Resolution {
     fn default() -> Self {
         Self {
-            sdf_nodes: 64,
+            sdf_spacing_fraction: 0.5,
+            sdf_nodes: None,
             dirt_voxel_ratio: 1.0,
         }
     }

@@ -1,0 +1,106 @@
+//! Each wall's SDF at the scene's resolution: the node spacing from the particle spacing (or
+//! the explicit `resolution.sdf_nodes`), refined where a part is thinner than two nodes,
+//! stored as a narrow-band [`SparseSdf`].
+//!
+//! Thin parts: with the spacing from `sdf_spacing_fraction` (the default), an object whose
+//! thinnest part spans fewer than two nodes gets nodes half that part's thickness apart (the
+//! whole object, which sparse storage makes affordable), and is refused, naming the object and
+//! the thickness, only when that needs more than [`MAX_AXIS_NODES`](rainstain_mesh::MAX_AXIS_NODES) nodes along its
+//! box or [`MAX_TOTAL_NODES`](rainstain_mesh::MAX_TOTAL_NODES) in all (the build is dense).
+//! Refining rather than refusing: the default is meant to run any scene without leaks and
+//! without tuning. With an explicit `sdf_nodes` the scene has chosen its grid: a thin part is
+//! warned about (stderr) and the grid is built as asked.
+//!
+//! ```
+//! use glam::Vec3;
+//! use rainstain::{scene::Scene, wall_sdf::wall_sdf};
+//!
+//! // A slab 7.5 mm thick: 1.5 nodes at the default 5 mm (half the 1 cm spacing)...
+//! let slab = rainstain::mesh::box_mesh(Vec3::ZERO, Vec3::new(0.3, 0.0075, 0.3));
+//! let built = wall_sdf(&Scene::default(), &slab, "objects.0", 0.02).unwrap();
+//! // ... gets nodes half its thickness apart.
+//! assert!((built.sdf.cell_m - 0.00375).abs() < 1e-6);
+//! assert!(built.refined_from_m.is_some());
+//! ```
+
+use rainstain_mesh::{SdfGrid, SdfSettings, SparseSdf, ThinPart, TriMesh, thinnest_part};
+use rainstain_scene::Scene;
+
+use crate::build_error::{BuildError, field_err};
+
+/// One wall's SDF and how its resolution was chosen.
+#[derive(Debug)]
+pub struct WallSdf {
+    /// The field.
+    pub sdf: SparseSdf,
+    /// The node spacing the scene asked for, metres, when a thin part made it finer.
+    pub refined_from_m: Option<f32>,
+    /// A part thinner than two nodes of the spacing asked for, if any.
+    pub thin: Option<ThinPart>,
+}
+
+/// The SDF of `mesh` (the wall at scene field `field`, e.g. `objects.0`) for support radius
+/// `h`: margin `2h`, band `h` + two nodes (every wall term and contact reads within `h`, so
+/// they see exactly the dense grid's values).
+pub fn wall_sdf(scene: &Scene, mesh: &TriMesh, field: &str, h: f32) -> Result<WallSdf, BuildError> {
+    let build = |settings: SdfSettings| {
+        SdfGrid::build(mesh, &settings).map_err(|e| field_err(field, e.to_string()))
+    };
+    let settings = SdfSettings {
+        margin_m: 2.0 * h,
+        ..Default::default()
+    };
+    let (grid, refined_from_m, thin) = match scene.resolution.sdf_nodes {
+        Some(n) => {
+            let grid = build(SdfSettings {
+                max_nodes: n,
+                ..settings
+            })?;
+            let thin = thinnest_part(mesh, 2.0 * grid.cell_m);
+            if let Some(t) = thin {
+                eprintln!(
+                    "warning: {field}: object `{}` has a part {:.1} mm thick (at {:.3?} m), \
+                     under two SDF nodes {:.1} mm apart (resolution.sdf_nodes = {n}): particles \
+                     may pass through it; remove resolution.sdf_nodes to refine it",
+                    mesh.name,
+                    1e3 * t.thickness_m,
+                    t.at.to_array(),
+                    1e3 * grid.cell_m
+                );
+            }
+            (grid, None, thin)
+        }
+        None => {
+            let asked = scene.resolution.sdf_spacing_fraction * scene.sph.spacing_m;
+            let thin = thinnest_part(mesh, 2.0 * asked);
+            let cell = thin.map_or(asked, |t| 0.5 * t.thickness_m);
+            let grid = build(SdfSettings {
+                cell_m: Some(cell),
+                ..settings
+            })
+            .map_err(|e| match thin {
+                Some(t) => field_err(
+                    field,
+                    format!(
+                        "object `{}` has a part {:.2} mm thick (at {:.3?} m): two SDF nodes across \
+                         it need a spacing of {:.2} mm, too many nodes for the object's box; \
+                         thicken that part, or set resolution.sdf_nodes to build a coarser grid \
+                         anyway ({e})",
+                        mesh.name,
+                        1e3 * t.thickness_m,
+                        t.at.to_array(),
+                        1e3 * cell
+                    ),
+                ),
+                None => e,
+            })?;
+            (grid, thin.map(|_| asked), thin)
+        }
+    };
+    let sdf = SparseSdf::from_grid(&grid, h + 2.0 * grid.cell_m);
+    Ok(WallSdf {
+        sdf,
+        refined_from_m,
+        thin,
+    })
+}
