@@ -1,28 +1,11 @@
 //! The facade is one solid: closed, no face buried inside another part, no coplanar
 //! overlapping faces, windows recessed by the given depth, volume of the union minus recesses.
 
-use glam::{Vec2, Vec3};
+use glam::Vec3;
 use rainstain_mesh::{BoxSolid, FacadeParams, NamedBox, TriMesh, facade, facade_layout};
 
-/// The default scene's facade (scenes/default.ron), as `scene_build` maps it.
-fn shipped_sloped() -> FacadeParams {
-    FacadeParams {
-        width: 1.2,
-        height: 1.6,
-        thickness: 0.2,
-        columns: 2,
-        rows: 2,
-        window: Vec2::new(0.3, 0.4),
-        window_recess: 0.04,
-        sill_depth: 0.03,
-        sill_height: 0.03,
-        sill_slope_deg: 10.0,
-        window_bottom: Some(0.3),
-        sill_overhang: 0.2 * 0.3,
-        cornice: Vec2::new(0.05, 0.06),
-        ledge: FacadeParams::default().ledge,
-    }
-}
+mod shipped;
+use shipped::shipped_sloped;
 
 /// The shipped facade with flat sills: the box solid itself, which the layout checks below
 /// compare against (the slope is a shear of it, tested on its own).

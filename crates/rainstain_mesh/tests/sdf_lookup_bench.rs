@@ -9,8 +9,11 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use glam::{Vec2, Vec3};
-use rainstain_mesh::{FacadeParams, SdfGrid, SdfSettings, SignedDistance, SparseSdf, facade};
+use glam::Vec3;
+use rainstain_mesh::{SdfGrid, SdfSettings, SignedDistance, SparseSdf, facade};
+
+mod shipped;
+use shipped::shipped_sloped;
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
@@ -32,22 +35,7 @@ fn time(sdf: &dyn SignedDistance, points: &[Vec3]) -> f64 {
 #[test]
 #[ignore = "benchmark: run by name"]
 fn sdf_lookup_dense_vs_sparse() {
-    let mesh = facade(&FacadeParams {
-        width: 1.2,
-        height: 1.6,
-        thickness: 0.2,
-        columns: 2,
-        rows: 2,
-        window: Vec2::new(0.3, 0.4),
-        window_recess: 0.04,
-        sill_depth: 0.03,
-        sill_height: 0.03,
-        sill_slope_deg: 10.0,
-        window_bottom: Some(0.3),
-        sill_overhang: 0.06,
-        cornice: Vec2::new(0.05, 0.06),
-        ledge: FacadeParams::default().ledge,
-    });
+    let mesh = facade(&shipped_sloped());
     let (h, cell) = (0.02, 0.005);
     let settings = SdfSettings {
         cell_m: Some(cell),

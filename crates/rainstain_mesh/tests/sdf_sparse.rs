@@ -3,10 +3,13 @@
 
 use std::path::PathBuf;
 
-use glam::{Vec2, Vec3};
+use glam::Vec3;
+mod shipped;
+use shipped::shipped_sloped;
+
 use rainstain_mesh::{
-    FacadeParams, LoadSettings, SdfGrid, SdfSettings, SparseSdf, TriMesh, box_mesh, facade,
-    load_obj, thinnest_part,
+    LoadSettings, SdfGrid, SdfSettings, SparseSdf, TriMesh, box_mesh, facade, load_obj,
+    thinnest_part,
 };
 
 /// Deterministic points in `(lo, hi)` (a small LCG: no test-only dependency).
@@ -69,24 +72,9 @@ fn agree(dense: &SdfGrid, sparse: &SparseSdf, what: &str) -> usize {
     in_band
 }
 
-/// The facade of `scenes/default.ron` (as `rainstain::facade_params` lays it out).
+/// The facade of `scenes/default.ron`.
 fn default_facade() -> TriMesh {
-    facade(&FacadeParams {
-        width: 1.2,
-        height: 1.6,
-        thickness: 0.2,
-        columns: 2,
-        rows: 2,
-        window: Vec2::new(0.3, 0.4),
-        window_recess: 0.04,
-        sill_depth: 0.03,
-        sill_height: 0.03,
-        sill_slope_deg: 10.0,
-        window_bottom: Some(0.3),
-        sill_overhang: 0.06,
-        cornice: Vec2::new(0.05, 0.06),
-        ledge: FacadeParams::default().ledge,
-    })
+    facade(&shipped_sloped())
 }
 
 #[test]

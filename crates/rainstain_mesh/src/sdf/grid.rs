@@ -77,14 +77,7 @@ impl SdfGrid {
         if d.x < 2 || d.y < 2 || d.z < 2 || self.values.len() != nx * ny * nz {
             return (f32::MAX, Vec3::Y);
         }
-        let inv = 1.0 / self.cell_m;
-        let g = (p - self.origin) * inv;
-        let top = (d - UVec3::ONE).as_vec3();
-        // NaN input clamps to NaN; map it to the origin corner so indexing stays in range.
-        let gc = g.clamp(Vec3::ZERO, top);
-        let gc = if gc.is_nan() { Vec3::ZERO } else { gc };
-        let cell = gc.floor().min(top - Vec3::ONE);
-        let f = gc - cell;
+        let (g, gc, cell, f) = locate(self.origin, self.cell_m, d, p);
         let (i, j, k) = (cell.x as usize, cell.y as usize, cell.z as usize);
         let base = i + nx * (j + ny * k);
         let (sy, sz) = (nx, nx * ny);
@@ -104,6 +97,21 @@ impl SdfGrid {
         let (value, grad) = trilinear([c000, c100, c010, c110, c001, c101, c011, c111], f);
         extend_outside(value, grad, g, gc, self.cell_m)
     }
+}
+
+/// Where `p` falls in a lattice of `dims` nodes (each ≥ 2): `(g, gc, cell, f)`, its position
+/// in grid units, that position clamped into the node box, the cell holding the clamped point
+/// and the fractions inside that cell. NaN input lands at the origin corner.
+#[inline(always)]
+pub(super) fn locate(origin: Vec3, cell_m: f32, dims: UVec3, p: Vec3) -> (Vec3, Vec3, Vec3, Vec3) {
+    let inv = 1.0 / cell_m;
+    let g = (p - origin) * inv;
+    let top = (dims - UVec3::ONE).as_vec3();
+    // NaN input clamps to NaN; map it to the origin corner so indexing stays in range.
+    let gc = g.clamp(Vec3::ZERO, top);
+    let gc = if gc.is_nan() { Vec3::ZERO } else { gc };
+    let cell = gc.floor().min(top - Vec3::ONE);
+    (g, gc, cell, gc - cell)
 }
 
 /// Value and (unnormalised) gradient, per cell unit, of the trilinear interpolant of a cell's

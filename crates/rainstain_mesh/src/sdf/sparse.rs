@@ -27,7 +27,7 @@ use glam::{UVec3, Vec3};
 use rayon::prelude::*;
 
 use super::SignedDistance;
-use super::grid::{SdfGrid, extend_outside, trilinear};
+use super::grid::{SdfGrid, extend_outside, locate, trilinear};
 
 /// Cells per brick along each axis.
 const SIDE: u32 = 8;
@@ -159,14 +159,7 @@ impl SparseSdf {
         if d.x < 2 || d.y < 2 || d.z < 2 {
             return (f32::MAX, Vec3::Y);
         }
-        let inv = 1.0 / self.cell_m;
-        let g = (p - self.origin) * inv;
-        let top = (d - UVec3::ONE).as_vec3();
-        // NaN input clamps to NaN; map it to the origin corner so indexing stays in range.
-        let gc = g.clamp(Vec3::ZERO, top);
-        let gc = if gc.is_nan() { Vec3::ZERO } else { gc };
-        let cell = gc.floor().min(top - Vec3::ONE);
-        let f = gc - cell;
+        let (g, gc, cell, f) = locate(self.origin, self.cell_m, d, p);
         let c = cell.as_uvec3();
         let b = c / SIDE;
         let bi = self.brick_index(b);
