@@ -26,7 +26,20 @@ fn median(mut v: Vec<f64>) -> f64 {
 #[test]
 #[ignore]
 fn wall_lookups_share_of_a_default_scene_step() {
-    let scene = Scene::default_scene();
+    share(Scene::default_scene(), "default scene");
+}
+
+/// The same at the default SDF resolution (nodes half the particle spacing apart, sparse),
+/// which the shipped scene does not use yet (it keeps `sdf_nodes: 64`).
+#[test]
+#[ignore]
+fn wall_lookups_share_at_the_default_sdf_spacing() {
+    let mut scene = Scene::default_scene();
+    scene.apply_override("resolution.sdf_nodes=None").unwrap();
+    share(scene, "default scene, 5 mm SDF");
+}
+
+fn share(scene: Scene, what: &str) {
     let mut app = rainstain::build_app(&scene).expect("the default scene builds");
     let world = app.world_mut();
     // Rain until 1.5 s: the facade is wet and the sills run.
@@ -55,7 +68,7 @@ fn wall_lookups_share_of_a_default_scene_step() {
     let n = world.resource::<FluidArrays>().len();
     let (s, l, w) = (median(step), median(lookups), median(terms));
     eprintln!(
-        "default scene at t = {:.2} s, {n} particles, {} threads: step {:.2} ms (median of \
+        "{what} at t = {:.2} s, {n} particles, {} threads: step {:.2} ms (median of \
          {runs}); SDF lookups (contacts + collision) {:.2} ms = {:.1} % of the step; wall \
          terms (density, pressure, friction, adhesion, drag) {:.2} ms = {:.1} %",
         world.resource::<SimClock>().time_s,
