@@ -1,7 +1,8 @@
 //! Binary glTF 2.0 (`.glb`) export of dirty meshes, compact and validator-clean.
 //!
 //! One buffer; per object one mesh, one node and one material. The primitive has `POSITION`,
-//! `NORMAL` (the welded mesh's smooth normals, equal on both sides of a UV seam), `TEXCOORD_0` when the mesh has UVs (flipped to
+//! `NORMAL` (the welded mesh's smooth normals, equal on both sides of a UV seam),
+//! `TEXCOORD_0` when the mesh has UVs (flipped to
 //! glTF's top-left origin), `COLOR_0` as normalized unsigned shorts (linear RGBA) when no
 //! colour texture is given, each dirt channel as an application-specific float attribute
 //! `_DIRT_<NAME>` (kg/m², glTF reserves the leading underscore for such attributes), and
@@ -73,8 +74,8 @@ const CLAMP_TO_EDGE: u32 = 33071;
 /// How a GLB is written.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct GlbOptions {
-    /// Geometry in `KHR_mesh_quantization`'s integer forms (see the module docs); half the
-    /// vertex bytes. Readers without the extension refuse such a file (it is required).
+    /// Geometry in `KHR_mesh_quantization`'s integer forms (see the module docs): position,
+    /// normal and UV in 20 bytes a vertex instead of 32. Readers without the extension refuse such a file (it is required).
     pub quantized: bool,
 }
 

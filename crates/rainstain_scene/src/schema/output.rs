@@ -57,8 +57,9 @@ pub struct Outputs {
     /// the input is) instead of the input's own topology. Default `false`.
     pub dense_mesh: bool,
     /// Quantize the GLB's geometry (`KHR_mesh_quantization`): positions as 16-bit integers
-    /// with the scale in the node, normals as 8-bit, UVs as 16-bit; the vertex data shrink by
-    /// half (the textures, most of a file, stay as they are). Blender and the common engines
+    /// with the scale in the node, normals and UVs as 16-bit; position, normal and UV take 20
+    /// bytes a vertex instead of 32 (the dirt attributes and the textures, most of a file, stay
+    /// as they are). Blender and the common engines
     /// read it; a reader without the extension refuses the file. Default `false`.
     pub glb_quantized: bool,
     /// The raw dirt volume (3-D texture). Default `true`.
