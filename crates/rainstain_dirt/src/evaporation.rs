@@ -43,7 +43,6 @@ pub fn evaporate_resting(
     mut volumes: Query<&mut DirtVolume>,
     mut ledger: ResMut<DirtLedger>,
     mut pending: ResMut<PendingRemovals>,
-    mut footprint: Local<Footprint>,
 ) {
     if !params.enabled || !params.lifetime_s.is_finite() {
         return;
@@ -58,13 +57,7 @@ pub fn evaporate_resting(
         let Ok(mut volume) = volumes.get_mut(c.wall) else {
             continue;
         };
-        footprint.fill(
-            c.surface_point,
-            c.surface_point,
-            c.normal,
-            contacts.footprint_width_m,
-            volume.voxel_size_m,
-        );
+        let footprint = Footprint::at(c.surface_point, c.normal, contacts.footprint_width_m);
         for (kind, name) in kinds.iter() {
             let kg = dirt.take_all(kind);
             if kg == 0.0 {

@@ -2,261 +2,601 @@
 //!
 //! A particle in contact touches a patch about one spacing wide. During a step it slides from
 //! its last surface point to its current one, so what it exchanges with the surface is spread
-//! over the swept strip: the segment lengthened by the footprint width, sampled at points at
-//! most one dirt cell apart, weighted smoothly across (a cos² profile, zero at the edges), so
-//! trails are continuous and have no hard edges whatever the time step.
+//! over the swept strip: the segment lengthened by the footprint width, weighted smoothly (a
+//! (1 − 4u²)² bump across, smoothstep ramps over the two end caps, a tent one dirt cell thick
+//! through the tangent plane), so trails are continuous and have no hard edges whatever the time step.
+//!
+//! A [`Footprint`] is that strip's geometry; [`DirtVolume::resolve_footprint`] evaluates the
+//! profile at the centres of the store's voxels once, giving a [`VoxelFootprint`] (each stored
+//! voxel under the strip once, with its weight) that the density, the take and the deposit
+//! all read. The profile is widened by one dirt cell (across and along) so that it spans at
+//! least two voxel centres on every axis: sampled at the voxels, a narrower bump would jump
+//! from voxel to voxel as the particle moves.
+//!
+//! (Until 2026-12-17 the strip was sampled at points a cell apart, each point splatted
+//! through its own trilinear stencil, three to four times per contact and model: 90 % of the
+//! default scene's steps at the quarter-spacing store. Evaluating the profile at the voxels
+//! reads each voxel once.)
 
-use glam::Vec3;
+use glam::{UVec3, Vec3};
 
-use crate::volume::{DirtVolume, Stencil};
+use crate::volume::DirtVolume;
 
-/// Most sample points along and across one footprint (bounds the cost of a fast particle).
-const MAX_POINTS_PER_AXIS: usize = 12;
+/// Longest path one footprint covers, in dirt cells (a particle that jumped farther in one
+/// step exchanges over the last part of its path; it bounds the cost of one contact).
+const MAX_PATH_CELLS: f32 = 32.0;
 
-/// Sample points of a footprint and their weights (summing to 1).
-#[derive(Clone, Debug, Default, PartialEq)]
+/// The strip a particle swept on a surface in one step (metres).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Footprint {
-    /// `(point, weight)`, weights ≥ 0 summing to 1.
-    pub points: Vec<(Vec3, f64)>,
+    /// Where the path on the surface starts.
+    pub from: Vec3,
+    /// Where it ends (the particle's surface point now).
+    pub to: Vec3,
+    /// The surface's outward unit normal.
+    pub normal: Vec3,
+    /// The contact patch's width (the particle spacing), metres.
+    pub width_m: f32,
 }
 
 impl Footprint {
     /// The strip swept from `from` to `to` (metres) on a surface with unit normal `normal`,
-    /// `width_m` wide, sampled at points at most `cell_m` apart.
-    pub fn swept(from: Vec3, to: Vec3, normal: Vec3, width_m: f32, cell_m: f32) -> Self {
-        let mut out = Self::default();
-        out.fill(from, to, normal, width_m, cell_m);
-        out
+    /// `width_m` wide.
+    pub fn swept(from: Vec3, to: Vec3, normal: Vec3, width_m: f32) -> Self {
+        Self {
+            from,
+            to,
+            normal,
+            width_m,
+        }
     }
 
-    /// As [`Footprint::swept`], reusing this footprint's storage.
-    pub fn fill(&mut self, from: Vec3, to: Vec3, normal: Vec3, width_m: f32, cell_m: f32) {
-        self.points.clear();
-        let n = normal.normalize_or(Vec3::Y);
-        let seg = to - from;
-        let along_seg = seg - seg.dot(n) * n;
-        let len = along_seg.length();
-        let t = if len > 1e-9 {
-            along_seg / len
-        } else {
-            n.any_orthonormal_vector()
-        };
-        let across = n.cross(t);
-        let w = if width_m.is_finite() {
-            width_m.max(0.0)
+    /// A resting patch `width_m` wide at `point`.
+    pub fn at(point: Vec3, normal: Vec3, width_m: f32) -> Self {
+        Self::swept(point, point, normal, width_m)
+    }
+}
+
+/// A [`Footprint`] evaluated on one store's voxels.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct VoxelFootprint {
+    /// `(storage index, weight)` of the stored voxels under the footprint, in a fixed order,
+    /// weights > 0.
+    pub(crate) voxels: Vec<(usize, f64)>,
+    /// The sum of the weights of every voxel under the footprint, stored or not.
+    pub(crate) total_weight: f64,
+    /// The largest weight (the footprint's centre line).
+    pub(crate) peak: f64,
+}
+
+impl VoxelFootprint {
+    /// No voxel listed.
+    pub fn is_empty(&self) -> bool {
+        self.voxels.is_empty()
+    }
+
+    /// Number of stored voxels listed.
+    pub fn len(&self) -> usize {
+        self.voxels.len()
+    }
+
+    /// The listed voxels' weights over all the footprint's weight (1 when every voxel under
+    /// it is stored).
+    pub fn stored_fraction(&self) -> f64 {
+        if self.total_weight > 0.0 {
+            self.voxels.iter().map(|v| v.1).sum::<f64>() / self.total_weight
         } else {
             0.0
-        };
-        let cell = if cell_m.is_finite() && cell_m > 0.0 {
-            cell_m
-        } else {
-            w.max(1e-3)
-        };
-        if w <= 0.0 || !from.is_finite() || !to.is_finite() {
-            self.points.push((to, 1.0));
-            return;
         }
-        let total_along = len + w;
-        let na = ((total_along / cell).ceil() as usize).clamp(1, MAX_POINTS_PER_AXIS);
-        let nc = ((w / cell).ceil() as usize).clamp(1, MAX_POINTS_PER_AXIS);
-        let start = from - t * (0.5 * w);
-        let mut sum = 0.0;
-        for a in 0..na {
-            let s = (a as f32 + 0.5) / na as f32 * total_along;
-            // Lengthwise: the two caps (half a width each) taper, the middle is flat.
-            let ga = cap_weight(s, total_along, w);
-            for c in 0..nc {
-                let u = (c as f32 + 0.5) / nc as f32 - 0.5; // −0.5 .. 0.5 across
-                let gc = f64::from((std::f32::consts::PI * u).cos().powi(2));
-                let g = ga * gc;
-                if g > 0.0 {
-                    self.points.push((start + t * s + across * (u * w), g));
-                    sum += g;
-                }
-            }
-        }
-        if sum > 0.0 {
-            self.points.iter_mut().for_each(|(_, g)| *g /= sum);
-        } else {
-            self.points.clear();
-            self.points.push((to, 1.0));
+    }
+
+    pub(crate) fn clear(&mut self) {
+        self.voxels.clear();
+        self.total_weight = 0.0;
+        self.peak = 0.0;
+    }
+
+    fn push(&mut self, slot: Option<usize>, w: f64) {
+        self.total_weight += w;
+        if let Some(s) = slot {
+            self.voxels.push((s, w));
+            self.peak = self.peak.max(w);
         }
     }
 }
 
-impl DirtVolume {
-    /// Per footprint point: its stored stencil, the weighted dirt of `channel` and the weighted
-    /// surface area there, read with one stencil (the density, the take's shares and the take
-    /// itself all use them; three stencils a point were most of the dirt stage's time).
-    fn point_reads(&self, channel: usize, footprint: &Footprint) -> Vec<(Stencil, f64, f64)> {
-        let area = self.channel_index(crate::AREA_CHANNEL);
-        let dirt = &self.channels[channel].amount_kg;
-        footprint
-            .points
-            .iter()
-            .map(|&(p, _)| {
-                let st = self.stencil(p);
-                let (mut m, mut a) = (0.0, 0.0);
-                for &(i, w) in &st.0[..st.1] {
-                    m += dirt[i] * w;
-                }
-                if let Some(ac) = area {
-                    let data = &self.channels[ac].amount_kg;
-                    for &(i, w) in &st.0[..st.1] {
-                        a += data[i] * w;
-                    }
-                }
-                (st, m, a)
-            })
-            .collect()
-    }
+/// A footprint's profile in a store of cells `cell` metres wide.
+struct Profile {
+    start: Vec3,
+    along: Vec3,
+    across: Vec3,
+    normal: Vec3,
+    /// Length of the strip along the path, metres.
+    total: f32,
+    /// Width of the profile across (the patch widened by a cell), metres.
+    wide: f32,
+    cell: f32,
+    inv_wide: f32,
+    inv_cell: f32,
+}
 
-    /// Surface density of `channel` over `footprint`, kg/m² (its dirt over its surface area,
-    /// both weighted by the footprint; see [`DirtVolume::surface_density_kg_m2`]).
-    pub fn footprint_density_kg_m2(&self, channel: usize, footprint: &Footprint) -> f64 {
-        if channel >= self.channels.len() {
-            return 0.0;
+impl Profile {
+    fn new(fp: &Footprint, cell: f32) -> Option<Self> {
+        if !(cell.is_finite() && cell > 0.0 && fp.to.is_finite()) {
+            return None;
         }
-        let (mut m, mut a) = (0.0, 0.0);
-        for (&(_, g), (_, pm, pa)) in footprint
-            .points
-            .iter()
-            .zip(self.point_reads(channel, footprint))
-        {
-            m += g * pm;
-            a += g * pa;
-        }
-        let face = f64::from(self.voxel_size_m).powi(2);
-        if a > 0.01 * face {
-            m / a
-        } else if self.channel_index(crate::AREA_CHANNEL).is_none() {
-            m / face
+        let from = if fp.from.is_finite() { fp.from } else { fp.to };
+        let normal = fp.normal.normalize_or(Vec3::Y);
+        let seg = fp.to - from;
+        let in_plane = seg - seg.dot(normal) * normal;
+        let mut len = in_plane.length();
+        let along = if len > 1e-9 {
+            in_plane / len
+        } else {
+            normal.any_orthonormal_vector()
+        };
+        len = len.min(MAX_PATH_CELLS * cell);
+        let w = if fp.width_m.is_finite() {
+            fp.width_m.max(0.0)
         } else {
             0.0
-        }
+        };
+        let wide = w + cell;
+        let total = len + wide;
+        Some(Self {
+            start: fp.to - along * (len + 0.5 * wide),
+            along,
+            across: normal.cross(along),
+            normal,
+            total,
+            wide,
+            cell,
+            inv_wide: 1.0 / wide,
+            inv_cell: 1.0 / cell,
+        })
     }
 
-    /// Takes up to `want_kg` of `channel` from `footprint`: each point gives in proportion to
-    /// its weight times the surface density there, so the same fraction of the dust goes
-    /// everywhere under the footprint (smooth, and never more than a point's stencil holds).
-    /// Returns exactly what left the voxels, kg.
-    pub fn take_over(&mut self, channel: usize, footprint: &Footprint, want_kg: f64) -> f64 {
-        if !(want_kg.is_finite() && want_kg > 0.0) || channel >= self.channels.len() {
+    /// The weight at `x` (≥ 0, 0 outside the strip).
+    #[inline]
+    fn weight(&self, x: Vec3) -> f64 {
+        let d = x - self.start;
+        let tn = 1.0 - d.dot(self.normal).abs() * self.inv_cell;
+        if tn <= 0.0 {
             return 0.0;
         }
+        let s = d.dot(self.along);
+        if s <= 0.0 || s >= self.total {
+            return 0.0;
+        }
+        let u = d.dot(self.across) * self.inv_wide; // −0.5 .. 0.5 inside
+        if u.abs() >= 0.5 {
+            return 0.0;
+        }
+        // (1 − 4u²)²: a smooth bump, zero with its slope at the edges (cos²'s shape, no cos).
+        let gc = (1.0 - 4.0 * u * u).powi(2);
+        f64::from(tn * gc * cap_weight(s, self.total, self.wide))
+    }
+
+    /// The voxel index range `[lo, hi]` covering the strip (and a cell through the plane).
+    fn voxel_range(&self, origin: Vec3, dims: UVec3) -> Option<(UVec3, UVec3)> {
+        let half_across = self.across * (0.5 * self.wide);
+        let through = self.normal * self.cell;
+        let end = self.start + self.along * self.total;
+        let (mut lo, mut hi) = (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN));
+        for p in [self.start, end] {
+            for a in [-half_across, half_across] {
+                for n in [-through, through] {
+                    lo = lo.min(p + a + n);
+                    hi = hi.max(p + a + n);
+                }
+            }
+        }
+        let g_lo = ((lo - origin) / self.cell - 0.5).floor();
+        let g_hi = ((hi - origin) / self.cell - 0.5).ceil();
+        let top = dims.as_vec3() - 1.0;
+        if g_hi.cmplt(Vec3::ZERO).any() || g_lo.cmpgt(top).any() || dims.cmpeq(UVec3::ZERO).any() {
+            return None;
+        }
+        Some((
+            g_lo.clamp(Vec3::ZERO, top).as_uvec3(),
+            g_hi.clamp(Vec3::ZERO, top).as_uvec3(),
+        ))
+    }
+}
+
+/// Calls `visit(voxel, weight)` for every voxel of a grid (`origin`, `dims`) under `profile`
+/// with a weight > 0, in a fixed order: columns along the normal's dominant axis, and in each
+/// column only the voxels within a cell of the tangent plane (two to four of them).
+fn for_each_weight(
+    profile: &Profile,
+    origin: Vec3,
+    dims: UVec3,
+    mut visit: impl FnMut(UVec3, f64),
+) {
+    let Some((lo, hi)) = profile.voxel_range(origin, dims) else {
+        return;
+    };
+    let c = profile.cell;
+    let n = profile.normal;
+    let abs = n.abs();
+    let axis = if abs.x >= abs.y && abs.x >= abs.z {
+        0
+    } else if abs.y >= abs.z {
+        1
+    } else {
+        2
+    };
+    let (pa, qa) = ((axis + 1) % 3, (axis + 2) % 3);
+    let na = n[axis];
+    let inv_c = 1.0 / c;
+    // Along the column, |d·n| < c spans this many cells either side of the plane.
+    let reach = 1.0 / na.abs();
+    let top = (hi[axis] - lo[axis]) as i32;
+    for q in lo[qa]..=hi[qa] {
+        for p in lo[pa]..=hi[pa] {
+            let mut v = UVec3::ZERO;
+            v[pa] = p;
+            v[qa] = q;
+            v[axis] = lo[axis];
+            let x0 = origin + (v.as_vec3() + 0.5) * c;
+            // Where the column meets the tangent plane, in cells from `x0` along the axis.
+            let t = -(x0 - profile.start).dot(n) / na * inv_c;
+            let k_lo = ceil_i32(t - reach).max(0);
+            let k_hi = floor_i32(t + reach).min(top);
+            for k in k_lo..=k_hi {
+                v[axis] = lo[axis] + k as u32;
+                let mut x = x0;
+                x[axis] += k as f32 * c;
+                let w = profile.weight(x);
+                if w > 0.0 {
+                    visit(v, w);
+                }
+            }
+        }
+    }
+}
+
+/// `x.floor()` for |x| < 2³¹ without a libm call (the baseline x86-64 has no rounding
+/// instruction; this runs a hundred times per contact).
+#[inline]
+fn floor_i32(x: f32) -> i32 {
+    let i = x as i32;
+    if (i as f32) > x { i - 1 } else { i }
+}
+
+/// `x.ceil()` for |x| < 2³¹, as [`floor_i32`].
+#[inline]
+fn ceil_i32(x: f32) -> i32 {
+    let i = x as i32;
+    if (i as f32) < x { i + 1 } else { i }
+}
+
+impl DirtVolume {
+    /// Evaluates `footprint` on this store's stored voxels into `out` (voxels whose brick is
+    /// not allocated hold nothing and are left out; their weight still counts in the total).
+    pub fn resolve_footprint(&self, footprint: &Footprint, out: &mut VoxelFootprint) {
+        out.clear();
+        let Some(profile) = Profile::new(footprint, self.voxel_size_m) else {
+            return;
+        };
+        for_each_weight(&profile, self.origin, self.dims, |v, w| {
+            out.push(self.stored_slot(v), w)
+        });
+    }
+
+    /// As [`DirtVolume::resolve_footprint`], allocating the bricks of every voxel under the
+    /// footprint (for a deposit where no stored voxel sees any surface area).
+    pub fn resolve_footprint_allocating(
+        &mut self,
+        footprint: &Footprint,
+        out: &mut VoxelFootprint,
+    ) {
+        out.clear();
+        let Some(profile) = Profile::new(footprint, self.voxel_size_m) else {
+            return;
+        };
+        let (origin, dims) = (self.origin, self.dims);
+        for_each_weight(&profile, origin, dims, |v, w| {
+            let slot = self.allocated_slot(v);
+            out.push(slot, w)
+        });
+    }
+
+    /// The surface area under each listed voxel, m² (`None` without an area channel).
+    fn footprint_areas<'a>(
+        &'a self,
+        fp: &'a VoxelFootprint,
+    ) -> Option<impl Iterator<Item = f64> + 'a> {
+        let a = self.channel_index(crate::AREA_CHANNEL)?;
+        let area = &self.channels[a].amount_kg;
+        Some(fp.voxels.iter().map(move |&(s, _)| area[s]))
+    }
+
+    /// Surface density of `channel` under `fp`, kg/m²: its weighted dirt over its weighted
+    /// surface area ([`crate::AREA_CHANNEL`]); without an area channel, over voxel faces. 0
+    /// where the footprint sees less than a hundredth of a voxel face on average (no surface).
+    pub fn density_over_voxels(&self, channel: usize, fp: &VoxelFootprint) -> f64 {
+        if channel >= self.channels.len() || fp.total_weight <= 0.0 {
+            return 0.0;
+        }
+        let dirt = &self.channels[channel].amount_kg;
+        let m: f64 = fp.voxels.iter().map(|&(s, w)| w * dirt[s]).sum();
         let face = f64::from(self.voxel_size_m).powi(2);
-        let has_area = self.channel_index(crate::AREA_CHANNEL).is_some();
-        let reads = self.point_reads(channel, footprint);
-        let shares: Vec<f64> = footprint
-            .points
-            .iter()
-            .zip(&reads)
-            .map(|(&(_, g), &(_, m, a))| {
-                let a = if has_area { a } else { face };
-                if a > 0.01 * face {
-                    g * m.max(0.0) / a
+        match self.footprint_areas(fp) {
+            Some(areas) => {
+                let a: f64 = fp.voxels.iter().zip(areas).map(|(v, a)| v.1 * a).sum();
+                if a > 0.01 * face * fp.total_weight {
+                    m / a
                 } else {
                     0.0
                 }
-            })
-            .collect();
-        let sum: f64 = shares.iter().sum();
-        if !(sum > 0.0 && sum.is_finite()) {
+            }
+            None => m / (face * fp.total_weight),
+        }
+    }
+
+    /// Takes up to `want_kg` of `channel` from under `fp`: every voxel gives the same fraction
+    /// of its dust times its weight over the peak weight (so the dust goes evenly, never more
+    /// than a voxel holds, and at most what lies under the footprint's centre line is taken
+    /// in one step). Returns exactly what left the voxels, kg.
+    pub fn take_over_voxels(&mut self, channel: usize, fp: &VoxelFootprint, want_kg: f64) -> f64 {
+        if !(want_kg.is_finite() && want_kg > 0.0)
+            || channel >= self.channels.len()
+            || fp.peak <= 0.0
+        {
             return 0.0;
         }
+        let data = &mut self.channels[channel].amount_kg;
+        let available: f64 = fp
+            .voxels
+            .iter()
+            .map(|&(s, w)| w / fp.peak * data[s].max(0.0))
+            .sum();
+        if !(available > 0.0 && available.is_finite()) {
+            return 0.0;
+        }
+        let f = (want_kg / available).min(1.0);
         let mut taken = 0.0;
-        for ((st, _, _), share) in reads.iter().zip(&shares) {
-            taken += self.take_from(channel, st, want_kg * share / sum);
+        for &(s, w) in &fp.voxels {
+            let before = data[s];
+            if before <= 0.0 {
+                continue;
+            }
+            let part = (f * w / fp.peak * before).min(before);
+            data[s] = before - part;
+            // Count what actually left the voxel (after rounding), so the books balance.
+            taken += before - data[s];
+            self.sums.mark(channel, s);
         }
         taken
     }
 
-    /// Deposits `kg` of `channel` over `footprint`, in proportion to each point's weight times
-    /// the surface area it sees (an even layer in kg/m²; the weights alone where no point sees
-    /// any area). Returns the amount added, kg (0 for a bad amount or channel).
-    pub fn deposit_over(&mut self, channel: usize, footprint: &Footprint, kg: f64) -> f64 {
-        if !(kg.is_finite() && kg > 0.0) || channel >= self.channels.len() {
+    /// Deposits `kg` of `channel` under `fp`, each voxel in proportion to its weight times
+    /// its surface area (an even layer in kg/m², shaped by the profile); by the weights alone
+    /// where no listed voxel sees any area. Returns what was added, kg: 0 for a bad amount or
+    /// channel or when no voxel is listed (then see [`DirtVolume::deposit_over`]).
+    pub fn deposit_over_voxels(&mut self, channel: usize, fp: &VoxelFootprint, kg: f64) -> f64 {
+        if !(kg.is_finite() && kg > 0.0) || channel >= self.channels.len() || fp.is_empty() {
             return 0.0;
         }
-        let areas: Vec<f64> = footprint
-            .points
-            .iter()
-            .zip(self.point_reads(channel, footprint))
-            .map(|(&(_, g), (_, _, a))| g * a)
-            .collect();
-        let sum: f64 = areas.iter().sum();
-        let weights: Vec<f64> = if sum > 0.0 {
-            areas.iter().map(|a| a / sum).collect()
+        let area_ch = self
+            .channel_index(crate::AREA_CHANNEL)
+            .filter(|&a| a != channel);
+        let area = area_ch.map(|a| &self.channels[a].amount_kg);
+        let sum_area: f64 = area.map_or(0.0, |a| fp.voxels.iter().map(|&(s, w)| w * a[s]).sum());
+        let use_area = sum_area > 0.0;
+        let sum = if use_area {
+            sum_area
         } else {
-            footprint.points.iter().map(|&(_, g)| g).collect()
+            fp.voxels.iter().map(|v| v.1).sum()
         };
-        let mut put = 0.0;
-        let last = footprint.points.len().saturating_sub(1);
-        for (j, (&(p, _), w)) in footprint.points.iter().zip(&weights).enumerate() {
-            // The last part is what is left, so the parts add up to `kg` exactly.
-            let part = if j == last { kg - put } else { kg * w };
-            put += self.deposit_at(channel, p, part);
+        if !(sum > 0.0 && sum.is_finite()) {
+            return 0.0;
         }
+        // The area and the dirt are two channels: borrow them apart.
+        let (data, area) = match area_ch.filter(|_| use_area) {
+            Some(a) if a < channel => {
+                let (lo, hi) = self.channels.split_at_mut(channel);
+                (&mut hi[0].amount_kg, Some(&lo[a].amount_kg))
+            }
+            Some(a) => {
+                let (lo, hi) = self.channels.split_at_mut(a);
+                (&mut lo[channel].amount_kg, Some(&hi[0].amount_kg))
+            }
+            None => (&mut self.channels[channel].amount_kg, None),
+        };
+        let q = |s: usize, w: f64| area.map_or(w, |a| w * a[s]);
+        // The largest part is what is left, so the parts add up to `kg` (to one rounding)
+        // and none is negative.
+        let (big, _) = fp
+            .voxels
+            .iter()
+            .enumerate()
+            .fold(
+                (0, f64::MIN),
+                |b, (j, &(s, w))| if q(s, w) > b.1 { (j, q(s, w)) } else { b },
+            );
+        let mut put = 0.0;
+        for (j, &(s, w)) in fp.voxels.iter().enumerate() {
+            if j != big {
+                let part = kg * q(s, w) / sum;
+                data[s] += part;
+                put += part;
+                self.sums.mark(channel, s);
+            }
+        }
+        let (s, _) = fp.voxels[big];
+        let part = (kg - put).max(0.0);
+        data[s] += part;
+        put += part;
+        self.sums.mark(channel, s);
         put
+    }
+
+    /// Deposits `kg` of `channel` over the resolved `fp` of `footprint`, and what that could
+    /// not place (no stored voxel under it) as [`DirtVolume::deposit_over`] does. Returns the
+    /// amount added, kg.
+    pub fn deposit_over_resolved(
+        &mut self,
+        channel: usize,
+        fp: &VoxelFootprint,
+        footprint: &Footprint,
+        kg: f64,
+    ) -> f64 {
+        let put = self.deposit_over_voxels(channel, fp, kg);
+        if put >= kg || !(kg.is_finite() && kg > 0.0) {
+            return put;
+        }
+        put + self.deposit_over(channel, footprint, kg - put)
+    }
+
+    /// Surface density of `channel` under `footprint`, kg/m² (see
+    /// [`DirtVolume::density_over_voxels`]).
+    pub fn footprint_density_kg_m2(&self, channel: usize, footprint: &Footprint) -> f64 {
+        let mut fp = VoxelFootprint::default();
+        self.resolve_footprint(footprint, &mut fp);
+        self.density_over_voxels(channel, &fp)
+    }
+
+    /// Takes up to `want_kg` of `channel` from under `footprint` (see
+    /// [`DirtVolume::take_over_voxels`]). Returns exactly what left the voxels, kg.
+    pub fn take_over(&mut self, channel: usize, footprint: &Footprint, want_kg: f64) -> f64 {
+        let mut fp = VoxelFootprint::default();
+        self.resolve_footprint(footprint, &mut fp);
+        self.take_over_voxels(channel, &fp, want_kg)
+    }
+
+    /// Deposits `kg` of `channel` under `footprint` (see [`DirtVolume::deposit_over_voxels`]);
+    /// where no stored voxel under it sees any surface area, by the profile's weights into
+    /// voxels allocated for it, so a deposit inside the grid always lands whole. Returns the
+    /// amount added, kg.
+    pub fn deposit_over(&mut self, channel: usize, footprint: &Footprint, kg: f64) -> f64 {
+        let mut fp = VoxelFootprint::default();
+        self.resolve_footprint(footprint, &mut fp);
+        let sees_area = self
+            .footprint_areas(&fp)
+            .is_some_and(|mut a| a.any(|a| a > 0.0));
+        if !sees_area {
+            self.resolve_footprint_allocating(footprint, &mut fp);
+        }
+        self.deposit_over_voxels(channel, &fp, kg)
     }
 }
 
 /// The lengthwise weight at `s` along a strip of `total` (a segment lengthened by a footprint
-/// `w` wide): a cos² ramp over each half-width cap, 1 in between.
-fn cap_weight(s: f32, total: f32, w: f32) -> f64 {
+/// `w` wide): a smoothstep ramp over each half-width cap, 1 in between.
+#[inline]
+fn cap_weight(s: f32, total: f32, w: f32) -> f32 {
     let half = 0.5 * w;
     let edge = s.min(total - s);
     if edge >= half || half <= 0.0 {
         return 1.0;
     }
     let x = (edge / half).clamp(0.0, 1.0); // 0 at the end, 1 where the flat part starts
-    f64::from((0.5 * std::f32::consts::PI * (1.0 - x)).cos().powi(2))
+    x * x * (3.0 - 2.0 * x)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    /// A 10 cm box of 2.5 mm voxels with its floor y = 0 area-splatted (voxels of the floor
+    /// band allocated).
+    fn floor() -> DirtVolume {
+        let mut v =
+            DirtVolume::around_box(Vec3::splat(-0.05), Vec3::splat(0.05), 0.0, 0.0025).unwrap();
+        let area = (0..80).flat_map(|i| {
+            (0..80).map(move |k| {
+                let p = Vec3::new(
+                    -0.05 + (i as f32 + 0.5) * 0.00125,
+                    0.0,
+                    -0.05 + (k as f32 + 0.5) * 0.00125,
+                );
+                (p, 0.00125f64 * 0.00125)
+            })
+        });
+        v.splat_surface_area(area);
+        v
+    }
+
+    fn centre_of(v: &DirtVolume, fp: &VoxelFootprint) -> (Vec3, Vec3, Vec3) {
+        let (mut c, mut lo, mut hi) = (Vec3::ZERO, Vec3::MAX, Vec3::MIN);
+        let sum: f64 = fp.voxels.iter().map(|x| x.1).sum();
+        for &(s, w) in &fp.voxels {
+            let p = v.voxel_centre_of_slot(s);
+            c += p * (w / sum) as f32;
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+        (c, lo, hi)
+    }
+
     #[test]
-    fn weights_sum_to_one_and_points_lie_in_the_tangent_plane() {
-        let f = Footprint::swept(
-            Vec3::ZERO,
-            Vec3::new(0.0, -0.02, 0.001),
-            Vec3::Z,
-            0.01,
-            0.0025,
-        );
-        let sum: f64 = f.points.iter().map(|p| p.1).sum();
-        assert!((sum - 1.0).abs() < 1e-12);
-        assert!(f.points.iter().all(|(p, w)| *w >= 0.0 && p.z.abs() < 1e-6));
-        // Along the fall line from y = 0.005 (half a width above) to y = −0.025.
-        let (lo, hi) = f
-            .points
-            .iter()
-            .fold((f32::MAX, f32::MIN), |(a, b), (p, _)| {
-                (a.min(p.y), b.max(p.y))
-            });
+    fn a_swept_strip_covers_its_path_and_its_width_in_the_tangent_plane() {
+        let v = floor();
+        let mut fp = VoxelFootprint::default();
+        let f = Footprint::swept(Vec3::ZERO, Vec3::new(0.02, 0.0, 0.0), Vec3::Y, 0.01);
+        v.resolve_footprint(&f, &mut fp);
+        assert!(!fp.is_empty() && fp.stored_fraction() > 0.999);
+        let (c, lo, hi) = centre_of(&v, &fp);
+        // Centred on the segment's middle, on the plane, lengthened by half a widened patch.
+        assert!((c - Vec3::new(0.01, 0.0, 0.0)).length() < 1e-3, "{c}");
+        // Voxel centres lie at ±1.25 mm + k · 2.5 mm: the widened patch (12.5 mm) reaches
+        // 6.25 mm past each end and either side, where its weight is 0.
         assert!(
-            lo > -0.025 && lo < -0.02 && hi < 0.005 && hi > 0.0,
+            lo.x < -0.0037 && lo.x > -0.00625 && hi.x > 0.0237 && hi.x < 0.02625,
             "{lo} {hi}"
         );
-        // Across: within half a width.
-        assert!(f.points.iter().all(|(p, _)| p.x.abs() <= 0.005));
+        assert!(
+            lo.z > -0.00625 && lo.z < -0.0037 && hi.z < 0.00625 && hi.z > 0.0037,
+            "{lo} {hi}"
+        );
+        assert!(lo.y.abs() < 0.0025 && hi.y.abs() < 0.0025);
     }
 
     #[test]
-    fn a_resting_particle_covers_its_own_width() {
-        let f = Footprint::swept(Vec3::ONE, Vec3::ONE, Vec3::Y, 0.01, 0.0025);
-        assert!(f.points.len() >= 9);
-        let centre: Vec3 = f.points.iter().map(|(p, w)| *p * *w as f32).sum();
-        assert!((centre - Vec3::ONE).length() < 1e-5);
+    fn a_resting_patch_is_centred_and_a_bad_one_is_empty() {
+        let v = floor();
+        let mut fp = VoxelFootprint::default();
+        let p = Vec3::new(0.0011, 0.0, -0.0007);
+        v.resolve_footprint(&Footprint::at(p, Vec3::Y, 0.01), &mut fp);
+        assert!(fp.len() >= 9);
+        assert!((centre_of(&v, &fp).0 - p).length() < 3e-4);
+        v.resolve_footprint(&Footprint::at(Vec3::NAN, Vec3::Y, 0.01), &mut fp);
+        assert!(fp.is_empty());
+        v.resolve_footprint(&Footprint::at(Vec3::splat(5.0), Vec3::Y, 0.01), &mut fp);
+        assert!(fp.is_empty());
     }
 
     #[test]
-    fn degenerate_input_gives_one_point() {
-        let f = Footprint::swept(Vec3::NAN, Vec3::ONE, Vec3::Y, 0.01, 0.0025);
-        assert_eq!(f.points, vec![(Vec3::ONE, 1.0)]);
-        let f = Footprint::swept(Vec3::ZERO, Vec3::ONE, Vec3::Y, 0.0, 0.0025);
-        assert_eq!(f.points.len(), 1);
+    fn deposit_take_and_density_agree_and_conserve() {
+        let mut v = floor();
+        let dust = v.ensure_channel("dust");
+        let path = Footprint::swept(Vec3::ZERO, Vec3::new(0.0, 0.0, 0.01), Vec3::Y, 0.01);
+        let put = v.deposit_over(dust, &path, 1e-6);
+        assert!((put - 1e-6).abs() < 1e-21, "{put}");
+        assert!((v.total_kg(dust) - 1e-6).abs() < 1e-20);
+        // An even layer under the strip: the density at the centre over the mean density.
+        let d = v.footprint_density_kg_m2(
+            dust,
+            &Footprint::at(Vec3::new(0.0, 0.0, 0.005), Vec3::Y, 0.002),
+        );
+        assert!(d > 1e-3 && d < 2e-2, "{d}");
+        let got = v.take_over(dust, &path, 2e-7);
+        assert!((got - 2e-7).abs() < 1e-20);
+        assert!((v.total_kg(dust) - 8e-7).abs() < 1e-20);
+        let all = v.take_over(dust, &path, 1.0);
+        assert!(all > 0.0 && all < 8e-7 + 1e-20);
+        assert!(v.channels()[dust].stored_kg().iter().all(|&m| m >= 0.0));
+    }
+
+    #[test]
+    fn a_deposit_where_no_area_is_stored_allocates_and_lands_whole() {
+        let mut v =
+            DirtVolume::around_box(Vec3::splat(-0.05), Vec3::splat(0.05), 0.0, 0.0025).unwrap();
+        let c = v.ensure_channel("dust");
+        let put = v.deposit_over(c, &Footprint::at(Vec3::ZERO, Vec3::Y, 0.01), 3e-6);
+        assert!((put - 3e-6).abs() < 1e-20, "{put}");
+        assert!((v.total_kg(c) - 3e-6).abs() < 1e-20);
     }
 }

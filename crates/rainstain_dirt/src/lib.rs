@@ -47,6 +47,7 @@ mod brick_sums;
 mod bricks;
 mod carried;
 mod contact;
+mod contact_footprints;
 mod evaporation;
 mod footprint;
 mod kinds;
@@ -62,8 +63,9 @@ pub use carried::CarriedDirt;
 pub use contact::{
     Contact, ContactEvent, ContactParams, DirtContacts, SurfaceContact, update_contacts,
 };
+pub use contact_footprints::{ContactFootprints, resolve_contact_footprints};
 pub use evaporation::{Evaporation, evaporate_resting};
-pub use footprint::Footprint;
+pub use footprint::{Footprint, VoxelFootprint};
 pub use kinds::{DirtKind, DirtKinds, INSOLUBLE, MAX_DIRT_KINDS, SOLUBLE};
 pub use ledger::{ConservationError, DirtLedger, KindLedger, update_ledger};
 pub use mesh_samples::{SurfaceSample, surface_samples};

@@ -10,6 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::carried::CarriedDirt;
 use crate::contact::{ContactParams, DirtContacts, SurfaceContact, update_contacts};
+use crate::contact_footprints::{ContactFootprints, resolve_contact_footprints};
 use crate::evaporation::{Evaporation, evaporate_resting};
 use crate::kinds::{DirtKind, DirtKinds};
 use crate::ledger::{DirtLedger, update_ledger};
@@ -57,6 +58,7 @@ impl Plugin for DirtPlugin {
         app.init_resource::<DirtKinds>()
             .init_resource::<DirtLedger>()
             .init_resource::<DirtContacts>()
+            .init_resource::<ContactFootprints>()
             .init_resource::<ContactParams>()
             .init_resource::<Evaporation>()
             .init_resource::<DirtVolumeSettings>();
@@ -100,7 +102,9 @@ impl Plugin for DirtPlugin {
                     .before(sync_channels)
                     .in_set(DirtSet::Prepare),
                 sync_channels.in_set(DirtSet::Prepare),
-                update_contacts.in_set(DirtSet::Contact),
+                (update_contacts, resolve_contact_footprints)
+                    .chain()
+                    .in_set(DirtSet::Contact),
                 // Evaporated particles leave the way the core removes particles.
                 (
                     evaporate_resting,

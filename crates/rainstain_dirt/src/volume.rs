@@ -3,24 +3,9 @@
 use bevy_ecs::component::Component;
 use glam::{UVec3, Vec3};
 
-use crate::brick_sums::{BrickSums, block_sum};
+use crate::brick_sums::BrickSums;
 use crate::bricks::Bricks;
 pub use crate::bricks::{BRICK, BRICK_VOXELS};
-
-/// Voxels per parallel block of [`sum_kg`]: fixed, so the sum does not depend on the threads.
-const SUM_BLOCK: usize = 1 << 15;
-
-/// The sum of `values`, in the same order whatever the thread count: fixed blocks summed in
-/// parallel, each over eight interleaved lanes, the blocks' sums then added in order. The
-/// store's totals are this over the bricks' sums ([`DirtVolume::total_kg`]).
-pub fn sum_kg(values: &[f64]) -> f64 {
-    use rayon::prelude::*;
-    if values.len() <= SUM_BLOCK {
-        return block_sum(values);
-    }
-    let sums: Vec<f64> = values.par_chunks(SUM_BLOCK).map(block_sum).collect();
-    sums.iter().sum()
-}
 
 /// One named dirt kind stored in a volume (for example `"insoluble"` or `"soluble"`).
 #[derive(Clone, Debug, PartialEq)]
@@ -57,7 +42,7 @@ pub struct DirtVolume {
     bricks: Bricks,
     pub(crate) channels: Vec<DirtChannel>,
     /// Each brick's sums, for the ledger's recount (a cache: not part of the store's value).
-    sums: BrickSums,
+    pub(crate) sums: BrickSums,
 }
 
 impl PartialEq for DirtVolume {
@@ -161,7 +146,7 @@ impl DirtVolume {
         }
         if let Some(s) = self.slot_or_allocate(v) {
             self.channels[channel].amount_kg[s] = kg;
-            self.sums.mark(s);
+            self.sums.mark(channel, s);
         }
     }
 
@@ -175,6 +160,29 @@ impl DirtVolume {
             let v = self.bricks.voxel(s);
             v.cmplt(self.dims).all().then_some((v, kg))
         })
+    }
+
+    /// The storage index of voxel `v`, if it is inside the grid and its brick is stored.
+    #[inline]
+    pub(crate) fn stored_slot(&self, v: UVec3) -> Option<usize> {
+        if v.cmpge(self.dims).any() {
+            return None;
+        }
+        self.bricks.slot(v)
+    }
+
+    /// The storage index of voxel `v`, allocating its brick (`None` outside the grid).
+    pub(crate) fn allocated_slot(&mut self, v: UVec3) -> Option<usize> {
+        if v.cmpge(self.dims).any() {
+            return None;
+        }
+        self.slot_or_allocate(v)
+    }
+
+    /// The centre of the voxel at storage index `slot`, metres.
+    pub fn voxel_centre_of_slot(&self, slot: usize) -> Vec3 {
+        let v = self.bricks.voxel(slot);
+        self.voxel_centre(v.x, v.y, v.z)
     }
 
     fn slot_or_allocate(&mut self, v: UVec3) -> Option<usize> {
@@ -394,7 +402,7 @@ impl DirtVolume {
         }
         for &(i, w) in &st[..n] {
             data[i] += kg * (w.max(0.0) / wsum);
-            self.sums.mark(i);
+            self.sums.mark(channel, i);
         }
         kg
     }
@@ -427,7 +435,7 @@ impl DirtVolume {
             let before = data[i];
             let part = (f * w * before.max(0.0)).min(before.max(0.0));
             data[i] = before - part;
-            self.sums.mark(i);
+            self.sums.mark(channel, i);
             // Count what actually left the voxel (after rounding), so the books balance.
             taken += before - data[i];
         }
@@ -447,7 +455,7 @@ impl DirtVolume {
     pub fn splat_surface_area(&mut self, samples: impl IntoIterator<Item = (Vec3, f64)>) -> f64 {
         let a = self.ensure_channel(AREA_CHANNEL);
         self.channels[a].amount_kg.fill(0.0);
-        self.sums.mark_all();
+        self.sums.mark_all(a);
         samples
             .into_iter()
             .map(|(p, area)| self.deposit_at(a, p, area))
@@ -496,24 +504,6 @@ mod tests {
         let mut v = DirtVolume::around_box(Vec3::ZERO, Vec3::ONE, 0.1, 0.1).unwrap();
         let c = v.ensure_channel("dust");
         (v, c)
-    }
-
-    #[test]
-    fn the_parallel_sum_is_the_sum_and_does_not_depend_on_the_threads() {
-        let v: Vec<f64> = (0..200_003)
-            .map(|i| ((i * 7919) % 1000) as f64 * 1e-9)
-            .collect();
-        let naive: f64 = v.iter().sum();
-        let fast = sum_kg(&v);
-        assert!((fast - naive).abs() < 1e-12 * naive, "{fast} vs {naive}");
-        let one = rayon::ThreadPoolBuilder::new()
-            .num_threads(1)
-            .build()
-            .unwrap()
-            .install(|| sum_kg(&v));
-        assert_eq!(one.to_bits(), fast.to_bits());
-        assert_eq!(sum_kg(&[]), 0.0);
-        assert_eq!(sum_kg(&[1.5, 2.0, 3.0]), 6.5);
     }
 
     #[test]

@@ -26,7 +26,6 @@ fn a_slab_two_cells_thick_keeps_its_sides_apart() {
             Vec3::new(0.065, hi.y, 0.05),
             Vec3::Y,
             0.01,
-            cell,
         );
         let put = v.deposit_over(dust, &path, 1e-6);
         assert!((v.total_kg(dust) - put).abs() < 1e-18 && put > 0.0);
@@ -44,7 +43,6 @@ fn a_slab_two_cells_thick_keeps_its_sides_apart() {
             Vec3::new(0.065, lo.y, 0.05),
             -Vec3::Y,
             0.01,
-            cell,
         );
         assert!(v.footprint_density_kg_m2(dust, &below) <= 1e-6 * top);
         assert!(v.take_over(dust, &below, 1e-6) <= 1e-6 * put);

@@ -2,7 +2,8 @@
 
 use bevy_ecs::prelude::*;
 use rainstain_dirt::{
-    CarriedDirt, ContactEvent, DirtContacts, DirtKinds, DirtVolume, Footprint, INSOLUBLE,
+    CarriedDirt, ContactEvent, ContactFootprints, DirtContacts, DirtKinds, DirtVolume, INSOLUBLE,
+    VoxelFootprint,
 };
 
 use crate::params::InsolubleParams;
@@ -48,23 +49,24 @@ impl InsolubleParams {
 
 /// Dirt stage, transfer, in contact (slot) order: every touching particle picks up and
 /// deposits dust ([`InsolubleParams::exchange`]) over the strip it swept this step
-/// ([`Footprint::swept`], one spacing wide). A particle leaving the surface keeps its load:
+/// ([`ContactFootprints`], one spacing wide). A particle leaving the surface keeps its load:
 /// it settles wherever the particle touches next (a lower surface, the ground), dries with it
 /// or leaves the domain with it. Only the insoluble channel is touched.
 pub fn wash_and_deposit(
     params: Res<InsolubleParams>,
     kinds: Res<DirtKinds>,
     contacts: Res<DirtContacts>,
+    footprints: Res<ContactFootprints>,
     mut carried: Query<&mut CarriedDirt>,
     mut volumes: Query<&mut DirtVolume>,
-    mut footprint: Local<Footprint>,
+    mut scratch: Local<VoxelFootprint>,
 ) {
     let Some(kind) = kinds.get(INSOLUBLE) else {
         return;
     };
     let dt = contacts.dt_s;
     let width = contacts.footprint_width_m;
-    for c in &contacts.contacts {
+    for (i, c) in contacts.contacts.iter().enumerate() {
         if c.event != ContactEvent::Touching {
             continue;
         }
@@ -75,22 +77,16 @@ pub fn wash_and_deposit(
         let Some(channel) = volume.channel_index(INSOLUBLE) else {
             continue;
         };
-        footprint.fill(
-            c.from_point,
-            c.surface_point,
-            c.normal,
-            width,
-            volume.voxel_size_m,
-        );
-        let density = volume.footprint_density_kg_m2(channel, &footprint);
+        let fp = footprints.get_or_resolve(i, c, width, &volume, &mut scratch);
+        let density = volume.density_over_voxels(channel, fp);
         let x = params.exchange(dirt.get(kind), c.tangential_speed_m_s, density, width, dt);
         let settling = dirt.take(kind, x.deposit_kg);
         if x.pickup_kg > 0.0 {
-            let got = volume.take_over(channel, &footprint, x.pickup_kg);
+            let got = volume.take_over_voxels(channel, fp, x.pickup_kg);
             dirt.add(kind, got);
         }
         if settling > 0.0 {
-            let put = volume.deposit_over(channel, &footprint, settling);
+            let put = volume.deposit_over_resolved(channel, fp, &c.footprint(width), settling);
             // A deposit only falls short by rounding: keep the books honest.
             dirt.add(kind, settling - put);
         }
@@ -135,6 +131,7 @@ mod tests {
         let particle = w.spawn(dirt).id();
         let dt = 1e-3;
         let to = Vec3::new(speed * dt as f32, 0.0, 0.0);
+        w.insert_resource(rainstain_dirt::ContactFootprints::default());
         w.insert_resource(DirtContacts {
             contacts: vec![Contact {
                 particle,

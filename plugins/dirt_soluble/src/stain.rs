@@ -2,7 +2,8 @@
 
 use bevy_ecs::prelude::*;
 use rainstain_dirt::{
-    CarriedDirt, ContactEvent, DirtContacts, DirtKinds, DirtLedger, DirtVolume, Footprint, SOLUBLE,
+    CarriedDirt, ContactEvent, ContactFootprints, DirtContacts, DirtKinds, DirtLedger, DirtVolume,
+    SOLUBLE, VoxelFootprint,
 };
 use rainstain_sph::{FluidParticle, SphParams};
 
@@ -33,15 +34,16 @@ pub fn give_newborn_particles(
 }
 
 /// Dirt stage, transfer: touching particles hand part of their dissolved dirt to the strip they
-/// swept this step ([`Footprint::swept`]), in contact (slot) order. Deposited stain is never
+/// swept this step ([`ContactFootprints`]), in contact (slot) order. Deposited stain is never
 /// taken again by anything here.
 pub fn stain_on_contact(
     params: Res<SolubleParams>,
     kinds: Res<DirtKinds>,
     contacts: Res<DirtContacts>,
+    footprints: Res<ContactFootprints>,
     mut carried: Query<&mut CarriedDirt>,
     mut volumes: Query<&mut DirtVolume>,
-    mut footprint: Local<Footprint>,
+    mut scratch: Local<VoxelFootprint>,
 ) {
     let Some(kind) = kinds.get(SOLUBLE) else {
         return;
@@ -50,7 +52,8 @@ pub fn stain_on_contact(
     if fraction.is_nan() || fraction <= 0.0 {
         return;
     }
-    for c in &contacts.contacts {
+    let width = contacts.footprint_width_m;
+    for (i, c) in contacts.contacts.iter().enumerate() {
         if c.event != ContactEvent::Touching {
             continue;
         }
@@ -63,14 +66,8 @@ pub fn stain_on_contact(
         };
         let held = dirt.get(kind);
         let give = dirt.take(kind, held * fraction);
-        footprint.fill(
-            c.from_point,
-            c.surface_point,
-            c.normal,
-            contacts.footprint_width_m,
-            volume.voxel_size_m,
-        );
-        let put = volume.deposit_over(channel, &footprint, give);
+        let fp = footprints.get_or_resolve(i, c, width, &volume, &mut scratch);
+        let put = volume.deposit_over_resolved(channel, fp, &c.footprint(width), give);
         // A deposit only falls short by rounding: keep the books honest.
         dirt.add(kind, give - put);
     }
@@ -100,6 +97,7 @@ mod tests {
         let mut dirt = CarriedDirt::default();
         dirt.add(DirtKind(0), 1e-6);
         let particle = w.spawn(dirt).id();
+        w.insert_resource(rainstain_dirt::ContactFootprints::default());
         w.insert_resource(DirtContacts {
             contacts: vec![Contact {
                 particle,

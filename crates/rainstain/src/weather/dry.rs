@@ -45,7 +45,6 @@ pub fn dry_all_water(world: &mut World) -> Dried {
         particles: water.len() as u64,
         ..Default::default()
     };
-    let mut footprint = Footprint::default();
     for (entity, x, carried) in water {
         let nearest = walls
             .iter()
@@ -61,7 +60,7 @@ pub fn dry_all_water(world: &mut World) -> Dried {
             if let Some((wall, (point, _, normal))) = nearest
                 && let Some(mut volume) = world.get_mut::<DirtVolume>(wall)
             {
-                footprint.fill(point, point, normal, width, volume.voxel_size_m);
+                let footprint = Footprint::at(point, normal, width);
                 let channel = volume.ensure_channel(name);
                 put = volume.deposit_over(channel, &footprint, kg);
             }
