@@ -157,6 +157,10 @@ pub fn build_app_with(scene: &Scene, registry: &Registry) -> Result<App, BuildEr
         reached: false,
     });
     app.insert_resource(dirt_volume_settings(scene, params.support_radius_m));
+    app.insert_resource(rainstain_dirt::ContactParams {
+        interval_steps: scene.resolution.dirt_interval_steps,
+        ..Default::default()
+    });
     app.insert_resource(evaporation(scene));
     if let rainstain_scene::SurfaceTension::Akinci { gamma } = scene.sph.surface_tension {
         app.insert_resource(rainstain_surface_tension::SurfaceTensionParams { gamma });

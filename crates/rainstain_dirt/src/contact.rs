@@ -19,6 +19,13 @@ pub struct ContactParams {
     pub contact_distance_m: Option<f32>,
     /// Below this speed a touching particle is resting (its `resting_time_s` grows), m/s.
     pub resting_speed_m_s: f32,
+    /// The dirt exchange runs every this many steps (≥ 1; 0 counts as 1): contacts, transfer
+    /// and evaporation see the path and the time of that many steps at once (`dt_s` is that
+    /// many times the step's). The fluid's step is set by the raindrops' speed (a fraction of a
+    /// millisecond); dust moves on the scale of the water film's flow, so a few steps at once
+    /// change the streaks little and cost a fraction (see the README's dirt cost section).
+    /// The ledger still recounts every step.
+    pub interval_steps: u32,
 }
 
 impl Default for ContactParams {
@@ -26,6 +33,7 @@ impl Default for ContactParams {
         Self {
             contact_distance_m: None,
             resting_speed_m_s: 0.05,
+            interval_steps: 1,
         }
     }
 }
@@ -36,6 +44,18 @@ impl ContactParams {
         let d = self.contact_distance_m.unwrap_or(sph.spacing_m);
         if d.is_finite() { d.max(0.0) } else { 0.0 }
     }
+
+    /// Steps between two dirt exchanges (at least 1).
+    pub fn interval(&self) -> u32 {
+        self.interval_steps.max(1)
+    }
+}
+
+/// Run condition of the dirt stage's contact, transfer and evaporation sets: this step is one
+/// of every [`ContactParams::interval_steps`] (from the step counter, so a resumed run
+/// exchanges on the same steps).
+pub fn dirt_exchange_due(params: Res<ContactParams>, clock: Res<SimClock>) -> bool {
+    clock.step % u64::from(params.interval()) == 0
 }
 
 /// A particle's wetting history (a required component of fluid particles under
@@ -129,9 +149,10 @@ pub fn update_contacts(
     let mut walls: Vec<(Entity, &Wall)> = walls.iter().collect();
     walls.sort_by_key(|(e, _)| *e);
     let reach = params.distance_m(&sph);
-    let dt = f64::from(clock.dt_s);
+    // The exchange covers the steps since the last one (as many as the interval).
+    let dt = f64::from(clock.dt_s) * f64::from(params.interval());
     // The clock advances after the dirt stage: it still reads this step's start.
-    let now = clock.time_s + dt;
+    let now = clock.time_s + f64::from(clock.dt_s);
     out.contacts.clear();
     out.dt_s = dt;
     out.time_s = clock.time_s;

@@ -61,7 +61,8 @@ mod volume;
 
 pub use carried::CarriedDirt;
 pub use contact::{
-    Contact, ContactEvent, ContactParams, DirtContacts, SurfaceContact, update_contacts,
+    Contact, ContactEvent, ContactParams, DirtContacts, SurfaceContact, dirt_exchange_due,
+    update_contacts,
 };
 pub use contact_footprints::{ContactFootprints, resolve_contact_footprints};
 pub use evaporation::{Evaporation, evaporate_resting};

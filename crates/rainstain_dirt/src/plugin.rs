@@ -9,7 +9,9 @@ use rainstain_wall::Wall;
 use serde::{Deserialize, Serialize};
 
 use crate::carried::CarriedDirt;
-use crate::contact::{ContactParams, DirtContacts, SurfaceContact, update_contacts};
+use crate::contact::{
+    ContactParams, DirtContacts, SurfaceContact, dirt_exchange_due, update_contacts,
+};
 use crate::contact_footprints::{ContactFootprints, resolve_contact_footprints};
 use crate::evaporation::{Evaporation, evaporate_resting};
 use crate::kinds::{DirtKind, DirtKinds};
@@ -89,6 +91,9 @@ impl Plugin for DirtPlugin {
                 DirtSet::Account,
             ] {
                 s.configure_sets(set.run_if(dirt_stage_needed));
+            }
+            for set in [DirtSet::Contact, DirtSet::Transfer, DirtSet::Evaporate] {
+                s.configure_sets(set.run_if(dirt_exchange_due));
             }
             s.add_systems((
                 book_removed_particles.in_set(IntegrateSet::BookRemovals),

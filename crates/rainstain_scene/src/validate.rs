@@ -147,6 +147,13 @@ impl Scene {
                 format!("must be in (0, 1] (the dirt cell over sph.spacing_m), got {f}"),
             );
         }
+        let k = self.resolution.dirt_interval_steps;
+        if !(1..=16).contains(&k) {
+            c.fail(
+                "resolution.dirt_interval_steps",
+                format!("must be 1 ..= 16 (fluid steps per dirt exchange), got {k}"),
+            );
+        }
         if let Some(r) = self.resolution.dirt_voxel_ratio {
             c.fail(
                 "resolution.dirt_voxel_ratio",

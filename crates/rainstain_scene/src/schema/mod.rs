@@ -169,6 +169,9 @@ pub struct Resolution {
     /// particle spacing `sph.spacing_m`, independent of the SDF. In `(0, 1]`. Default `0.25`
     /// (2.5 mm at the default 1 cm spacing).
     pub dirt_cell_fraction: f32,
+    /// The dirt exchange (contacts, wash, stain, evaporation) runs every this many fluid
+    /// steps, over the path and time of those steps at once, 1 ..= 16. Default `4`.
+    pub dirt_interval_steps: u32,
     /// Removed: the dirt cell was `min(SDF cell, h/2) × dirt_voxel_ratio`. A scene that still
     /// sets it is refused with what to write instead ([`Resolution::dirt_cell_fraction`]).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -181,6 +184,7 @@ impl Default for Resolution {
             sdf_spacing_fraction: 0.5,
             sdf_nodes: None,
             dirt_cell_fraction: 0.25,
+            dirt_interval_steps: 4,
             dirt_voxel_ratio: None,
         }
     }
