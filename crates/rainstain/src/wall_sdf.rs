@@ -8,7 +8,9 @@
 //! the thickness, only when that needs more than [`MAX_AXIS_NODES`](rainstain_mesh::MAX_AXIS_NODES) nodes along its
 //! box or [`MAX_TOTAL_NODES`](rainstain_mesh::MAX_TOTAL_NODES) in all (the build is dense).
 //! Refining rather than refusing: the default is meant to run any scene without leaks and
-//! without tuning. With an explicit `sdf_nodes` the scene has chosen its grid: a thin part is
+//! without tuning. Thin means thin over a patch two nodes across ([`thinnest_part`]): an edge
+//! blunter than 45° is not a thin part (the field rounds its tip off, as any corner's), and a
+//! sharper one is refined for its thickness two nodes in from the edge, not for its tip. With an explicit `sdf_nodes` the scene has chosen its grid: a thin part is
 //! warned about (stderr) and the grid is built as asked.
 //!
 //! ```
@@ -61,11 +63,12 @@ pub fn wall_sdf(scene: &Scene, mesh: &TriMesh, field: &str, h: f32) -> Result<Wa
                 eprintln!(
                     "warning: {field}: object `{}` has a part {:.1} mm thick (at {:.3?} m), \
                      under two SDF nodes {:.1} mm apart (resolution.sdf_nodes = {n}): particles \
-                     may pass through it; remove resolution.sdf_nodes to refine it",
+                     may pass through it; {}",
                     mesh.name,
                     1e3 * t.thickness_m,
                     t.at.to_array(),
-                    1e3 * grid.cell_m
+                    1e3 * grid.cell_m,
+                    sdf_nodes_hint(&grid, t.thickness_m)
                 );
             }
             (grid, None, thin)
@@ -83,13 +86,16 @@ pub fn wall_sdf(scene: &Scene, mesh: &TriMesh, field: &str, h: f32) -> Result<Wa
                     field,
                     format!(
                         "object `{}` has a part {:.2} mm thick (at {:.3?} m): two SDF nodes across \
-                         it need a spacing of {:.2} mm, too many nodes for the object's box; \
-                         thicken that part, or set resolution.sdf_nodes to build a coarser grid \
-                         anyway ({e})",
+                         it need a spacing of {:.2} mm, too many nodes for the object's box ({e}); \
+                         thicken that part to at least {:.1} mm (two nodes at the spacing asked, \
+                         resolution.sdf_spacing_fraction × sph.spacing_m), or make it an object \
+                         of its own (the grid is refined per object, and a smaller box needs \
+                         fewer nodes)",
                         mesh.name,
                         1e3 * t.thickness_m,
                         t.at.to_array(),
-                        1e3 * cell
+                        1e3 * cell,
+                        2e3 * asked
                     ),
                 ),
                 None => e,
@@ -103,4 +109,22 @@ pub fn wall_sdf(scene: &Scene, mesh: &TriMesh, field: &str, h: f32) -> Result<Wa
         refined_from_m,
         thin,
     })
+}
+
+/// What a scene with an explicit `sdf_nodes` can do about a part `thickness_m` thick on
+/// `grid`: the `sdf_nodes` that puts two nodes across it, where that is allowed.
+fn sdf_nodes_hint(grid: &SdfGrid, thickness_m: f32) -> String {
+    // `sdf_nodes` counts nodes along the box's longest side; it is clamped to 4..=1024.
+    let side_m = (grid.dims.max_element() - 1) as f32 * grid.cell_m;
+    let need = (side_m / (0.5 * thickness_m)).ceil() as u64 + 1;
+    if need <= 1024 {
+        format!(
+            "raise resolution.sdf_nodes to {need} (two nodes across it), or remove it to use \
+             the default spacing, which refines the grid for thin parts"
+        )
+    } else {
+        "remove resolution.sdf_nodes to use the default spacing, which refines the grid for \
+         thin parts (two nodes across this one need more than sdf_nodes' 1024)"
+            .to_string()
+    }
 }

@@ -1,11 +1,12 @@
 //! Wall SDF resolution: from the particle spacing by default, `sdf_nodes` as an override, thin
-//! parts refined (or refused when that cannot fit), and the shipped scenes' parts all at least
-//! two nodes thick at the default.
+//! parts refined (or refused when that cannot fit), sharp edges not mistaken for thin parts,
+//! and the shipped scenes' parts (the bunny's included) all at least two nodes thick at the
+//! default.
 
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
-use rainstain::mesh::{box_mesh, thinnest_part};
+use rainstain::mesh::{TriMesh, box_mesh, thinnest_part};
 use rainstain::scene_build::object_meshes;
 use rainstain::wall_sdf::wall_sdf;
 use rainstain_scene::Scene;
@@ -64,6 +65,71 @@ fn a_part_too_thin_to_refine_is_refused_naming_the_object_and_its_thickness() {
     assert!(e.contains("0.20 mm thick"), "{e}");
 }
 
+/// A triangular prism `length_m` long (along z) whose cross-section is an isosceles triangle
+/// with its apex angle `apex_deg` at height `depth_m` above a base on y = 0: a wedge.
+fn prism(apex_deg: f32, depth_m: f32, length_m: f32) -> TriMesh {
+    let w = depth_m * (0.5 * apex_deg).to_radians().tan();
+    let (d, l) = (depth_m, length_m);
+    TriMesh {
+        name: format!("{apex_deg}° wedge"),
+        positions: vec![
+            Vec3::new(-w, 0.0, 0.0),
+            Vec3::new(w, 0.0, 0.0),
+            Vec3::new(0.0, d, 0.0),
+            Vec3::new(-w, 0.0, l),
+            Vec3::new(w, 0.0, l),
+            Vec3::new(0.0, d, l),
+        ],
+        // Outward (counter-clockwise seen from outside): ends, base, right and left sides.
+        triangles: vec![
+            [0, 2, 1],
+            [3, 4, 5],
+            [0, 1, 4],
+            [0, 4, 3],
+            [1, 2, 5],
+            [1, 5, 4],
+            [0, 5, 2],
+            [0, 3, 5],
+        ],
+        uvs: None,
+    }
+}
+
+#[test]
+fn a_sharp_edge_is_not_a_thin_part_and_a_knife_edge_is_refined_two_nodes_in() {
+    let scene = Scene::default();
+    let node = 0.5 * scene.sph.spacing_m;
+    // A 60° edge (the capped bunny's base has 52-66° folds): the SDF rounds off its tip, as
+    // any corner, and keeps the rest. Not thin, built at the default spacing.
+    let blunt = prism(60.0, 0.05, 0.05);
+    let built = wall_sdf(&scene, &blunt, "objects.0", H).unwrap();
+    assert_eq!((built.thin, built.refined_from_m), (None, None));
+    assert_eq!(built.sdf.cell_m, node);
+    // Two nodes from its apex (1 node deep) it is inside.
+    let in_blunt = Vec3::new(0.0, 0.05 - 2.0 * node, 0.025);
+    assert!(built.sdf.distance_and_normal(in_blunt).0 < 0.0);
+    // A 10° edge 10 cm deep: under two nodes thick for its last 5.7 cm, so it is refined,
+    // and not refused: its thickness is the one about two nodes in from the edge (2 node
+    // tan 10°; the patch's centre is a sample near, not at, the apex), not the tip's (zero),
+    // which no grid resolves.
+    let knife = prism(10.0, 0.1, 0.05);
+    let built = wall_sdf(&scene, &knife, "objects.2", H).unwrap();
+    let thin = built
+        .thin
+        .expect("the knife edge is thinner than two nodes");
+    let two_nodes_in = 2.0 * node * 10f32.to_radians().tan();
+    assert!(
+        thin.thickness_m > 0.5 * two_nodes_in && thin.thickness_m < 1.25 * two_nodes_in,
+        "{thin:?}, two nodes in: {two_nodes_in}"
+    );
+    assert!(thin.at.y > 0.1 - 2.0 * node, "{thin:?}");
+    assert_eq!(built.refined_from_m, Some(node));
+    assert!((built.sdf.cell_m - 0.5 * thin.thickness_m).abs() < 1e-6);
+    // Refined, the blade is inside two nodes from its apex (where it is 0.9 mm thick).
+    let in_knife = Vec3::new(0.0, 0.1 - 2.0 * node, 0.025);
+    assert!(built.sdf.distance_and_normal(in_knife).0 < 0.0);
+}
+
 fn scenes() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes")
 }
@@ -91,13 +157,9 @@ fn the_shipped_scenes_have_no_part_under_two_default_nodes() {
         }
         let node = scene.resolution.sdf_spacing_fraction * scene.sph.spacing_m;
         for (i, mesh) in object_meshes(&scene).unwrap().iter().enumerate() {
+            // The capped bunny's base folds (52-66°) read 0.5-1.5 mm thick at points; over
+            // a patch two nodes across they are not thin.
             let thin = thinnest_part(mesh, 2.0 * node);
-            if name == "bunny.ron" {
-                // Not asserted (yet): the capped bunny has a patch about 1 mm thick near its
-                // base, so at the default it is refused (it keeps sdf_nodes: 64 meanwhile).
-                eprintln!("{name} objects.{i}: {thin:?}");
-                continue;
-            }
             assert_eq!(thin, None, "{name} objects.{i} `{}`", mesh.name);
         }
     }

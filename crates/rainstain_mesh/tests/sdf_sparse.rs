@@ -139,7 +139,8 @@ fn a_slab_of_one_and_a_half_nodes_is_found_and_thick_parts_are_not() {
     let slab = box_mesh(Vec3::ZERO, Vec3::new(0.5, 3.0 * node, 0.4));
     assert_eq!(thinnest_part(&slab, 2.0 * node), None);
     // The default facade is a union of overlapping boxes: its overlaps are not thin parts, and
-    // its thinnest part (1.9 cm, measured) passes at the default 5 mm nodes.
+    // its thinnest part (a sill, 2.3 cm over a 10 cm patch, measured) passes at the default
+    // 5 mm nodes.
     let f = default_facade();
     assert_eq!(thinnest_part(&f, 2.0 * node), None);
     let sill = thinnest_part(&f, 0.1).expect("parts thinner than 10 cm");

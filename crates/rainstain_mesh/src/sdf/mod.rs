@@ -9,6 +9,7 @@ mod build;
 mod geom;
 mod grid;
 mod sparse;
+mod thickness;
 mod thin;
 mod winding;
 

@@ -1,38 +1,66 @@
-//! Thin parts: the local thickness of a solid, measured by rays from its faces inwards.
+//! Thin parts: where a solid is thinner than a sampled SDF resolves, over a patch of its
+//! surface, not just at a point.
 //!
 //! A sampled SDF resolves a part only if about two nodes fit across it; thinner, the field can
 //! miss the inside entirely and particles pass through. [`thinnest_part`] finds such parts so
 //! that a scene can refine its grid there or be refused.
+//!
+//! Why a patch: every sharp edge thins to nothing at its tip, so the thickness at a point says
+//! nothing about whether the SDF keeps the part. A wedge of interior angle α is thinner than
+//! two nodes only within `2 nodes / tan α` of its edge; the field rounds that off, as it
+//! rounds every corner, but keeps the rest. A plate thinner than two nodes is lost all over.
+//! So a part counts as thin only where the solid is thinner than two nodes over the whole
+//! patch within two nodes of a surface point, and its thickness is the largest one measured
+//! over that patch: a wedge is thin only if sharper than 45° (two nodes in from its edge it
+//! is `2 nodes × tan α` thick), and then it is as thin as it is two nodes in. (The capped Stanford bunny's base has 52-66° folds where its caps were
+//! ear-clipped over non-planar holes; measured at the centroids of the caps' needle
+//! triangles, 0.2 mm from a fold, they read 0.5-1.5 mm thick.)
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 use glam::{IVec3, Vec3};
 use rayon::prelude::*;
 
 use super::build::valid_triangles;
-use super::winding::WindingTree;
+use super::thickness::{Thickness, ThicknessProbe};
 use crate::TriMesh;
+
+/// Sample spacing, in `below_m`: the patch (radius `below_m`) holds a few samples across.
+const SPACING: f32 = 0.5;
+/// Sub-triangles along a face's longest edge at most (so one huge face stays bounded).
+const MAX_SPLITS: usize = 256;
+/// Patch faces are on the same side as the point when their normals are within 60°.
+const SAME_SIDE_COS: f32 = 0.5;
 
 /// A part of a solid thinner than asked, where it is thinnest.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ThinPart {
-    /// Thickness measured across the part, metres.
+    /// Thickness of the part: the largest measured over the patch around `at`, metres.
     pub thickness_m: f32,
-    /// The face point the measurement starts from, metres.
+    /// The surface point at the patch's centre, metres.
     pub at: Vec3,
 }
 
-/// The thinnest part of `mesh` thinner than `below_m`, if any: the smallest thickness shared
-/// or undercut by faces of at least `(below_m / 2)²` in all (about one node across when
-/// `below_m` is two nodes).
+/// A point of the surface where the thickness was measured.
+struct Sample {
+    p: Vec3,
+    normal: Vec3,
+    area_m2: f32,
+    /// Metres; `INFINITY` at least `below_m`, `NAN` not a wall surface.
+    thickness_m: f32,
+}
+
+/// The thinnest part of `mesh` thinner than `below_m` (two nodes of the SDF asked for), if
+/// any.
 ///
-/// From each triangle's centroid a ray goes into the solid (against the face's outward side)
-/// and the distance to where it leaves the solid is the local thickness. "Inside" is the
-/// generalized winding number (> 0.5), so faces with the solid on both sides (where the boxes
-/// of a union overlap) or on neither (an open sheet) are skipped, and a ray only leaves where
-/// the winding number beyond the hit says outside: overlapping parts do not count as thin.
-/// The answer does not depend on the thread count (faces are taken in thickness, then index,
-/// order).
+/// The surface is sampled at the centroids of sub-triangles at most `below_m / 2` across
+/// (each face at least once), and at each sample a ray goes into the solid to where it leaves
+/// it (inside is the generalized winding number, so the buried faces of a union's overlapping
+/// parts neither count as thin nor end a ray). A sample is in a thin part when every sample
+/// within `below_m` of it on the same side of the part (normals within 60°) is thinner than
+/// `below_m` and they cover at least `(below_m / 2)²` (a scan's folded speck does not count);
+/// the part's thickness is the largest among them. The answer does not depend on the thread
+/// count (samples are taken in thickness, then index, order).
 pub fn thinnest_part(mesh: &TriMesh, below_m: f32) -> Option<ThinPart> {
     if !(below_m > 0.0 && below_m.is_finite()) {
         return None;
@@ -41,105 +69,118 @@ pub fn thinnest_part(mesh: &TriMesh, below_m: f32) -> Option<ThinPart> {
     if tris.is_empty() {
         return None;
     }
-    let (lo, hi) = tris.iter().flatten().fold(
-        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
-        |(a, b), p| (a.min(*p), b.max(*p)),
-    );
-    // Cells at least the ray length (a ray then meets at most 2 × 2 × 2 of them) and at most
-    // 256 along the box, so big triangles do not fill millions of cells.
-    let cell = below_m.max((hi - lo).max_element() / 256.0);
-    let key = |p: Vec3| ((p - lo) / cell).floor().as_ivec3();
+    let probe = ThicknessProbe::new(&tris, below_m);
+    let samples: Vec<Sample> = tris
+        .par_iter()
+        .enumerate()
+        .flat_map_iter(|(n, t)| {
+            let probe = &probe;
+            face_samples(t, SPACING * below_m).map(move |(p, normal, area_m2)| Sample {
+                p,
+                normal,
+                area_m2,
+                thickness_m: match probe.at(p, normal, n) {
+                    Thickness::Thin(s) => s,
+                    Thickness::Thick => f32::INFINITY,
+                    Thickness::NotAWall => f32::NAN,
+                },
+            })
+        })
+        .collect();
+    let mut candidates: Vec<u32> = (0..samples.len() as u32)
+        .filter(|&i| samples[i as usize].thickness_m < below_m)
+        .collect();
+    if candidates.is_empty() {
+        return None;
+    }
+    candidates.sort_unstable_by(|&a, &b| {
+        let (ta, tb) = (
+            samples[a as usize].thickness_m,
+            samples[b as usize].thickness_m,
+        );
+        ta.total_cmp(&tb).then(a.cmp(&b))
+    });
+    // Samples binned in cells `below_m` wide, only around the candidates.
+    let radius = below_m;
+    let key = |p: Vec3| (p / radius).floor().as_ivec3();
+    let near: HashSet<IVec3> = candidates
+        .iter()
+        .flat_map(|&i| neighbours(key(samples[i as usize].p)))
+        .collect();
     let mut bins: HashMap<IVec3, Vec<u32>> = HashMap::new();
-    for (n, t) in tris.iter().enumerate() {
-        let (a, b) = (key(t[0].min(t[1]).min(t[2])), key(t[0].max(t[1]).max(t[2])));
-        for z in a.z..=b.z {
-            for y in a.y..=b.y {
-                for x in a.x..=b.x {
-                    bins.entry(IVec3::new(x, y, z)).or_default().push(n as u32);
+    for (i, s) in samples.iter().enumerate() {
+        let k = key(s.p);
+        if near.contains(&k) {
+            bins.entry(k).or_default().push(i as u32);
+        }
+    }
+    let min_area = 0.25 * below_m * below_m;
+    let mut best: Option<ThinPart> = None;
+    for &i in &candidates {
+        let c = &samples[i as usize];
+        // The patch's thickness is at least the centre's: nothing thinner can follow.
+        let bound = best.map_or(below_m, |b| b.thickness_m);
+        if c.thickness_m >= bound {
+            break;
+        }
+        let (mut thickest, mut area) = (c.thickness_m, 0.0);
+        'patch: for k in neighbours(key(c.p)) {
+            for &j in bins.get(&k).into_iter().flatten() {
+                let s = &samples[j as usize];
+                if s.thickness_m.is_nan()
+                    || s.normal.dot(c.normal) <= SAME_SIDE_COS
+                    || s.p.distance_squared(c.p) > radius * radius
+                {
+                    continue;
+                }
+                thickest = thickest.max(s.thickness_m);
+                area += s.area_m2;
+                if thickest >= bound {
+                    break 'patch;
                 }
             }
         }
+        if thickest < bound && area >= min_area {
+            best = Some(ThinPart {
+                thickness_m: thickest,
+                at: c.p,
+            });
+        }
     }
-    let tree = WindingTree::new(tris.clone(), 2.0);
-    let inside = |p: Vec3| tree.winding(p) > 0.5;
-    let eps = 1e-3 * below_m;
-    let found = tris
-        .par_iter()
-        .enumerate()
-        .filter_map(|(n, t)| {
-            let normal = (t[1] - t[0]).cross(t[2] - t[0]).try_normalize()?;
-            let c = (t[0] + t[1] + t[2]) / 3.0;
-            let hits = |dir: Vec3| -> Vec<f32> {
-                let end = c + below_m * dir;
-                let (a, b) = (key(c.min(end)), key(c.max(end)));
-                let mut hits = Vec::new();
-                for z in a.z..=b.z {
-                    for y in a.y..=b.y {
-                        for x in a.x..=b.x {
-                            for &m in bins.get(&IVec3::new(x, y, z)).into_iter().flatten() {
-                                if m as usize == n {
-                                    continue;
-                                }
-                                if let Some(s) = ray_triangle(c, dir, &tris[m as usize])
-                                    && s > eps
-                                    && s < below_m
-                                {
-                                    hits.push(s);
-                                }
-                            }
-                        }
-                    }
-                }
-                hits
-            };
-            // Rays first (cheap); the winding number only where a ray met something.
-            let (back, front) = (hits(-normal), hits(normal));
-            if back.is_empty() && front.is_empty() {
-                return None;
-            }
-            // Into the solid: the side the winding number calls inside, if exactly one is.
-            let (dir, mut hits) = match (inside(c - eps * normal), inside(c + eps * normal)) {
-                (true, false) => (-normal, back),
-                (false, true) => (normal, front),
-                _ => return None,
-            };
-            hits.sort_unstable_by(f32::total_cmp);
-            hits.dedup();
-            let exit = hits.into_iter().find(|&s| !inside(c + (s + eps) * dir))?;
-            let area = 0.5 * (t[1] - t[0]).cross(t[2] - t[0]).length();
-            Some((exit, n, c, area))
-        })
-        .collect::<Vec<_>>();
-    // A part is a patch at least a node across: the thinnest thickness that faces of
-    // (below_m / 2)² in all share or undercut. Specks (a scan's folded triangle) do not count.
-    let mut found = found;
-    found.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-    let patch = 0.25 * below_m * below_m;
-    let mut area = 0.0;
-    found.into_iter().find_map(|(thickness_m, _, at, a)| {
-        area += a;
-        (area >= patch).then_some(ThinPart { thickness_m, at })
+    best
+}
+
+/// The 27 cells around and including `k`.
+fn neighbours(k: IVec3) -> impl Iterator<Item = IVec3> {
+    (-1..=1).flat_map(move |z| {
+        (-1..=1).flat_map(move |y| (-1..=1).map(move |x| k + IVec3::new(x, y, z)))
     })
 }
 
-/// Möller-Trumbore: the ray parameter where `o + s d` meets triangle `t`, if it does.
-fn ray_triangle(o: Vec3, d: Vec3, t: &[Vec3; 3]) -> Option<f32> {
+/// Points of triangle `t` (centroids of its sub-triangles at most `spacing_m` across, up to
+/// [`MAX_SPLITS`] along an edge), each with the face's unit normal and its share of the area.
+/// A degenerate triangle has none.
+fn face_samples(t: &[Vec3; 3], spacing_m: f32) -> impl Iterator<Item = (Vec3, Vec3, f32)> {
     let (e1, e2) = (t[1] - t[0], t[2] - t[0]);
-    let p = d.cross(e2);
-    let det = e1.dot(p);
-    if det.abs() < 1e-12 {
-        return None;
-    }
-    let inv = 1.0 / det;
-    let s = o - t[0];
-    let u = s.dot(p) * inv;
-    if !(0.0..=1.0).contains(&u) {
-        return None;
-    }
-    let q = s.cross(e1);
-    let v = d.dot(q) * inv;
-    if v < 0.0 || u + v > 1.0 {
-        return None;
-    }
-    Some(e2.dot(q) * inv)
+    let cross = e1.cross(e2);
+    let normal = cross.try_normalize();
+    let longest = e1.length().max(e2.length()).max((t[2] - t[1]).length());
+    let k = if normal.is_some() {
+        ((longest / spacing_m).ceil() as usize).clamp(1, MAX_SPLITS)
+    } else {
+        0
+    };
+    let area = 0.5 * cross.length() / (k * k).max(1) as f32;
+    let (o, normal, inv) = (t[0], normal.unwrap_or(Vec3::Y), 1.0 / k.max(1) as f32);
+    (0..k).flat_map(move |i| {
+        (0..k - i).flat_map(move |j| {
+            // The upward sub-triangle at (i, j), and the downward one beside it if any.
+            let up = [(i as f32 + 1.0 / 3.0) * inv, (j as f32 + 1.0 / 3.0) * inv];
+            let down = [(i as f32 + 2.0 / 3.0) * inv, (j as f32 + 2.0 / 3.0) * inv];
+            let has_down = i + j + 1 < k;
+            std::iter::once(up)
+                .chain(has_down.then_some(down))
+                .map(move |[a, b]| (o + a * e1 + b * e2, normal, area))
+        })
+    })
 }
