@@ -1,6 +1,7 @@
 //! Benchmark (ignored; run it by name): build time and memory of the walls' SDFs for the
-//! default facade and the bunny at 5 mm particles, at the shipped 64 nodes and at the default
-//! node spacing (half the particle spacing), sparse against the dense grid it is packed from.
+//! default facade, `bunny.ron` as shipped (1 cm particles) and the bunny at 5 mm particles, at
+//! 64 nodes and at the default node spacing (half the particle spacing), sparse against the
+//! dense grid it is packed from.
 //!
 //! ```text
 //! cargo test --release -p rainstain --test wall_sdf_cost -- --ignored --nocapture
@@ -83,6 +84,9 @@ fn wall_sdf_build_time_and_memory() {
         .apply_override(&format!("objects.0.shape.path={}", path.display()))
         .unwrap();
     let mesh = object_meshes(&bunny).unwrap().remove(0);
+    let (spacing, h) = (bunny.sph.spacing_m, bunny.sph.support_radius_m);
+    report("bunny.ron, sdf_nodes 64", &mesh, &at(None, 64), h, 3);
+    report("bunny.ron, default", &mesh, &at(Some(0.5 * spacing), 0), h, 3);
     // 5 mm particles, h = 2 spacings as the shipped scenes have it.
     let (spacing, h) = (0.005, 0.01);
     report(

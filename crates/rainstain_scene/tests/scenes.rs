@@ -48,7 +48,8 @@ fn default_scene_is_the_facade_in_the_rain() {
 #[test]
 fn bunny_scene_is_the_papers_experiment() {
     let scene = load("bunny.ron");
-    assert_eq!(scene.resolution.sdf_nodes, Some(64));
+    // The walls' SDF at the default spacing (the paper's 64³ grid is an override).
+    assert_eq!(scene.resolution.sdf_nodes, None);
     assert_eq!(scene.wall.adhesion_k_w, 10000.0);
     let Shape::Mesh(mesh) = &scene.objects[0].shape else {
         panic!("the bunny is a mesh")
