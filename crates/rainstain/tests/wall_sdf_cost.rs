@@ -86,7 +86,13 @@ fn wall_sdf_build_time_and_memory() {
     let mesh = object_meshes(&bunny).unwrap().remove(0);
     let (spacing, h) = (bunny.sph.spacing_m, bunny.sph.support_radius_m);
     report("bunny.ron, sdf_nodes 64", &mesh, &at(None, 64), h, 3);
-    report("bunny.ron, default", &mesh, &at(Some(0.5 * spacing), 0), h, 3);
+    report(
+        "bunny.ron, default",
+        &mesh,
+        &at(Some(0.5 * spacing), 0),
+        h,
+        3,
+    );
     // 5 mm particles, h = 2 spacings as the shipped scenes have it.
     let (spacing, h) = (0.005, 0.01);
     report(
