@@ -187,3 +187,13 @@ pub fn object_fall_line_anisotropy(mesh: &TriMesh, start: &DirtVolume, end: &Dir
     // The fall line: scenes have y up.
     rainstain_dirt::fall_line_anisotropy(&mesh.positions, &mesh.triangles, &change, Vec3::Y, 0.7)
 }
+
+/// A copy of the dirt store of the object named `name` in `world` (panics if it has none:
+/// for tests).
+pub fn volume_of(world: &mut bevy_ecs::world::World, name: &str) -> DirtVolume {
+    let mut q = world.query::<(&rainstain_wall::Wall, &DirtVolume)>();
+    q.iter(world)
+        .find(|(w, _)| w.name == name)
+        .map(|(_, v)| v.clone())
+        .expect("object has a volume")
+}

@@ -4,19 +4,10 @@
 //! the mass washed off the sill may change by at most 15 % (the bound) between the
 //! shipped run and each of the others.
 
-use rainstain::dirt::{DirtVolume, INSOLUBLE};
+use rainstain::dirt::INSOLUBLE;
 use rainstain::scene::Scene;
-use rainstain::wall::Wall;
 use rainstain_sph::SimClock;
-use rainstain_tests::streaks::{figure, sill_windows};
-
-fn volume_of(world: &mut bevy_ecs::world::World, name: &str) -> DirtVolume {
-    let mut q = world.query::<(&Wall, &DirtVolume)>();
-    q.iter(world)
-        .find(|(w, _)| w.name == name)
-        .map(|(_, v)| v.clone())
-        .expect("object has a volume")
-}
+use rainstain_tests::streaks::{figure, sill_windows, volume_of};
 
 /// (streak figure below the sill, kg washed off the sill) of one run of `scene`.
 fn run(scene: &Scene) -> (f64, f64) {

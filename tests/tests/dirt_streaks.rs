@@ -7,19 +7,10 @@
 //! longer along the fall line than across it, with a coefficient of variation of at least 0.2
 //! (the target); dust is conserved to 1e-6 every step.
 
-use rainstain::dirt::{DirtLedger, DirtVolume, INSOLUBLE};
+use rainstain::dirt::{DirtLedger, INSOLUBLE};
 use rainstain::scene::Scene;
-use rainstain::wall::Wall;
 use rainstain_sph::SimClock;
-use rainstain_tests::streaks::{figure, sill_windows};
-
-fn volume_of(world: &mut bevy_ecs::world::World, name: &str) -> DirtVolume {
-    let mut q = world.query::<(&Wall, &DirtVolume)>();
-    q.iter(world)
-        .find(|(w, _)| w.name == name)
-        .map(|(_, v)| v.clone())
-        .expect("object has a volume")
-}
+use rainstain_tests::streaks::{figure, sill_windows, volume_of};
 
 #[test]
 fn rain_on_a_sill_draws_streaks_on_the_wall_below() {
