@@ -156,19 +156,15 @@ impl Profile {
         })
     }
 
-    /// The weight at `x` (≥ 0, 0 outside the strip).
+    /// The weight at a point `dn` from the tangent plane, `s` along the strip from its start
+    /// and `across` to the side of its centre line, metres (≥ 0, 0 outside the strip).
     #[inline]
-    fn weight(&self, x: Vec3) -> f64 {
-        let d = x - self.start;
-        let tn = 1.0 - d.dot(self.normal).abs() * self.inv_cell;
-        if tn <= 0.0 {
+    fn weight_at(&self, dn: f32, s: f32, across: f32) -> f64 {
+        let tn = 1.0 - dn.abs() * self.inv_cell;
+        if tn <= 0.0 || s <= 0.0 || s >= self.total {
             return 0.0;
         }
-        let s = d.dot(self.along);
-        if s <= 0.0 || s >= self.total {
-            return 0.0;
-        }
-        let u = d.dot(self.across) * self.inv_wide; // −0.5 .. 0.5 inside
+        let u = across * self.inv_wide; // −0.5 .. 0.5 inside
         if u.abs() >= 0.5 {
             return 0.0;
         }
@@ -227,29 +223,39 @@ fn for_each_weight(
         2
     };
     let (pa, qa) = ((axis + 1) % 3, (axis + 2) % 3);
-    let na = n[axis];
-    let inv_c = 1.0 / c;
+    let (lo, hi) = (lo.to_array(), hi.to_array());
+    // Each coordinate of the profile (through the plane, along, across) is linear in the voxel
+    // indices: value(v) = at0 + Σ v_i · per[i] (one add per step instead of a dot product).
+    let frame = |e: Vec3| {
+        let at0 = (origin + Vec3::splat(0.5 * c) - profile.start).dot(e);
+        (at0, (e * c).to_array())
+    };
+    let (n0, nper) = frame(n);
+    let (s0, sper) = frame(profile.along);
+    let (u0, uper) = frame(profile.across);
+    let na = nper[axis];
     // Along the column, |d·n| < c spans this many cells either side of the plane.
-    let reach = 1.0 / na.abs();
-    let top = (hi[axis] - lo[axis]) as i32;
+    let reach = c / na.abs();
+    let top = hi[axis] as i32;
+    let mut idx = [0u32; 3];
     for q in lo[qa]..=hi[qa] {
+        idx[qa] = q;
+        let qf = q as f32;
+        let (nq, sq, uq) = (n0 + qf * nper[qa], s0 + qf * sper[qa], u0 + qf * uper[qa]);
         for p in lo[pa]..=hi[pa] {
-            let mut v = UVec3::ZERO;
-            v[pa] = p;
-            v[qa] = q;
-            v[axis] = lo[axis];
-            let x0 = origin + (v.as_vec3() + 0.5) * c;
-            // Where the column meets the tangent plane, in cells from `x0` along the axis.
-            let t = -(x0 - profile.start).dot(n) / na * inv_c;
-            let k_lo = ceil_i32(t - reach).max(0);
+            idx[pa] = p;
+            let pf = p as f32;
+            let (np, sp, up) = (nq + pf * nper[pa], sq + pf * sper[pa], uq + pf * uper[pa]);
+            // The column's voxels with |d·n| < c: index k where np + k · na crosses ±c.
+            let t = -np / na;
+            let k_lo = ceil_i32(t - reach).max(lo[axis] as i32);
             let k_hi = floor_i32(t + reach).min(top);
             for k in k_lo..=k_hi {
-                v[axis] = lo[axis] + k as u32;
-                let mut x = x0;
-                x[axis] += k as f32 * c;
-                let w = profile.weight(x);
+                let kf = k as f32;
+                let w = profile.weight_at(np + kf * na, sp + kf * sper[axis], up + kf * uper[axis]);
                 if w > 0.0 {
-                    visit(v, w);
+                    idx[axis] = k as u32;
+                    visit(UVec3::from_array(idx), w);
                 }
             }
         }
@@ -542,9 +548,11 @@ mod tests {
         // Centred on the segment's middle, on the plane, lengthened by half a widened patch.
         assert!((c - Vec3::new(0.01, 0.0, 0.0)).length() < 1e-3, "{c}");
         // Voxel centres lie at ±1.25 mm + k · 2.5 mm: the widened patch (12.5 mm) reaches
-        // 6.25 mm past each end and either side, where its weight is 0.
+        // 6.25 mm past each end and either side, where its weight is 0 (a centre exactly on
+        // the edge may round to a weight of ~1e-14).
+        let e = 1e-6;
         assert!(
-            lo.x < -0.0037 && lo.x > -0.00625 && hi.x > 0.0237 && hi.x < 0.02625,
+            lo.x < -0.0037 && lo.x > -0.00625 - e && hi.x > 0.0237 && hi.x < 0.02625 + e,
             "{lo} {hi}"
         );
         assert!(
