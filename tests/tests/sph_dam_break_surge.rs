@@ -13,8 +13,8 @@
 //! resolution) is `scenes/dam_break.ron`'s, the shipped dam-break scene. The front is where
 //! the last 0.5 % of the particles begin (a lone splash particle does not move it).
 //!
-//! Asserted: the RMS of the relative error of Z over the points is under 7 % (4.9 % measured
-//! on this code), each point within 12 % (the largest, +8.2 %, at T = 1.22), and no particle
+//! Asserted: the RMS of the relative error of Z over the points is under 7 % (4.6 % measured
+//! on this code), each point within 12 % (the largest, +6.3 %, at T = 2.00), and no particle
 //! goes through a wall. The table it prints is the README's. About 10 s of CPU.
 
 use rainstain::scene::Scene;
@@ -102,7 +102,8 @@ fn surge_front_follows_martin_and_moyce() {
         stats.particles_through_walls
     );
     assert_eq!(stats.particles_through_walls, 0, "{stats:?}");
-    // Measured on this code: RMS 4.9 %, the largest +8.2 % (at T = 1.22).
+    // Measured on this code: RMS 4.6 %, the largest +6.3 % (at T = 2.00); 5.8 % and +8.5 % on
+    // the 64-node SDF dam_break.ron had before.
     assert!(rms < 0.07, "RMS relative error of the front {rms}");
     for &(t_exp, z_exp, _, z) in &rows {
         assert!(

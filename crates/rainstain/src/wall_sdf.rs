@@ -7,11 +7,12 @@
 //! whole object, which sparse storage makes affordable), and is refused, naming the object and
 //! the thickness, only when that needs more than [`MAX_AXIS_NODES`](rainstain_mesh::MAX_AXIS_NODES) nodes along its
 //! box or [`MAX_TOTAL_NODES`](rainstain_mesh::MAX_TOTAL_NODES) in all (the build is dense).
-//! Refining rather than refusing: the default is meant to run any scene without leaks and
-//! without tuning. Thin means thin over a patch two nodes across ([`thinnest_part`]): an edge
-//! blunter than 45° is not a thin part (the field rounds its tip off, as any corner's), and a
-//! sharper one is refined for its thickness two nodes in from the edge, not for its tip. With an explicit `sdf_nodes` the scene has chosen its grid: a thin part is
-//! warned about (stderr) and the grid is built as asked.
+//! Refining rather than refusing: the default is meant to run any scene without leaks and without
+//! tuning. Thin means thin over the patch within two nodes of a point ([`thinnest_part`]): an
+//! edge blunter than about 45° is not a thin part (the field rounds its tip off, as any
+//! corner's), and a sharper one is refined for its thickness two nodes in from the edge, not for
+//! its tip. With an explicit `sdf_nodes` the scene has chosen its grid: a thin part is warned
+//! about (stderr) and the grid is built as asked.
 //!
 //! ```
 //! use glam::Vec3;

@@ -9,12 +9,12 @@
 //! nothing about whether the SDF keeps the part. A wedge of interior angle α is thinner than
 //! two nodes only within `2 nodes / tan α` of its edge; the field rounds that off, as it
 //! rounds every corner, but keeps the rest. A plate thinner than two nodes is lost all over.
-//! So a part counts as thin only where the solid is thinner than two nodes over the whole
-//! patch within two nodes of a surface point, and its thickness is the largest one measured
-//! over that patch: a wedge is thin only if sharper than 45° (two nodes in from its edge it
-//! is `2 nodes × tan α` thick), and then it is as thin as it is two nodes in. (The capped Stanford bunny's base has 52-66° folds where its caps were
-//! ear-clipped over non-planar holes; measured at the centroids of the caps' needle
-//! triangles, 0.2 mm from a fold, they read 0.5-1.5 mm thick.)
+//! So a part counts as thin only where the solid is thinner than two nodes over the whole patch
+//! within two nodes of a surface point, and its thickness is the largest one measured over that
+//! patch: a wedge is thin only if sharper than about 45° (two nodes in from its edge it is `2 nodes
+//! × tan α` thick), and then it is as thin as it is two nodes in. (The capped Stanford bunny's base
+//! has 52-66° folds where its caps were ear-clipped over non-planar holes; measured at the
+//! centroids of the caps' needle triangles, 0.2 mm from a fold, they read 0.5-1.5 mm thick.)
 
 use std::collections::{HashMap, HashSet};
 
