@@ -9,7 +9,10 @@ use rainstain_wall::Wall;
 use serde::{Deserialize, Serialize};
 
 use crate::carried::CarriedDirt;
-use crate::contact::{ContactParams, DirtContacts, SurfaceContact, update_contacts};
+use crate::contact::{
+    ContactParams, DirtContacts, SurfaceContact, dirt_exchange_due, update_contacts,
+};
+use crate::contact_footprints::{ContactFootprints, resolve_contact_footprints};
 use crate::evaporation::{Evaporation, evaporate_resting};
 use crate::kinds::{DirtKind, DirtKinds};
 use crate::ledger::{DirtLedger, update_ledger};
@@ -57,6 +60,7 @@ impl Plugin for DirtPlugin {
         app.init_resource::<DirtKinds>()
             .init_resource::<DirtLedger>()
             .init_resource::<DirtContacts>()
+            .init_resource::<ContactFootprints>()
             .init_resource::<ContactParams>()
             .init_resource::<Evaporation>()
             .init_resource::<DirtVolumeSettings>();
@@ -88,6 +92,9 @@ impl Plugin for DirtPlugin {
             ] {
                 s.configure_sets(set.run_if(dirt_stage_needed));
             }
+            for set in [DirtSet::Contact, DirtSet::Transfer, DirtSet::Evaporate] {
+                s.configure_sets(set.run_if(dirt_exchange_due));
+            }
             s.add_systems((
                 book_removed_particles.in_set(IntegrateSet::BookRemovals),
                 (
@@ -100,7 +107,9 @@ impl Plugin for DirtPlugin {
                     .before(sync_channels)
                     .in_set(DirtSet::Prepare),
                 sync_channels.in_set(DirtSet::Prepare),
-                update_contacts.in_set(DirtSet::Contact),
+                (update_contacts, resolve_contact_footprints)
+                    .chain()
+                    .in_set(DirtSet::Contact),
                 // Evaporated particles leave the way the core removes particles.
                 (
                     evaporate_resting,
