@@ -63,6 +63,11 @@ fn a_part_too_thin_to_refine_is_refused_naming_the_object_and_its_thickness() {
         .to_string();
     assert!(e.starts_with("objects.3"), "{e}");
     assert!(e.contains("0.20 mm thick"), "{e}");
+    // The hint says what can be done: thicken it to two nodes, or give it an object of its own.
+    assert!(
+        e.contains("at least 10.0 mm") && e.contains("object of its own"),
+        "{e}"
+    );
 }
 
 /// A triangular prism `length_m` long (along z) whose cross-section is an isosceles triangle
@@ -125,6 +130,11 @@ fn a_sharp_edge_is_not_a_thin_part_and_a_knife_edge_is_refined_two_nodes_in() {
     assert!(thin.at.y > 0.1 - 2.0 * node, "{thin:?}");
     assert_eq!(built.refined_from_m, Some(node));
     assert!((built.sdf.cell_m - 0.5 * thin.thickness_m).abs() < 1e-6);
+    // The line is at about 45°, where two nodes in from the edge the solid is two nodes thick.
+    for (deg, thin) in [(40.0, true), (50.0, false)] {
+        let found = thinnest_part(&prism(deg, 0.1, 0.05), 2.0 * node);
+        assert_eq!(found.is_some(), thin, "{deg}°: {found:?}");
+    }
     // Refined, the blade is inside two nodes from its apex (where it is 0.9 mm thick).
     let in_knife = Vec3::new(0.0, 0.1 - 2.0 * node, 0.025);
     assert!(built.sdf.distance_and_normal(in_knife).0 < 0.0);
