@@ -6,7 +6,12 @@
 //!   ([`DirtVolume::deposit_at`], [`DirtVolume::take_at`]), both exactly conservative.
 //! * [`CarriedDirt`]: kilograms of each [`DirtKind`] a fluid particle carries.
 //! * [`SurfaceContact`] and [`DirtContacts`]: which particle touches which wall this step, in a
-//!   fixed (slot) order, so deposits do not depend on the thread count.
+//!   fixed (slot) order, so deposits do not depend on the thread count. The exchange runs every
+//!   [`ContactParams::interval_steps`] steps ([`dirt_exchange_due`]).
+//! * [`Footprint`] and [`ContactFootprints`]: the strip a touching particle swept, evaluated
+//!   once per contact on its store's voxels ([`VoxelFootprint`]); models exchange over it with
+//!   [`DirtVolume::density_over_voxels`], [`DirtVolume::take_over_voxels`] and
+//!   [`DirtVolume::deposit_over_resolved`].
 //! * [`DirtLedger`]: initial = on surface + carried + left the domain (+ removed otherwise),
 //!   recounted every step; [`DirtLedger::check`] tests it.
 //! * [`Evaporation`]: resting water dries, leaving its dirt where it rests.
