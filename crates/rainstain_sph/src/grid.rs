@@ -190,6 +190,7 @@ pub struct NeighbourGrid {
     pub order: Vec<u32>,
     /// `rank[input index]` = the sorted slot of that particle.
     pub rank: Vec<u32>,
+    /// The other per-slot buffer: the keys of the last sort, reused by the next.
     sorted_cell_scratch: Vec<u32>,
     /// The cell of each sorted slot.
     sorted_cell: Vec<u32>,
@@ -293,19 +294,19 @@ impl NeighbourGrid {
         for c in 0..ncells {
             self.cell_start[c + 1] += self.cell_start[c];
         }
-        // `rank` doubles as the running insertion point of each cell while it is filled.
+        // `cell_start[c]` doubles as the running insertion point of cell c while the ranks are
+        // handed out; afterwards it holds the start of cell c + 1, so it is shifted back by one
+        // cell (no per-step scratch as large as the grid: the grid spans the particles' box,
+        // hundreds of thousands of cells for a few thousand raindrops).
         self.rank.clear();
         self.rank.reserve(keys.len());
-        let next = &mut self.sorted_cell_scratch;
-        next.clear();
-        next.extend_from_slice(&self.cell_start[..ncells]);
         for &k in keys {
-            let slot = next[k as usize];
-            next[k as usize] += 1;
+            let slot = self.cell_start[k as usize];
+            self.cell_start[k as usize] += 1;
             self.rank.push(slot);
         }
-        next.clear();
-        next.shrink_to_fit();
+        self.cell_start.copy_within(0..ncells, 1);
+        self.cell_start[0] = 0;
     }
 
     /// Lends the per-slot cell buffer (emptied) to hold the keys of a sort.
@@ -320,15 +321,20 @@ impl NeighbourGrid {
         self.sorted_cell = buffer;
     }
 
-    /// Step 4: the cell of every sorted slot, from the cell ranges.
+    /// Step 4: the cell of every sorted slot. The per-slot buffer must hold the sort's keys in
+    /// input order (as both sorts leave it); each key moves to its slot (one pass over the
+    /// particles, not over the grid's cells).
     pub fn fill_sorted_cells(&mut self) {
-        let n = *self.cell_start.last().unwrap_or(&0) as usize;
-        self.sorted_cell.clear();
-        self.sorted_cell.resize(n, 0);
-        for c in 0..self.cell_start.len().saturating_sub(1) {
-            let (a, b) = (self.cell_start[c] as usize, self.cell_start[c + 1] as usize);
-            self.sorted_cell[a..b].fill(c as u32);
+        let keys = std::mem::take(&mut self.sorted_cell);
+        debug_assert_eq!(keys.len(), self.rank.len());
+        let mut out = std::mem::take(&mut self.sorted_cell_scratch);
+        out.clear();
+        out.resize(keys.len(), 0);
+        for (&k, &slot) in keys.iter().zip(&self.rank) {
+            out[slot as usize] = k;
         }
+        self.sorted_cell = out;
+        self.sorted_cell_scratch = keys;
     }
 
     /// Calls `f(range)` for the contiguous slot ranges (one per row in x) that cover the
