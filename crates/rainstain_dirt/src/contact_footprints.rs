@@ -1,4 +1,4 @@
-//! Every touching contact's footprint, resolved on its wall's dirt store once per step.
+//! Every touching contact's footprint, resolved on its wall's dirt store once per exchange.
 //!
 //! Each dirt model (wash, stain, your own) exchanges dirt over the strip a touching particle
 //! swept ([`Footprint`]); resolving the strip on the voxels is the costly part and is the same
@@ -11,7 +11,6 @@ use rayon::prelude::*;
 
 use crate::contact::{Contact, ContactEvent, DirtContacts};
 use crate::footprint::{Footprint, VoxelFootprint};
-
 use crate::volume::DirtVolume;
 
 /// Per contact of [`DirtContacts`] (same index), its footprint on its wall's store; empty for
@@ -30,9 +29,9 @@ impl Contact {
 }
 
 impl ContactFootprints {
-    /// The footprint of contact `index` (`contact`, on `volume`): the one resolved this step,
-    /// or, where none was (a system run on its own, a contact added after the resolution),
-    /// resolved now into `scratch`.
+    /// The footprint of contact `index` (`contact`, on `volume`): the one resolved for this
+    /// exchange (possibly empty: no stored voxel under it), or, where none was (a system run on
+    /// its own, a contact added after the resolution), resolved now into `scratch`.
     pub fn get_or_resolve<'a>(
         &'a self,
         index: usize,
@@ -42,8 +41,8 @@ impl ContactFootprints {
         scratch: &'a mut VoxelFootprint,
     ) -> &'a VoxelFootprint {
         match self.footprints.get(index) {
-            Some(fp) if !fp.is_empty() => fp,
-            _ => {
+            Some(fp) => fp,
+            None => {
                 volume.resolve_footprint(&contact.footprint(width_m), scratch);
                 scratch
             }
