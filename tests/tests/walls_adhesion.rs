@@ -1,45 +1,33 @@
 //! The paper's adhesion (k_w = 100 versus k_w = 10000, everything else the same) with Harada's
 //! wall weights: a droplet under a ceiling, water down a 60° incline, water over a sphere.
 //!
+//! Everything but k_w is the shipped default scene's (`scenes/default.ron`: its SPH section with
+//! the adaptive step and the surface tension, its wall drag, impact friction and film contact),
+//! so the contrasts tested are those of the pictures.
+//!
 //! Run with `--nocapture` to see the numbers.
+
+mod water_common;
 
 use bevy_app::App;
 use bevy_ecs::prelude::*;
 use glam::Vec3;
-use rainstain_mesh::{Plane, SdfSettings, uv_sphere};
+use rainstain_mesh::Plane;
+use rainstain_scene::{Shape, SphereShape};
 use rainstain_sph::prelude::*;
-use rainstain_wall::{Wall, WallParams, WallPlugin, WallStats, particles_inside};
+use rainstain_wall::{Wall, WallStats, particles_inside};
+use water_common::{box_object, shipped_scene};
 
 const S: f32 = 0.01;
 const H: f32 = 0.02;
 
-fn sph_params() -> SphParams {
-    let mut p = SphParams {
-        spacing_m: S,
-        support_radius_m: H,
-        // The core's default: no tension. A free block at the rest spacing has a density well
-        // under ρ0 at its surface, and with tension it collapses violently (tensile
-        // instability). So the fluid has no cohesion, and adhesion holds what is within h.
-        clamp_negative_pressure: true,
-        ..Default::default()
-    };
-    p.time_step = TimeStepMode::Fixed {
-        dt_s: p.max_stable_dt_s(),
-    };
-    p
-}
-
-fn app(k_w: f32) -> App {
-    let mut app = App::new();
-    app.insert_resource(sph_params());
-    app.insert_resource(WallParams {
-        adhesion_k_w: k_w,
-        ..Default::default()
-    });
-    app.add_plugins((SphPlugin, WallPlugin));
-    app.finish();
-    app.cleanup();
-    app
+/// The shipped scene with adhesion `k_w` in the domain `min..max`, with `objects`.
+fn app(k_w: f32, min: [f32; 3], max: [f32; 3], objects: Vec<rainstain_scene::Object>) -> App {
+    let mut scene = shipped_scene(min, max);
+    assert_eq!((scene.sph.spacing_m, scene.sph.support_radius_m), (S, H));
+    scene.wall.adhesion_k_w = k_w;
+    scene.objects = objects;
+    water_common::app(&scene)
 }
 
 /// Spawns a block of `n` lattice points in the frame (`u`, `v`, `w`) at `origin`, the first
@@ -61,19 +49,12 @@ fn spawn_block(world: &mut World, origin: Vec3, axes: [Vec3; 3], n: [u32; 3], ve
     count
 }
 
-fn positions_velocities(world: &mut World) -> Vec<(Vec3, Vec3)> {
-    let mut q = world.query_filtered::<(&Position, &Velocity), With<FluidParticle>>();
-    q.iter(world).map(|(p, v)| (p.0, v.0)).collect()
-}
-
-fn time(world: &World) -> f64 {
-    world.resource::<SimClock>().time_s
-}
+use water_common::{particles as positions_velocities, time};
 
 /// The droplet under a ceiling: the time (s) until no particle is within h of it any more,
 /// capped at `t_max`.
 fn ceiling_attach_time(k_w: f32, t_max: f64) -> (f64, usize) {
-    let mut app = app(k_w);
+    let mut app = app(k_w, [-0.2, -0.6, -0.2], [0.2, 0.05, 0.2], vec![]);
     let world = app.world_mut();
     // The ceiling y = 0, fluid below.
     world.spawn(Wall::analytic(
@@ -90,7 +71,7 @@ fn ceiling_attach_time(k_w: f32, t_max: f64) -> (f64, usize) {
     assert_eq!(n, 72);
     let mut in_contact = n;
     while time(world) < t_max {
-        rainstain_sph::step(world).expect("stable");
+        rainstain::step(world).expect("stable");
         in_contact = positions_velocities(world)
             .iter()
             .filter(|(p, _)| -p.y < H)
@@ -123,12 +104,12 @@ fn incline_speed(k_w: f32, t: f64) -> (f32, f32) {
     let theta = 60f32.to_radians();
     let n = Vec3::new(-theta.sin(), theta.cos(), 0.0);
     let down = Vec3::new(-theta.cos(), -theta.sin(), 0.0);
-    let mut app = app(k_w);
+    let mut app = app(k_w, [-1.0, -1.5, -0.2], [0.2, 0.1, 0.2], vec![]);
     let world = app.world_mut();
     world.spawn(Wall::analytic("incline", Plane::through(Vec3::ZERO, n)));
     spawn_block(world, Vec3::ZERO, [down, n, Vec3::Z], [6, 3, 6], Vec3::ZERO);
     while time(world) < t {
-        rainstain_sph::step(world).expect("stable");
+        rainstain::step(world).expect("stable");
     }
     assert_eq!(particles_inside(world), 0);
     let pv = positions_velocities(world);
@@ -161,15 +142,13 @@ fn water_runs_slower_down_an_incline_with_strong_adhesion() {
 /// the 90th percentile over the particles that touched.
 fn sphere_leave_angles(k_w: f32, t: f64) -> (f32, f32) {
     let r = 0.08;
-    let mesh = uv_sphere(Vec3::ZERO, r, 48);
-    let settings = SdfSettings {
-        max_nodes: 64,
-        margin_m: 2.0 * H,
-        ..Default::default()
-    };
-    let mut app = app(k_w);
+    let mut sphere = box_object("sphere", [0.0; 3], [0.0; 3]);
+    sphere.shape = Shape::Sphere(SphereShape {
+        center: [0.0; 3],
+        radius_m: r,
+    });
+    let mut app = app(k_w, [-0.3, -0.4, -0.3], [0.3, 0.3, 0.3], vec![sphere]);
     let world = app.world_mut();
-    world.spawn(Wall::from_mesh(mesh, &settings).expect("sphere SDF"));
     // A block sitting on the top, a little off the pole, pushed gently along +x.
     spawn_block(
         world,
@@ -181,7 +160,7 @@ fn sphere_leave_angles(k_w: f32, t: f64) -> (f32, f32) {
     let mut max_angle: std::collections::HashMap<Entity, f32> = Default::default();
     let mut q = world.query_filtered::<(Entity, &Position), With<FluidParticle>>();
     while time(world) < t {
-        rainstain_sph::step(world).expect("stable");
+        rainstain::step(world).expect("stable");
         for (e, p) in q.iter(world) {
             let dist = p.0.length() - r;
             if dist < H {

@@ -198,6 +198,8 @@ fn checked_params(scene: &Scene) -> Result<(SphParams, WallParams), BuildError> 
         adhesion_k_w: scene.wall.adhesion_k_w,
         wall_drag_per_s: scene.wall.drag_per_s,
         impact_friction: scene.wall.impact_friction,
+        film_stiffness_ratio: scene.wall.film_stiffness_ratio,
+        pinning_mu: scene.wall.pinning_mu,
         ..Default::default()
     };
     wall_params

@@ -268,6 +268,8 @@ impl Scene {
     fn check_wall(&self, c: &mut Checker) {
         c.non_negative("wall.adhesion_k_w", self.wall.adhesion_k_w);
         c.non_negative("wall.drag_per_s", self.wall.drag_per_s);
+        c.non_negative("wall.film_stiffness_ratio", self.wall.film_stiffness_ratio);
+        c.non_negative("wall.pinning_mu", self.wall.pinning_mu);
         let f = self.wall.impact_friction;
         if f.is_finite() && !(0.0..=1.0).contains(&f) {
             c.fail(

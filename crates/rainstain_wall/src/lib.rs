@@ -14,6 +14,7 @@
 //! | `ForceSet::Boundary` | [`apply_wall_adhesion`] | a −= Σ k_w Z_w n / ρ |
 //! | `IntegrateSet::Constrain` | [`resolve_wall_collisions`] | nobody ends inside; [`WallStats`] |
 //! | `IntegrateSet::Constrain` | [`apply_wall_drag`] | v_t ← v_t / (1 + c w(d) dt), per wall |
+//! | `IntegrateSet::Constrain` | [`apply_wall_pinning`] | \|v_t\| ← max(0, \|v_t\| − μ k_w Z_w dt / ρ), per wall |
 //! | `IntegrateSet::Constrain` | [`apply_film_contact`] | film contact (d < s/2), implicit |
 //!
 //! The sums are over every wall within h of the particle; each term is one closure over the
@@ -71,6 +72,7 @@ pub mod film;
 pub mod friction;
 pub mod leaks;
 pub mod params;
+pub mod pinning;
 pub mod plugin;
 pub mod pressure;
 pub mod testing;
@@ -88,6 +90,7 @@ pub use drag::apply_wall_drag;
 pub use film::{FilmContact, apply_film_contact};
 pub use friction::apply_wall_friction;
 pub use params::{WallParamError, WallParams};
+pub use pinning::apply_wall_pinning;
 pub use plugin::{WallCollisionPlugin, WallPlugin, WallWeightsPlugin};
 pub use pressure::apply_wall_pressure;
 // The wall-weight tables live in the SPH core, which uses them for the domain box's faces too.

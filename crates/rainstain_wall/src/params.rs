@@ -32,8 +32,7 @@ pub struct WallParams {
     /// Stiffness of the film contact ([`crate::film`]) as a multiple of the fluid's
     /// `stiffness_k`: within [`film_rest_spacing`](Self::film_rest_spacing) of a wall the wall
     /// pushes with at least `r k (Z_rho(d) − Z_rho(d0))`, however under-dense the particle.
-    /// 0 = off (the collision projection alone holds films): the default until the shipped
-    /// scenes turn it on (issue 11; `tests/tests/water_film.rs` measures it at 1).
+    /// 0 = off (the collision projection alone holds films).
     #[serde(default = "default_film_stiffness_ratio")]
     pub film_stiffness_ratio: f32,
     /// The film contact's rest distance d0 from the wall, in spacings: where a particle of a
@@ -44,6 +43,11 @@ pub struct WallParams {
     /// critical damping (1 = critical: rain stops on the wall instead of bouncing off).
     #[serde(default = "default_film_damping_ratio")]
     pub film_damping_ratio: f32,
+    /// Coulomb friction coefficient of the wall, dimensionless, loaded by the adhesion pull
+    /// (see [`crate::pinning`]): a particle within h loses up to `μ k_w Z_w(d)/ρ dt` of its
+    /// tangential speed per step, so water pulled along the wall by less than that stays put.
+    /// 0 = none.
+    pub pinning_mu: f32,
     /// How many times the collision re-samples the SDF and pushes out (corners need several).
     pub collision_iterations: u32,
     /// Samples of each wall-weight table over [0, h] (at least 2).
@@ -62,6 +66,7 @@ impl Default for WallParams {
             film_stiffness_ratio: default_film_stiffness_ratio(),
             film_rest_spacing: default_film_rest_spacing(),
             film_damping_ratio: default_film_damping_ratio(),
+            pinning_mu: 0.01,
             collision_iterations: 4,
             table_samples: 128,
         }
@@ -69,7 +74,7 @@ impl Default for WallParams {
 }
 
 fn default_film_stiffness_ratio() -> f32 {
-    0.0
+    1.0
 }
 
 fn default_film_rest_spacing() -> f32 {
@@ -136,6 +141,9 @@ impl WallParams {
                 self.impact_speed_m_s,
                 "a finite number ≥ 0",
             );
+        }
+        if !(self.pinning_mu.is_finite() && self.pinning_mu >= 0.0) {
+            return err("pinning_mu", self.pinning_mu, "a finite number ≥ 0");
         }
         if !(self.film_stiffness_ratio.is_finite() && self.film_stiffness_ratio >= 0.0) {
             return err(

@@ -13,6 +13,7 @@ use crate::drag::apply_wall_drag;
 use crate::film::apply_film_contact;
 use crate::friction::apply_wall_friction;
 use crate::params::WallParams;
+use crate::pinning::apply_wall_pinning;
 use crate::pressure::apply_wall_pressure;
 use rainstain_sph::wall_table::WallTables;
 
@@ -66,7 +67,8 @@ impl Plugin for WallWeightsPlugin {
                     .chain()
                     .in_set(ForceSet::Boundary),
                 // After the collision (which must see the impacts as they come) and the drag.
-                apply_film_contact
+                (apply_wall_pinning, apply_film_contact)
+                    .chain()
                     .in_set(IntegrateSet::Constrain)
                     .after(apply_wall_drag)
                     .before(rainstain_sph::domain::constrain_to_domain),

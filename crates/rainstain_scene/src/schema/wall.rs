@@ -22,6 +22,17 @@ pub struct WallSection {
     /// (comes in faster than 0.5 m/s; slower contacts lose only their inward velocity).
     /// 0 ..= 1. Default `0.1`.
     pub impact_friction: f32,
+    /// Stiffness of the film contact, as a multiple of `sph.stiffness_k`, >= 0: within half a
+    /// spacing of an object the wall pushes water off with at least the contact pressure
+    /// `ratio k (Z_rho(d) − Z_rho(s/2))`, however under-dense the water, so that adhesion against
+    /// it sets where a film rests (`rainstain_wall::film`); 0 = off (the collision projection
+    /// alone holds films). Default `1.0`.
+    pub film_stiffness_ratio: f32,
+    /// Coulomb friction coefficient of the wall, dimensionless, >= 0, loaded by the adhesion
+    /// pull `k_w Z_w(d) / rho` (`rainstain_wall::pinning`): water pulled along an object by less
+    /// than `pinning_mu × that pull` stays put, so strong adhesion holds water back. Default
+    /// `0.01`.
+    pub pinning_mu: f32,
 }
 
 impl Default for WallSection {
@@ -31,6 +42,8 @@ impl Default for WallSection {
             adhesion_k_w: 1000.0,
             drag_per_s: 30.0,
             impact_friction: 0.1,
+            film_stiffness_ratio: 1.0,
+            pinning_mu: 0.01,
         }
     }
 }

@@ -1,0 +1,61 @@
+//! Integrate stage, after the drag: the wall's dry friction, loaded by the adhesion.
+//!
+//! A drop on a window pane stays put until it is big enough to run: its contact line pins it.
+//! The linear drag ([`crate::drag`]) cannot do that (anything on a vertical wall slides at
+//! `g/c`), and it does not see k_w, so the paper's contrast "strong adhesion, slower water"
+//! would come from the number of particles in contact alone. We add Coulomb friction whose
+//! normal load is the adhesion pull that presses the particle onto the wall,
+//! `a_w = k_w Z_w(d) / ρ_i` (balanced by the film contact, [`crate::film`]):
+//!
+//! ```text
+//! |v_t| ← max(0, |v_t| − μ a_w dt)           (μ = WallParams::pinning_mu, dimensionless)
+//! ```
+//!
+//! A particle pulled along the wall by less than `μ a_w` stops (pinned); above it slides with
+//! the excess, and the drag sets its speed. It is a rate (an impulse `μ a_w dt` per step), so it
+//! does not depend on dt. Only particles in contact carry it, so a drop stays pinned while its
+//! weight along the wall is under `μ Σ a_w` over its first layer, and slides above that size;
+//! a stronger k_w pins bigger drops.
+
+use bevy_ecs::prelude::*;
+use rainstain_sph::wall_table::WallTables;
+use rainstain_sph::{FluidArrays, SimClock};
+
+use crate::contacts::WallContacts;
+use crate::params::WallParams;
+
+/// |v_t| ← max(0, |v_t| − μ k_w Z_w(d) dt / ρ) for every particle within h of a wall, for each
+/// wall within h (d, n of the step's start), one after the other as the drag does.
+pub fn apply_wall_pinning(
+    wall_params: Res<WallParams>,
+    tables: Res<WallTables>,
+    clock: Res<SimClock>,
+    contacts: Res<WallContacts>,
+    mut arrays: ResMut<FluidArrays>,
+) {
+    let (mu, k_w) = (wall_params.pinning_mu, wall_params.adhesion_k_w);
+    if !(mu > 0.0 && k_w > 0.0 && k_w.is_finite()) {
+        return;
+    }
+    let dt = clock.dt_s;
+    let a = &mut *arrays;
+    let rho = &a.density;
+    if rho.len() != a.velocity.len() {
+        return;
+    }
+    contacts.for_each_slot(&mut a.velocity, |i, v, near| {
+        if !(rho[i] > 0.0) {
+            return;
+        }
+        for contact in near {
+            let n = contact.normal;
+            let vt = *v - n * v.dot(n);
+            let speed = vt.length();
+            if speed == 0.0 {
+                continue;
+            }
+            let cut = mu * k_w * tables.z_adhesion(contact.distance_m) / rho[i] * dt;
+            *v -= vt * (cut.min(speed) / speed);
+        }
+    });
+}
