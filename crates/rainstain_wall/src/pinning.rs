@@ -59,3 +59,54 @@ pub fn apply_wall_pinning(
         }
     });
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testing::world_on_floor;
+    use glam::{Vec3, Vec3A};
+    use rainstain_sph::testing::run_system;
+
+    #[test]
+    fn removes_up_to_mu_times_the_adhesion_pull_of_the_tangential_speed() {
+        let pts = [
+            Vec3::new(0.0, 0.005, 0.0),
+            Vec3::new(0.5, 0.005, 0.0),
+            Vec3::new(0.0, 0.5, 0.0),
+        ];
+        let mut world = world_on_floor(&pts);
+        world.resource_mut::<WallParams>().pinning_mu = 0.01;
+        world.resource_mut::<WallParams>().adhesion_k_w = 40000.0;
+        world.resource_mut::<SimClock>().dt_s = 1e-3;
+        let cut = {
+            let a = world.resource::<FluidArrays>();
+            let t = world.resource::<WallTables>();
+            0.01 * 40000.0 * t.z_adhesion(0.005) / a.density[0] * 1e-3
+        };
+        assert!(cut > 0.05, "{cut}");
+        {
+            let mut a = world.resource_mut::<FluidArrays>();
+            for (p, v) in a.position.clone().iter().zip(a.velocity.iter_mut()) {
+                // A fast slider, a slow one (pinned this step) and one far from the wall.
+                *v = if p.x > 0.1 {
+                    Vec3A::new(0.5 * cut, -0.2, 0.0)
+                } else {
+                    Vec3A::new(1.0, -0.2, 0.0)
+                };
+            }
+        }
+        run_system(&mut world, apply_wall_pinning);
+        let a = world.resource::<FluidArrays>();
+        for i in 0..3 {
+            let (p, v) = (a.position[i], a.velocity[i]);
+            assert_eq!(v.y, -0.2, "the normal part is left alone");
+            if p.y > 0.1 {
+                assert_eq!(v.x, 1.0);
+            } else if p.x > 0.1 {
+                assert_eq!(v.x, 0.0, "pinned");
+            } else {
+                assert!((v.x - (1.0 - cut)).abs() < 1e-6, "{v:?}");
+            }
+        }
+    }
+}
