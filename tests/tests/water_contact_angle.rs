@@ -1,12 +1,17 @@
-//! A drop resting on a flat plate, with the shipped SPH and wall parameters: its contact angle
-//! falls as the adhesion k_w rises (the README's table k_w → angle comes from this test).
+//! A drop resting on a flat plate, with the shipped SPH, cohesion and wall parameters: its
+//! contact angle falls as the adhesion k_w rises (the README's table k_w → angle comes from this
+//! test).
 //!
-//! The angle is read from the drop as a spherical cap: its height H above the plate and the
-//! radius a of its footprint (the first layer), tan(θ/2) = H/a, each padded by half a spacing
-//! (a particle's own size) and averaged over the last 0.2 s. At 1 cm particles a 216-particle
-//! drop released as a 6-particle cube spreads under gravity to about one layer at every k_w with
-//! the shipped cohesion, so the angles are those of a puddle (10-16°) and coarse; their trend is
-//! what is asserted.
+//! Gravity is off, and only gravity: a contact angle belongs to the three interfaces, and under
+//! gravity a drop wider than the capillary length √(σ/ρg) (1.7 cm for the σ ≈ 2.7 N/m of the
+//! shipped cohesion) is flattened into a puddle whose angle cannot be read at 1 cm particles,
+//! while a drop smaller than that is a handful of particles. In zero gravity the 216-particle
+//! drop (a 6-particle cube released half a spacing above the plate) settles into a spherical
+//! cap. The pinning friction ([`rainstain_wall::pinning`]) slows its spreading (at k_w = 40000
+//! it still spreads at 1.4 s), so the cap is read over 1.6-2.0 s: its height H above the plate
+//! (97th percentile of the heights) and the radius a of its footprint (95th percentile of the
+//! first layer's distances from the axis, so a stray particle does not count), each padded by
+//! half a spacing (a particle's own size), averaged; tan(θ/2) = H/a.
 //!
 //! Run with `--nocapture` to see the numbers.
 
@@ -18,28 +23,32 @@ use rainstain_wall::Wall;
 use water_common::*;
 
 /// The contact angle (degrees), height (m) and footprint radius (m) of a 6 × 6 × 6 block
-/// released on the plate y = 0 with adhesion `k_w`, after 0.8 s.
+/// released on the plate y = 0 with adhesion `k_w`, in zero gravity, over 1.6-2.0 s.
 fn contact_angle(k_w: f32) -> (f32, f32, f32) {
     let mut scene = shipped_scene([-0.3, -0.05, -0.3], [0.3, 0.3, 0.3]);
     scene.wall.adhesion_k_w = k_w;
+    scene.sph.gravity_m_s2 = [0.0; 3];
     let s = scene.sph.spacing_m;
     let mut app = app(&scene);
     let world = app.world_mut();
     world.spawn(Wall::analytic("plate", Plane::through(Vec3::ZERO, Vec3::Y)));
     spawn_points(world, &block(Vec3::new(0.0, 3.0 * s, 0.0), [6, 6, 6], s));
-    run_until(world, 0.6);
+    run_until(world, 1.6);
     let (mut sum_h, mut sum_a, mut samples) = (0.0f64, 0.0f64, 0u32);
-    while time(world) < 0.8 {
+    while time(world) < 2.0 {
         rainstain::step(world).unwrap();
         let pts: Vec<Vec3> = particles(world).iter().map(|(p, _)| *p).collect();
         let centre = pts.iter().copied().sum::<Vec3>() / pts.len() as f32;
-        let height = pts.iter().map(|p| p.y).fold(0.0f32, f32::max) + 0.5 * s;
-        let foot = pts
+        let mut ys: Vec<f32> = pts.iter().map(|p| p.y).collect();
+        ys.sort_by(f32::total_cmp);
+        let height = ys[ys.len() * 97 / 100] + 0.5 * s;
+        let mut radii: Vec<f32> = pts
             .iter()
             .filter(|p| p.y < 0.8 * s)
             .map(|p| Vec3::new(p.x - centre.x, 0.0, p.z - centre.z).length())
-            .fold(0.0f32, f32::max)
-            + 0.5 * s;
+            .collect();
+        radii.sort_by(f32::total_cmp);
+        let foot = radii.get(radii.len() * 95 / 100).copied().unwrap_or(0.0) + 0.5 * s;
         sum_h += height as f64;
         sum_a += foot as f64;
         samples += 1;
@@ -70,8 +79,8 @@ fn the_contact_angle_falls_as_adhesion_rises() {
             "the angle should fall as k_w rises: {table:?}"
         );
     }
-    // With the shipped cohesion the drop spreads to about one layer at every k_w (measured:
-    // 15.5° / 14.2° / 13.3° / 10.3°, a footprint of 78-108 mm radius): the angle falls, but from
-    // a puddle, not from a bead. Strong adhesion spreads it clearly wider.
-    assert!(table[3].1 < 0.85 * table[0].1, "{table:?}");
+    // Measured: 153.9° / 92.7° / 78.4° / 69.1°. Weak adhesion beads (non-wetting, as the
+    // paper's k_w = 100 droplet falls off a ceiling), strong adhesion wets.
+    assert!(table[0].1 > 120.0, "k_w = 100 should bead: {table:?}");
+    assert!(table[3].1 < 85.0, "k_w = 40000 should wet: {table:?}");
 }

@@ -20,6 +20,7 @@
 use bevy_ecs::prelude::*;
 use rainstain_sph::wall_table::WallTables;
 use rainstain_sph::{FluidArrays, SimClock};
+use rayon::prelude::*;
 
 use crate::contacts::WallContacts;
 use crate::params::WallParams;
@@ -40,24 +41,34 @@ pub fn apply_wall_pinning(
     let dt = clock.dt_s;
     let a = &mut *arrays;
     let rho = &a.density;
-    if rho.len() != a.velocity.len() {
+    if rho.len() != a.velocity.len() || contacts.len() != rho.len() {
         return;
     }
-    contacts.for_each_slot(&mut a.velocity, |i, v, near| {
-        if !(rho[i] > 0.0) {
-            return;
-        }
-        for contact in near {
-            let n = contact.normal;
-            let vt = *v - n * v.dot(n);
-            let speed = vt.length();
-            if speed == 0.0 {
-                continue;
+    a.velocity
+        .par_iter_mut()
+        .zip(a.position.par_iter_mut())
+        .enumerate()
+        .with_min_len(4096)
+        .for_each(|(i, (v, x))| {
+            let near = contacts.near(i);
+            if near.is_empty() || !(rho[i] > 0.0) {
+                return;
             }
-            let cut = mu * k_w * tables.z_adhesion(contact.distance_m) / rho[i] * dt;
-            *v -= vt * (cut.min(speed) / speed);
-        }
-    });
+            let before = *v;
+            for contact in near {
+                let n = contact.normal;
+                let vt = *v - n * v.dot(n);
+                let speed = vt.length();
+                if speed == 0.0 {
+                    continue;
+                }
+                let cut = mu * k_w * tables.z_adhesion(contact.distance_m) / rho[i] * dt;
+                *v -= vt * (cut.min(speed) / speed);
+            }
+            // The step has already moved the particle with the velocity before the cut: take
+            // that part of the move back, or a pinned drop would creep at g·dt (dt-dependent).
+            *x += (*v - before) * dt;
+        });
 }
 
 #[cfg(test)]
@@ -75,15 +86,15 @@ mod tests {
             Vec3::new(0.0, 0.5, 0.0),
         ];
         let mut world = world_on_floor(&pts);
-        world.resource_mut::<WallParams>().pinning_mu = 0.01;
+        world.resource_mut::<WallParams>().pinning_mu = 0.02;
         world.resource_mut::<WallParams>().adhesion_k_w = 40000.0;
         world.resource_mut::<SimClock>().dt_s = 1e-3;
         let cut = {
             let a = world.resource::<FluidArrays>();
             let t = world.resource::<WallTables>();
-            0.01 * 40000.0 * t.z_adhesion(0.005) / a.density[0] * 1e-3
+            0.02 * 40000.0 * t.z_adhesion(0.005) / a.density[0] * 1e-3
         };
-        assert!(cut > 0.05, "{cut}");
+        assert!(cut > 0.01, "{cut}");
         {
             let mut a = world.resource_mut::<FluidArrays>();
             for (p, v) in a.position.clone().iter().zip(a.velocity.iter_mut()) {
@@ -95,10 +106,21 @@ mod tests {
                 };
             }
         }
+        let before = world.resource::<FluidArrays>().position.clone();
         run_system(&mut world, apply_wall_pinning);
         let a = world.resource::<FluidArrays>();
         for i in 0..3 {
             let (p, v) = (a.position[i], a.velocity[i]);
+            // The step's move with the velocity cut is taken back: x moves by Δv dt.
+            let moved = p - before[i];
+            let dv_x = if p.y > 0.1 {
+                0.0
+            } else if p.x > 0.1 {
+                -0.5 * cut
+            } else {
+                -cut
+            };
+            assert!((moved.x - dv_x * 1e-3).abs() < 1e-7, "{moved:?}");
             assert_eq!(v.y, -0.2, "the normal part is left alone");
             if p.y > 0.1 {
                 assert_eq!(v.x, 1.0);
