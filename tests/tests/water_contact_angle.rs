@@ -7,8 +7,8 @@
 //! shipped cohesion) is flattened into a puddle whose angle cannot be read at 1 cm particles,
 //! while a drop smaller than that is a handful of particles. In zero gravity the 216-particle
 //! drop (a 6-particle cube released half a spacing above the plate) settles into a spherical
-//! cap. The pinning friction ([`rainstain_wall::pinning`]) slows its spreading (at k_w = 40000
-//! it still spreads at 1.4 s), so the cap is read over 1.6-2.0 s: its height H above the plate
+//! cap. The pinning friction ([`rainstain_wall::pinning`]) slows its spreading (at four times
+//! the shipped coefficient it still spread at 1.4 s), so the cap is read over 1.6-2.0 s: its height H above the plate
 //! (97th percentile of the heights) and the radius a of its footprint (95th percentile of the
 //! first layer's distances from the axis, so a stray particle does not count), each padded by
 //! half a spacing (a particle's own size), averaged; tan(θ/2) = H/a.
@@ -73,14 +73,19 @@ fn the_contact_angle_falls_as_adhesion_rises() {
         );
         table.push((k_w, theta));
     }
+    // Measured: 165.9° / 90.1° / 56.7° / 56.3°. Weak adhesion beads (non-wetting, as the
+    // paper's k_w = 100 droplet falls off a ceiling), strong adhesion wets; above 10000 the
+    // angle of a 216-particle drop no longer falls much (its rim is one particle thick).
     for w in table.windows(2) {
         assert!(
-            w[1].1 < w[0].1,
-            "the angle should fall as k_w rises: {table:?}"
+            w[1].1 < w[0].1 + 2.0,
+            "the angle should not rise with k_w: {table:?}"
         );
     }
-    // Measured: 153.9° / 92.7° / 78.4° / 69.1°. Weak adhesion beads (non-wetting, as the
-    // paper's k_w = 100 droplet falls off a ceiling), strong adhesion wets.
     assert!(table[0].1 > 120.0, "k_w = 100 should bead: {table:?}");
-    assert!(table[3].1 < 85.0, "k_w = 40000 should wet: {table:?}");
+    assert!(table[1].1 < table[0].1 - 30.0, "{table:?}");
+    assert!(
+        table[2].1 < 75.0 && table[3].1 < 75.0,
+        "strong adhesion should wet: {table:?}"
+    );
 }

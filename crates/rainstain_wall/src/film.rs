@@ -36,7 +36,11 @@
 //!
 //! Its fixed point is a_c = the other normal accelerations, whatever dt, and it never throws a
 //! particle off: water meeting a wall stops on it. It acts only where a_c > 0 (an under-dense
-//! particle inside d0); the tangential motion is the drag's ([`crate::drag`]).
+//! particle inside d0); the tangential motion is the drag's ([`crate::drag`]). A particle the
+//! contact stops from an inward speed above [`WallParams::impact_speed_m_s`] has hit the wall:
+//! it loses [`WallParams::impact_friction`] of its tangential velocity, as in the collision
+//! ([`crate::collision`]), which such a particle no longer reaches (a raindrop spreads and
+//! stops where it lands instead of sliding off at its falling speed).
 
 use bevy_ecs::prelude::*;
 use rainstain_sph::{FluidArrays, SimClock, SphParams};
@@ -124,6 +128,8 @@ pub fn apply_film_contact(
     }
     let dt = clock.dt_s;
     let denominator = 1.0 + film.damping_per_s * dt + film.spring_per_s2 * dt * dt;
+    let impact_speed = wall_params.impact_speed_m_s.max(0.0);
+    let keep_tangential = 1.0 - wall_params.impact_friction.clamp(0.0, 1.0);
     let a = &mut *arrays;
     let (rho, p) = (&a.density, &a.pressure);
     a.velocity
@@ -142,6 +148,9 @@ pub fn apply_film_contact(
             }
             let n = contacts.normal[i];
             let vn = v.dot(n);
+            if -vn > impact_speed {
+                *v = n * vn + (*v - n * vn) * keep_tangential;
+            }
             let dv = (vn + push * dt) / denominator - vn;
             *v += n * dv;
             *x += n * (dv * dt);
@@ -209,11 +218,14 @@ mod tests {
         }
         let before = world.resource::<FluidArrays>().clone();
         run_system(&mut world, apply_film_contact);
+        let keep = 1.0 - world.resource::<WallParams>().impact_friction;
+        assert!(keep < 1.0);
         let a = world.resource::<FluidArrays>();
         for i in 0..2 {
             let v = a.velocity[i];
-            assert_eq!(v.x, 0.2);
             if a.position[i].y < 0.01 {
+                // A real impact (4 m/s in): the tangential part loses impact_friction.
+                assert!((v.x - 0.2 * keep).abs() < 1e-7, "{v:?}");
                 assert!(v.y > -4.0 && v.y <= 0.0, "slowed, not reversed: {v:?}");
                 let moved = a.position[i].y - before.position[i].y;
                 assert!((moved - (v.y + 4.0) * 5e-4).abs() < 1e-6);

@@ -66,7 +66,7 @@ impl Default for WallParams {
             film_stiffness_ratio: default_film_stiffness_ratio(),
             film_rest_spacing: default_film_rest_spacing(),
             film_damping_ratio: default_film_damping_ratio(),
-            pinning_mu: 0.02,
+            pinning_mu: 0.005,
             collision_iterations: 4,
             table_samples: 128,
         }

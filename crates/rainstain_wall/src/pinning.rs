@@ -16,6 +16,13 @@
 //! does not depend on dt. Only particles in contact carry it, so a drop stays pinned while its
 //! weight along the wall is under `μ Σ a_w` over its first layer, and slides above that size;
 //! a stronger k_w pins bigger drops.
+//!
+//! The shipped coefficient is 0.005: at the facade's k_w = 40000 it holds 3.2 m/s² per
+//! particle in contact, so water slows on a vertical wall (a lone particle slides at 0.15 m/s
+//! instead of g/c = 0.33) and stands on a 10° sill (g sin 10° = 1.7 m/s²), and the paper's
+//! incline contrast holds (k_w 10000 runs 7 % slower than 100). Four times that pins drops of up
+//! to 8 particles on a vertical wall (`tests/tests/water_pinned_drop.rs`), but then every
+//! raindrop stays where it lands, which a shower of a few seconds turns into dots.
 
 use bevy_ecs::prelude::*;
 use rainstain_sph::wall_table::WallTables;
@@ -26,7 +33,8 @@ use crate::contacts::WallContacts;
 use crate::params::WallParams;
 
 /// |v_t| ← max(0, |v_t| − μ k_w Z_w(d) dt / ρ) for every particle within h of a wall, for each
-/// wall within h (d, n of the step's start), one after the other as the drag does.
+/// wall within h (d, n of the step's start), one after the other as the drag does; the step's
+/// move is corrected by the velocity taken, so a held particle does not move.
 pub fn apply_wall_pinning(
     wall_params: Res<WallParams>,
     tables: Res<WallTables>,

@@ -31,9 +31,10 @@ pub struct WallSection {
     /// Coulomb friction coefficient of the wall, dimensionless, >= 0, loaded by the adhesion
     /// pull `k_w Z_w(d) / rho` (`rainstain_wall::pinning`): water pulled along an object by less
     /// than `pinning_mu × that pull` stays put, so strong adhesion holds water back. Default
-    /// `0.02`: at the facade's k_w = 40000 a drop of up to 8 particles (2 cm) stays put on a
-    /// vertical wall and one of 27 slides; at 20000 even one slides, at 80000 27 stay
-    /// (`tests/tests/water_pinned_drop.rs`).
+    /// `0.005`: at the facade's k_w = 40000 it holds 3.2 m/s² per particle in contact, so water
+    /// stands on gentle slopes (a 10° sill) and slows on a vertical wall without stopping;
+    /// `0.02` pins drops of up to 8 particles on a vertical wall (`tests/tests/water_pinned_drop.rs`)
+    /// but leaves every raindrop of a short shower where it lands.
     pub pinning_mu: f32,
 }
 
@@ -45,7 +46,7 @@ impl Default for WallSection {
             drag_per_s: 30.0,
             impact_friction: 0.1,
             film_stiffness_ratio: 1.0,
-            pinning_mu: 0.02,
+            pinning_mu: 0.005,
         }
     }
 }
