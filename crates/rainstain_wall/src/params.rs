@@ -32,7 +32,10 @@ pub struct WallParams {
     /// Stiffness of the film contact ([`crate::film`]) as a multiple of the fluid's
     /// `stiffness_k`: within [`film_rest_spacing`](Self::film_rest_spacing) of a wall the wall
     /// pushes with at least `r k (Z_rho(d) − Z_rho(d0))`, however under-dense the particle.
-    /// 0 = off (the collision projection alone holds films).
+    /// 0 = off (the collision projection alone holds films): the default, because with the
+    /// contact on the water running off a sill drips clear of the wall below instead of
+    /// wrapping round under the sill (`scenes/sill_wall.ron`'s streak figure 0.44 against 13.2;
+    /// `tests/tests/water_film.rs` measures the contact at 1).
     #[serde(default = "default_film_stiffness_ratio")]
     pub film_stiffness_ratio: f32,
     /// The film contact's rest distance d0 from the wall, in spacings: where a particle of a
@@ -74,7 +77,7 @@ impl Default for WallParams {
 }
 
 fn default_film_stiffness_ratio() -> f32 {
-    1.0
+    0.0
 }
 
 fn default_film_rest_spacing() -> f32 {

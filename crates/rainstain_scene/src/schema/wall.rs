@@ -26,7 +26,9 @@ pub struct WallSection {
     /// spacing of an object the wall pushes water off with at least the contact pressure
     /// `ratio k (Z_rho(d) − Z_rho(s/2))`, however under-dense the water, so that adhesion against
     /// it sets where a film rests (`rainstain_wall::film`); 0 = off (the collision projection
-    /// alone holds films). Default `1.0`.
+    /// alone holds films). Default `0.0`: with the contact on, the water running off a sill
+    /// drips clear of the wall below instead of wrapping round under the sill, and the streaks
+    /// below it vanish (`scenes/sill_wall.ron`: streak figure 0.44 against 13.2 with it off).
     pub film_stiffness_ratio: f32,
     /// Coulomb friction coefficient of the wall, dimensionless, >= 0, loaded by the adhesion
     /// pull `k_w Z_w(d) / rho` (`rainstain_wall::pinning`): water pulled along an object by less
@@ -45,7 +47,7 @@ impl Default for WallSection {
             adhesion_k_w: 1000.0,
             drag_per_s: 30.0,
             impact_friction: 0.1,
-            film_stiffness_ratio: 1.0,
+            film_stiffness_ratio: 0.0,
             pinning_mu: 0.005,
         }
     }
