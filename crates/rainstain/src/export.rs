@@ -9,8 +9,8 @@ use rainstain_output::{
     BakeOptions, Camera, DEFAULT_CREASE_DEG, DirtField, DirtPalette, Drawable, GlbImage, GlbObject,
     GlbOptions, OutputError, Paint, RenderOptions, RgbImage, Texture, UvBake, VertexChannel,
     auto_uvs, bake_uv, encode_mask_exr, encode_mask_png, encode_png, mask_mapping,
-    render_drawables, sample_vertex_dirt, weld_for_export, write_atomically, write_glb_with,
-    write_mesh_obj, write_mesh_ply, write_volume,
+    render_drawables, sample_vertex_dirt, uv_overlap, weld_for_export, write_atomically,
+    write_glb_with, write_mesh_obj, write_mesh_ply, write_volume,
 };
 use rainstain_scene::Scene;
 
@@ -63,20 +63,65 @@ pub fn dirty_surface(
 pub struct PaintedSurface {
     /// The mesh with UVs.
     pub mesh: TriMesh,
+    /// Whether `mesh` has automatic UVs (the input had none, or its own overlap).
+    pub automatic_uvs: bool,
+    /// What is wrong with the input's own UVs for a bake, if anything (for a warning that
+    /// names the file): texels claimed twice (then `automatic_uvs`), or UVs outside `[0, 1]²`.
+    pub uv_note: Option<String>,
     /// Its dirt per texel, kg/m².
     pub bake: UvBake,
     /// The bake coloured with the run's palette: the `_dirt_texture.png` preview.
     pub preview: RgbImage,
 }
 
-/// `s` unwrapped (when it has no UVs), baked at `texture_px`² texels and coloured with
-/// `palette`.
+/// The mesh `s` is baked on and whether its UVs are automatic, with a note on the input's own
+/// UVs: kept when no texel at `texture_px`² is claimed by two triangles, else replaced by
+/// automatic ones (a bake holds one value per texel, so overlapping UVs, e.g. mirrored halves,
+/// would show one side's dirt on the other).
+fn uvs_for_bake(
+    s: &DirtySurface,
+    texture_px: u32,
+) -> Result<(TriMesh, bool, Option<String>), OutputError> {
+    if s.mesh.uvs.is_none() {
+        return Ok((auto_uvs(&s.mesh, texture_px, GUTTER_TEXELS)?, true, None));
+    }
+    let overlap = uv_overlap(&s.mesh, texture_px);
+    let triangles = s.mesh.triangles.len();
+    if overlap.is_clean() {
+        let note = (overlap.outside_unit_square > 0).then(|| {
+            format!(
+                "{} of {triangles} triangles have UVs outside [0, 1]²; the textures are clamped \
+                 there (the part outside shows the edge texels' dirt)",
+                overlap.outside_unit_square
+            )
+        });
+        return Ok((s.mesh.clone(), false, note));
+    }
+    let shared = overlap.triangles.iter().filter(|&&b| b).count();
+    let note = format!(
+        "its UVs overlap: {shared} of {triangles} triangles share {} texels of the {texture_px}² \
+         textures with another, so the masks could not tell them apart; the textures, `_uv.obj` \
+         and `dirt.glb` use automatic UVs instead",
+        overlap.texels
+    );
+    let mut bare = s.mesh.clone();
+    bare.uvs = None;
+    let bare = weld_for_export(&bare, DEFAULT_CREASE_DEG);
+    Ok((
+        auto_uvs(&bare, texture_px, GUTTER_TEXELS)?,
+        true,
+        Some(note),
+    ))
+}
+
+/// `s` on the UVs it is baked with ([`uvs_for_bake`]: its own, or automatic ones when it has
+/// none or they overlap), baked at `texture_px`² texels and coloured with `palette`.
 pub fn paint_surface(
     s: &DirtySurface,
     texture_px: u32,
     palette: &DirtPalette,
 ) -> Result<PaintedSurface, OutputError> {
-    let mesh = auto_uvs(&s.mesh, texture_px, GUTTER_TEXELS)?;
+    let (mesh, automatic_uvs, uv_note) = uvs_for_bake(s, texture_px)?;
     let options = BakeOptions {
         width: texture_px,
         height: texture_px,
@@ -86,6 +131,8 @@ pub fn paint_surface(
     let preview = bake.preview(palette);
     Ok(PaintedSurface {
         mesh,
+        automatic_uvs,
+        uv_note,
         bake,
         preview,
     })
@@ -165,6 +212,21 @@ pub fn output_stem(scene: &Scene, object: &str) -> String {
         _ => None,
     });
     file_stem(from_file.as_deref().unwrap_or(object))
+}
+
+/// What a warning about `object` names: its mesh file (as the scene resolves it), or the
+/// object itself when it is not read from a file.
+pub fn object_source(scene: &Scene, object: &str) -> String {
+    scene
+        .objects
+        .iter()
+        .find_map(|o| match &o.shape {
+            rainstain_scene::Shape::Mesh(m) if o.name == object => {
+                Some(scene.resolve_path(&m.path).display().to_string())
+            }
+            _ => None,
+        })
+        .unwrap_or_else(|| format!("object `{object}`"))
 }
 
 /// A file-name-safe version of an object name.
@@ -332,6 +394,11 @@ pub fn write_outputs(
                 .transpose()
         })
         .collect::<Result<_, _>>()?;
+    for (s, p) in surfaces.iter().zip(&painted) {
+        if let Some(note) = p.as_ref().and_then(|p| p.uv_note.as_ref()) {
+            eprintln!("warning: {}: {note}", object_source(scene, &s.name));
+        }
+    }
     if o.png {
         let drawn: Vec<&PaintedSurface> = surfaces
             .iter()
@@ -351,7 +418,7 @@ pub fn write_outputs(
     for (s, p) in surfaces.iter().zip(&painted) {
         let stem = output_stem(scene, &s.name);
         let (mesh, channels) = match p {
-            Some(p) if o.uv_texture && s.mesh.uvs.is_none() => {
+            Some(p) if o.uv_texture && p.automatic_uvs => {
                 (p.mesh.clone(), sample_vertex_dirt(&s.field, &p.mesh))
             }
             _ => (s.mesh.clone(), s.channels.clone()),

@@ -6,11 +6,11 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use rainstain::export::{dirty_surface, palette_for, write_outputs};
+use rainstain::export::{dirty_surface, paint_surface, palette_for, write_outputs};
 use rainstain::scene_build::object_meshes;
 use rainstain_dirt::DirtVolume;
 use rainstain_mesh::TriMesh;
-use rainstain_output::open_edge_count;
+use rainstain_output::{open_edge_count, uv_overlap, weld_for_export};
 use rainstain_scene::Scene;
 
 /// Dust on the faces looking up, `base · (n·y)²` kg/m², plus a vertical streak at x ∈ [0, 0.05],
@@ -218,6 +218,17 @@ fn spot_keeps_its_uvs_and_gets_a_texture() {
     let dir = tempfile::tempdir().unwrap();
     write(&scene, &mesh, dir.path());
     let vertices = check_glb(&dir.path().join("dirt.glb"), true);
+    // Its own UVs hold a bake (no texel claimed twice), so they are kept; 10 triangles reach
+    // past the square (u down to -0.052), which the warning says.
+    let surface = dirty_surface(&mesh, dusty_volume(&mesh, mesh_voxel(&mesh)), false).unwrap();
+    let painted = paint_surface(&surface, 512, &palette_for(&scene)).unwrap();
+    assert!(!painted.automatic_uvs);
+    assert_eq!(painted.mesh.uvs, surface.mesh.uvs);
+    let note = painted.uv_note.unwrap_or_default();
+    assert!(
+        note.contains("10 of 5856 triangles have UVs outside"),
+        "{note}"
+    );
     // Welded: one vertex per distinct (position, UV) corner, plus the copies that keep
     // creases sharper than 40° crisp (5 % here).
     eprintln!(
@@ -228,4 +239,60 @@ fn spot_keeps_its_uvs_and_gets_a_texture() {
         vertices * 10 <= mesh.positions.len() * 11,
         "{vertices} vertices"
     );
+}
+
+#[test]
+fn overlapping_uvs_are_replaced_by_automatic_ones() {
+    // A 20 cm box whose six faces all map onto the whole UV square, as a tiling texture would.
+    let cube = weld_for_export(
+        &rainstain_mesh::box_mesh(glam::Vec3::ZERO, glam::Vec3::splat(0.2)),
+        40.0,
+    );
+    let normals = cube.vertex_normals();
+    let uvs = cube
+        .positions
+        .iter()
+        .zip(&normals)
+        .map(|(p, n)| {
+            let q = *p / 0.2;
+            match n.abs().max_position() {
+                0 => glam::Vec2::new(q.y, q.z),
+                1 => glam::Vec2::new(q.z, q.x),
+                _ => glam::Vec2::new(q.x, q.y),
+            }
+        })
+        .collect();
+    let mut tiled = cube.clone();
+    tiled.uvs = Some(uvs);
+    // Five faces over the first, less the texel centres on the faces' diagonals.
+    assert!(uv_overlap(&tiled, 512).texels > 5 * 511 * 511);
+    let mut scene = Scene::default_scene();
+    scene.outputs.png = false;
+    scene.outputs.texture_px = 512;
+    let surface = dirty_surface(&tiled, dusty_volume(&tiled, 0.01), false).unwrap();
+    let painted = paint_surface(&surface, 512, &palette_for(&scene)).unwrap();
+    assert!(painted.automatic_uvs);
+    let note = painted.uv_note.clone().unwrap_or_default();
+    assert!(note.contains("12 of 12 triangles share"), "{note}");
+    assert!(uv_overlap(&painted.mesh, 512).is_clean());
+    // What is written fits the automatic UVs: the OBJ and the GLB carry them.
+    let dir = tempfile::tempdir().unwrap();
+    write_outputs(&scene, dir.path(), &[surface], &palette_for(&scene)).unwrap();
+    let (obj, _) = rainstain_mesh::load_obj(
+        &dir.path().join("box_uv.obj"),
+        &rainstain_mesh::LoadSettings::default(),
+    )
+    .unwrap();
+    assert!(uv_overlap(&obj[0], 512).is_clean());
+    check_glb(&dir.path().join("dirt.glb"), true);
+    let (doc, buffers, _) = gltf::import(dir.path().join("dirt.glb")).unwrap();
+    let prim = doc.meshes().next().unwrap().primitives().next().unwrap();
+    let reader = prim.reader(|b| Some(&buffers[b.index()]));
+    let glb_uvs: Vec<glam::Vec2> = reader
+        .read_tex_coords(0)
+        .unwrap()
+        .into_f32()
+        .map(|[u, v]| glam::Vec2::new(u, 1.0 - v))
+        .collect();
+    assert_eq!(Some(glb_uvs), painted.mesh.uvs);
 }

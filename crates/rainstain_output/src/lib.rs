@@ -11,7 +11,8 @@
 //!   [`write_png`] and [`comparison_sheet`] (tiles side by side with captions) to save it.
 //! - [`write_mesh_ply`], [`write_points_ply`] and [`write_glb`]: mesh and particle exports for
 //!   Blender, MeshLab and glTF viewers.
-//! - [`auto_uvs`]: UVs for meshes without them (xatlas); [`bake_uv`]: dirt baked into the
+//! - [`auto_uvs`]: UVs for meshes without them (our own charting and packing, checked for
+//!   overlap with [`uv_overlap`]); [`bake_uv`]: dirt baked into the
 //!   mesh's UV layout (kg/m² per texel), with a colour preview; [`encode_mask_png`] (16-bit
 //!   linear), [`encode_mask_exr`] (kg/m²) and [`mask_mapping`] (the sidecar).
 //! - [`write_volume`] / [`read_volume`]: the dirt volume as a RON header plus raw f64 data.
@@ -83,6 +84,7 @@ mod sampling;
 mod texture;
 mod unwrap;
 mod uv_bake;
+mod uv_overlap;
 mod volume_io;
 mod weld;
 
@@ -111,8 +113,9 @@ pub use sampling::{
     DirtField, VertexChannel, sample_vertex_dirt, surface_density_kg_m2, validate_volume,
 };
 pub use texture::Texture;
-pub use unwrap::{CHART_CONE_DEG, auto_uvs};
+pub use unwrap::{CHART_CONE_DEG, MIN_CONE_DEG, auto_uvs};
 pub use uv_bake::{BakeOptions, UvBake, bake_uv, write_dirt_texture_png};
+pub use uv_overlap::{UvOverlap, uv_overlap};
 pub use volume_io::{
     VOLUME_BYTE_ORDER, VOLUME_FORMAT, VOLUME_FORMAT_VERSION, VolumeError, VolumeHeader,
     read_volume, write_volume,

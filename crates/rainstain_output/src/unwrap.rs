@@ -7,9 +7,16 @@
 //! Charts grow over shared edges (vertices welded by position) from a seed triangle, taking
 //! each neighbour whose normal is within [`CHART_CONE_DEG`] of the seed's; each chart is
 //! projected orthographically onto the plane across its area-weighted mean normal (so a flat
-//! face keeps its shape exactly and a curved patch is stretched by at most 1/cos 45°). Charts
-//! are packed on shelves, tallest first, at one texel density for the whole mesh, the largest
-//! that fits the square with `padding_px` texels between charts.
+//! face keeps its shape exactly). Charts are packed on shelves, tallest first, at one texel
+//! density for the whole mesh, the largest that fits the square with `padding_px` texels
+//! between charts.
+//!
+//! A projected chart can still fold over itself: a patch whose normals stay within the cone
+//! but that curls round (the closed bunny's base, whose cap lies over the rim curling in under
+//! it, claimed 2,282 texels twice at 2048²). The layout is therefore checked texel by texel
+//! ([`uv_overlap`]); every chart with a triangle on a texel claimed twice is grown again at
+//! half the cone, down to [`MIN_CONE_DEG`], and what still overlaps then is cut into single
+//! triangles, which cannot overlap. Each round repacks the whole layout.
 
 use std::collections::HashMap;
 
@@ -17,9 +24,14 @@ use glam::{Vec2, Vec3};
 use rainstain_mesh::TriMesh;
 
 use crate::OutputError;
+use crate::uv_overlap::uv_overlap;
 
 /// A chart takes a neighbour whose normal is within this angle of the chart's seed normal.
 pub const CHART_CONE_DEG: f32 = 45.0;
+
+/// The narrowest cone an overlapping chart is grown again with (45° halved three times);
+/// below it, what overlaps becomes one chart per triangle.
+pub const MIN_CONE_DEG: f32 = 5.625;
 
 /// `mesh` with UVs in `[0, 1]²`, packed for a `texture_px`² texture with `padding_px` texels
 /// between charts (see the module docs). Vertices are split along chart seams (each output
@@ -44,7 +56,44 @@ pub fn auto_uvs(mesh: &TriMesh, texture_px: u32, padding_px: u32) -> Result<TriM
             mesh.name
         )));
     }
-    let charts = grow_charts(mesh);
+    let adjacency = Adjacency::new(mesh);
+    let all: Vec<u32> = (0..mesh.triangles.len() as u32).collect();
+    let mut charts = grow_charts(mesh, &adjacency, &all, CHART_CONE_DEG);
+    let mut cone = CHART_CONE_DEG;
+    loop {
+        let out = layout(mesh, &charts, texture_px, padding_px)?;
+        let overlap = uv_overlap(&out, texture_px);
+        if overlap.is_clean() {
+            return Ok(out);
+        }
+        cone *= 0.5;
+        let last = cone < MIN_CONE_DEG;
+        charts = charts
+            .into_iter()
+            .flat_map(|c| {
+                if !c.iter().any(|&t| overlap.triangles[t as usize]) {
+                    vec![c]
+                } else if !last {
+                    grow_charts(mesh, &adjacency, &c, cone)
+                } else {
+                    c.into_iter().map(|t| vec![t]).collect()
+                }
+            })
+            .collect();
+        if last {
+            // Single triangles cannot overlap, and packed charts never overlap each other.
+            return layout(mesh, &charts, texture_px, padding_px);
+        }
+    }
+}
+
+/// `mesh` with the UVs of `charts` packed into a `texture_px`² square (see [`auto_uvs`]).
+fn layout(
+    mesh: &TriMesh,
+    charts: &[Vec<u32>],
+    texture_px: u32,
+    padding_px: u32,
+) -> Result<TriMesh, OutputError> {
     let projected: Vec<Projected> = charts.iter().map(|c| project(mesh, c)).collect();
     let placed = pack(&projected, texture_px as f32, padding_px as f32).ok_or_else(|| {
         OutputError::Invalid(format!(
@@ -81,62 +130,83 @@ pub fn auto_uvs(mesh: &TriMesh, texture_px: u32, padding_px: u32) -> Result<TriM
     Ok(out)
 }
 
-/// Triangle indices per chart, charts in the order of their seed triangles.
-fn grow_charts(mesh: &TriMesh) -> Vec<Vec<u32>> {
-    let cos_cone = CHART_CONE_DEG.to_radians().cos();
-    let mut class: HashMap<[u32; 3], u32> = HashMap::new();
-    let pos_class: Vec<u32> = mesh
-        .positions
-        .iter()
-        .map(|p| {
-            let next = class.len() as u32;
-            *class
-                .entry((*p + Vec3::ZERO).to_array().map(f32::to_bits))
-                .or_insert(next)
-        })
-        .collect();
-    let mut by_edge: HashMap<[u32; 2], Vec<u32>> = HashMap::new();
-    for (t, tri) in mesh.triangles.iter().enumerate() {
-        for k in 0..3 {
-            let (a, b) = (
-                pos_class[tri[k] as usize],
-                pos_class[tri[(k + 1) % 3] as usize],
-            );
-            by_edge
-                .entry([a.min(b), a.max(b)])
-                .or_default()
-                .push(t as u32);
+/// Which triangles share each edge, with vertices welded by position.
+struct Adjacency {
+    /// Position class of each vertex.
+    pos_class: Vec<u32>,
+    /// Triangles on each undirected edge of position classes.
+    by_edge: HashMap<[u32; 2], Vec<u32>>,
+}
+
+impl Adjacency {
+    fn new(mesh: &TriMesh) -> Self {
+        let mut class: HashMap<[u32; 3], u32> = HashMap::new();
+        let pos_class: Vec<u32> = mesh
+            .positions
+            .iter()
+            .map(|p| {
+                let next = class.len() as u32;
+                *class
+                    .entry((*p + Vec3::ZERO).to_array().map(f32::to_bits))
+                    .or_insert(next)
+            })
+            .collect();
+        let mut by_edge: HashMap<[u32; 2], Vec<u32>> = HashMap::new();
+        for (t, tri) in mesh.triangles.iter().enumerate() {
+            for k in 0..3 {
+                by_edge
+                    .entry(edge(&pos_class, tri, k))
+                    .or_default()
+                    .push(t as u32);
+            }
         }
+        Self { pos_class, by_edge }
     }
+}
+
+/// Edge `k` of `tri` as a sorted pair of position classes.
+fn edge(pos_class: &[u32], tri: &[u32; 3], k: usize) -> [u32; 2] {
+    let (a, b) = (
+        pos_class[tri[k] as usize],
+        pos_class[tri[(k + 1) % 3] as usize],
+    );
+    [a.min(b), a.max(b)]
+}
+
+/// `triangles` cut into charts (triangle indices per chart, in the order of their seed
+/// triangles, each seed the first triangle of `triangles` not yet taken): a chart takes the
+/// neighbours among `triangles` whose normals are within `cone_deg` of its seed's.
+fn grow_charts(
+    mesh: &TriMesh,
+    adjacency: &Adjacency,
+    triangles: &[u32],
+    cone_deg: f32,
+) -> Vec<Vec<u32>> {
+    let cos_cone = cone_deg.to_radians().cos();
     let normal = |t: usize| {
         let [a, b, c] = mesh.triangle(t);
         (b - a).cross(c - a).normalize_or_zero()
     };
-    let mut chart_of = vec![u32::MAX; mesh.triangles.len()];
+    let mut free = vec![false; mesh.triangles.len()];
+    for &t in triangles {
+        free[t as usize] = true;
+    }
     let mut charts = Vec::new();
-    for seed in 0..mesh.triangles.len() {
-        if chart_of[seed] != u32::MAX {
+    for &seed in triangles {
+        if !free[seed as usize] {
             continue;
         }
-        let id = charts.len() as u32;
-        let seed_n = normal(seed);
-        let mut members = vec![seed as u32];
-        chart_of[seed] = id;
+        let seed_n = normal(seed as usize);
+        let mut members = vec![seed];
+        free[seed as usize] = false;
         let mut next = 0;
         while next < members.len() {
-            let t = members[next] as usize;
+            let tri = mesh.triangles[members[next] as usize];
             next += 1;
-            let tri = mesh.triangles[t];
             for k in 0..3 {
-                let (a, b) = (
-                    pos_class[tri[k] as usize],
-                    pos_class[tri[(k + 1) % 3] as usize],
-                );
-                for &u in &by_edge[&[a.min(b), a.max(b)]] {
-                    if chart_of[u as usize] == u32::MAX
-                        && normal(u as usize).dot(seed_n) >= cos_cone
-                    {
-                        chart_of[u as usize] = id;
+                for &u in &adjacency.by_edge[&edge(&adjacency.pos_class, &tri, k)] {
+                    if free[u as usize] && normal(u as usize).dot(seed_n) >= cos_cone {
+                        free[u as usize] = false;
                         members.push(u);
                     }
                 }
@@ -241,31 +311,8 @@ mod tests {
     use crate::{open_edge_count, weld_for_export};
     use rainstain_mesh::{box_mesh, uv_sphere};
 
-    /// Texel centres of a `side`² texture covered by more than one triangle.
-    fn overlapping_texels(m: &TriMesh, side: usize) -> usize {
-        let uvs = m.uvs.as_ref().unwrap();
-        let mut hits = vec![0u8; side * side];
-        for t in &m.triangles {
-            let p = t.map(|i| uvs[i as usize] * side as f32);
-            let area = (p[1] - p[0]).perp_dot(p[2] - p[0]);
-            let lo = p[0].min(p[1]).min(p[2]).floor().max(Vec2::ZERO);
-            let hi = p[0]
-                .max(p[1])
-                .max(p[2])
-                .ceil()
-                .min(Vec2::splat(side as f32));
-            for y in lo.y as usize..hi.y as usize {
-                for x in lo.x as usize..hi.x as usize {
-                    let c = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
-                    let b0 = (p[2] - p[1]).perp_dot(c - p[1]) / area;
-                    let b1 = (p[0] - p[2]).perp_dot(c - p[2]) / area;
-                    if b0 > 1e-4 && b1 > 1e-4 && 1.0 - b0 - b1 > 1e-4 {
-                        hits[y * side + x] = hits[y * side + x].saturating_add(1);
-                    }
-                }
-            }
-        }
-        hits.iter().filter(|&&h| h > 1).count()
+    fn overlapping_texels(m: &TriMesh, side: u32) -> usize {
+        crate::uv_overlap::uv_overlap(m, side).texels
     }
 
     #[test]
@@ -306,5 +353,52 @@ mod tests {
         let m = auto_uvs(&welded, 1024, 4).unwrap();
         assert_eq!(open_edge_count(&m), 0);
         assert_eq!(overlapping_texels(&m, 1024), 0);
+    }
+
+    /// A ramp winding round a post one and a half times, rising 1 cm per radian: its normals
+    /// stay within 12° of up, so it is one chart, whose projection lies over itself.
+    fn spiral_ramp() -> TriMesh {
+        let (turns, steps) = (1.5f32, 96usize);
+        let mut m = TriMesh {
+            name: "ramp".into(),
+            ..Default::default()
+        };
+        for k in 0..=steps {
+            let a = turns * std::f32::consts::TAU * k as f32 / steps as f32;
+            for r in [0.05f32, 0.1] {
+                m.positions
+                    .push(Vec3::new(r * a.cos(), 0.01 * a, -r * a.sin()));
+            }
+        }
+        for k in 0..steps as u32 {
+            let (i, o, i2, o2) = (2 * k, 2 * k + 1, 2 * k + 2, 2 * k + 3);
+            m.triangles.extend([[i, o, o2], [i, o2, i2]]);
+        }
+        m
+    }
+
+    #[test]
+    fn a_chart_that_lies_over_itself_is_cut_until_nothing_overlaps() {
+        let ramp = spiral_ramp();
+        let adjacency = Adjacency::new(&ramp);
+        let all: Vec<u32> = (0..ramp.triangles.len() as u32).collect();
+        let one = grow_charts(&ramp, &adjacency, &all, CHART_CONE_DEG);
+        assert_eq!(one.len(), 1, "the whole ramp is one chart at 45°");
+        let folded = layout(&ramp, &one, 512, 4).unwrap();
+        assert!(
+            overlapping_texels(&folded, 512) > 1000,
+            "it lies over itself"
+        );
+        let m = auto_uvs(&ramp, 512, 4).unwrap();
+        assert_eq!(overlapping_texels(&m, 512), 0);
+        assert_eq!(m.triangles.len(), ramp.triangles.len());
+        assert_eq!(open_edge_count(&m), open_edge_count(&ramp));
+        // Cut only as far as needed: a few seams, not one chart per triangle (3 vertices each).
+        eprintln!(
+            "ramp: {} vertices, {} unwrapped",
+            ramp.positions.len(),
+            m.positions.len()
+        );
+        assert!(m.positions.len() < 2 * ramp.positions.len());
     }
 }
