@@ -9,12 +9,13 @@ or inside Blender: `blender -b -P examples/blender/render_dirt.py -- OUT_DIR/dir
 What it does, as an artist would set it up by hand:
 1. imports the `.glb` (every object on its own topology, its UVs, smooth normals);
 2. reads the masks the file embeds: each material names them in
-   `extras.rainstain_masks` (`{"<channel>": <texture index>}`); the linear 16-bit masks are
-   loaded as Non-Color data (mask = kg/m2 / full scale, see `<object>_masks.json`);
+   `extras.rainstain_masks` (`{"<channel>": <texture index>}`) and their full scales in
+   `extras.rainstain_mask_full_scale_kg_m2`; the linear 16-bit masks are loaded as Non-Color
+   data (mask = kg/m2 / full scale, as `<object>_masks.json` says too);
 3. replaces each material by a Principled BSDF whose base colour and roughness mix from a clean
    surface to dark dirt by the `insoluble` mask, through the same logarithmic response as the
    built-in renderer (`factor = ln(1 + a / v) / ln(1 + S / v)` for a density `a`, the mask's
-   full scale `S` from `<object>_masks.json` beside the file, and `--visible-kg-m2 v`), so the
+   full scale `S` from the file (or `<object>_masks.json` beside it), and `--visible-kg-m2 v`), so the
    streaks of a few g/m2 under sills show next to the sills' dust; then to a warm stain by the
    `soluble` mask;
 4. frames the objects with a camera, a sun and a sky, and renders with Cycles on the CPU.
@@ -61,7 +62,8 @@ def parse_args():
 
 
 def glb_masks(path):
-    """{material name: {channel: PNG bytes}} from the GLB's JSON and binary chunks."""
+    """{material name: {channel: (PNG bytes, full scale kg/m2 or None)}} from the GLB's JSON
+    and binary chunks."""
     with open(path, "rb") as f:
         data = f.read()
     magic, _version, _length = struct.unpack_from("<4sII", data, 0)
@@ -78,11 +80,13 @@ def glb_masks(path):
         off += 8 + size
     out = {}
     for mat in doc.get("materials", []):
-        masks = mat.get("extras", {}).get("rainstain_masks", {})
-        for channel, tex in masks.items():
+        extras = mat.get("extras", {})
+        scales = extras.get("rainstain_mask_full_scale_kg_m2", {})
+        for channel, tex in extras.get("rainstain_masks", {}).items():
             view = doc["bufferViews"][doc["images"][doc["textures"][tex]["source"]]["bufferView"]]
             start = view.get("byteOffset", 0)
-            out.setdefault(mat["name"], {})[channel] = blob[start : start + view["byteLength"]]
+            png = blob[start : start + view["byteLength"]]
+            out.setdefault(mat["name"], {})[channel] = (png, scales.get(channel))
     return out
 
 
@@ -96,8 +100,10 @@ def load_mask(name, png_bytes, tmp):
     return img
 
 
-def full_scale_kg_m2(glb, name, channel):
-    """The mask's full scale from `<name>_masks.json` beside the file (the default if absent)."""
+def full_scale_kg_m2(glb, material, channel):
+    """The mask's full scale from `<object>_masks.json` beside the file, for a GLB that does
+    not carry it (the material is named `<object> dirt`; the default if absent)."""
+    name = material[: -len(" dirt")] if material.endswith(" dirt") else material
     path = os.path.join(os.path.dirname(os.path.abspath(glb)), f"{name}_masks.json")
     try:
         with open(path) as f:
@@ -141,12 +147,16 @@ def dirt_material(mat, masks, tmp, glb, visible_kg_m2):
     for channel in ("insoluble", "soluble"):
         if channel not in masks:
             continue
+        png, scale = masks[channel]
         tex = nt.nodes.new("ShaderNodeTexImage")
-        tex.image = load_mask(f"{mat.name} {channel}", masks[channel], tmp)
+        tex.image = load_mask(f"{mat.name} {channel}", png, tmp)
         tex.interpolation = "Cubic"
         mask_out = tex.outputs["Color"]
         if channel == "insoluble":
-            k = full_scale_kg_m2(glb, mat.name, channel) / max(visible_kg_m2, 1e-12)
+            if scale is None:
+                scale = full_scale_kg_m2(glb, mat.name, channel)
+            print(f"{mat.name}: {channel} mask full scale {scale} kg/m2")
+            k = scale / max(visible_kg_m2, 1e-12)
             mask_out = log_response(nt, mask_out, k)
         gain = nt.nodes.new("ShaderNodeMath")
         gain.operation = "MULTIPLY"

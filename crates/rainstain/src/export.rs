@@ -314,6 +314,8 @@ struct Textures {
     preview: Vec<u8>,
     /// Per channel: (name, 16-bit PNG mask).
     masks: Vec<(String, Vec<u8>)>,
+    /// Per channel: (name, kg/m² a mask value of 1 stands for).
+    full_scale_kg_m2: Vec<(String, f64)>,
 }
 
 /// Writes the bake of `painted`: the preview, per channel the 16-bit PNG mask, the EXR and the
@@ -331,6 +333,7 @@ fn write_textures(
     write_atomically(&preview_path, &preview)?;
     written.push(preview_path);
     let mut masks = Vec::new();
+    let mut full_scale_kg_m2 = Vec::new();
     let mut sidecar = serde_json::Map::new();
     for (name, _) in &bake.channels {
         let Some(mapping) = mask_mapping(bake, name) else {
@@ -350,6 +353,7 @@ fn write_textures(
         entry["exr_file"] = file_name(&exr_path).into();
         sidecar.insert(name.clone(), entry);
         masks.push((name.clone(), png));
+        full_scale_kg_m2.push((name.clone(), mapping.full_scale_kg_m2));
     }
     let obj_path = dir.join(format!("{stem}_uv.obj"));
     write_mesh_obj(&obj_path, mesh)?;
@@ -366,7 +370,11 @@ fn write_textures(
     let text = serde_json::to_string_pretty(&doc).unwrap_or_default();
     write_atomically(&json_path, text.as_bytes())?;
     written.push(json_path);
-    Ok(Textures { preview, masks })
+    Ok(Textures {
+        preview,
+        masks,
+        full_scale_kg_m2,
+    })
 }
 
 fn file_name(p: &Path) -> String {
@@ -417,12 +425,14 @@ pub fn write_outputs(
     let mut exported: Vec<Exported> = Vec::new();
     for (s, p) in surfaces.iter().zip(&painted) {
         let stem = output_stem(scene, &s.name);
-        let (mesh, channels) = match p {
+        let (mut mesh, channels) = match p {
             Some(p) if o.uv_texture && p.automatic_uvs => {
                 (p.mesh.clone(), sample_vertex_dirt(&s.field, &p.mesh))
             }
             _ => (s.mesh.clone(), s.channels.clone()),
         };
+        // The mesh, node and material inside the files carry the files' own name.
+        mesh.name = stem.clone();
         let colours = palette.vertex_colours(&channels, mesh.positions.len());
         if o.ply {
             let path = dir.join(format!("{stem}_dirt.ply"));
@@ -481,6 +491,7 @@ pub fn write_outputs(
                         png: &t.preview,
                     }),
                     masks,
+                    mask_full_scale_kg_m2: t.as_ref().map_or(&[], |t| &t.full_scale_kg_m2),
                 },
             )
             .collect();

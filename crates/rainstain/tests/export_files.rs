@@ -148,6 +148,14 @@ fn the_default_facade_exports_its_own_topology_compactly() {
         full >= max && full <= 1.1 * max && max > 0.01,
         "{full} {max}"
     );
+    // The GLB names its mesh as the files are named and carries the same full scale, so a
+    // material can be built from the file alone.
+    let g = gltf::Gltf::open(&glb).unwrap();
+    assert_eq!(g.meshes().next().unwrap().name(), Some("facade"));
+    let mat = g.materials().next().unwrap();
+    let extras: serde_json::Value =
+        serde_json::from_str(mat.extras().as_ref().unwrap().get()).unwrap();
+    assert_eq!(extras["rainstain_mask_full_scale_kg_m2"]["insoluble"], full);
 }
 
 #[test]

@@ -11,7 +11,9 @@
 //! With a colour preview texture, the material's `baseColorTexture` is that preview and
 //! `COLOR_0` is left out (every glTF viewer multiplies the two, which would darken the dirt
 //! twice). The linear masks are embedded too and named from the material's `extras`:
-//! `{"rainstain_masks": {"<channel>": <texture index>}}`, as glTF has no material slot for
+//! `{"rainstain_masks": {"<channel>": <texture index>}}`, with what a mask value of 1 stands
+//! for in `"rainstain_mask_full_scale_kg_m2": {"<channel>": kg/m²}` (as in the sidecar
+//! `<object>_masks.json`, so the file is read alone), as glTF has no material slot for
 //! them. The material is non-metallic and rough.
 //!
 //! With [`GlbOptions::quantized`] the geometry is written in `KHR_mesh_quantization`'s integer
@@ -56,6 +58,9 @@ pub struct GlbObject<'a> {
     /// Linear masks per channel (channel name, image), embedded and named in the material's
     /// extras.
     pub masks: &'a [(String, GlbImage<'a>)],
+    /// Per channel (name, kg/m² a mask value of 1 stands for), written beside the masks in the
+    /// material's extras.
+    pub mask_full_scale_kg_m2: &'a [(String, f64)],
 }
 
 const GLB_MAGIC: u32 = 0x4654_6C67; // "glTF"
@@ -324,7 +329,15 @@ pub fn encode_glb_with(
             for (channel, image) in o.masks {
                 masks.insert(channel.clone(), json!(b.texture(image)));
             }
-            material["extras"] = json!({"rainstain_masks": masks});
+            let scales: serde_json::Map<String, Value> = o
+                .mask_full_scale_kg_m2
+                .iter()
+                .map(|(c, s)| (c.clone(), json!(s)))
+                .collect();
+            material["extras"] = json!({
+                "rainstain_masks": masks,
+                "rainstain_mask_full_scale_kg_m2": scales,
+            });
         }
         materials.push(material);
         meshes.push(json!({
@@ -430,6 +443,7 @@ mod tests {
             channels: &ch,
             preview: None,
             masks: &[],
+            mask_full_scale_kg_m2: &[],
         };
         let bytes = encode_glb(&[obj, obj]).unwrap();
         let (doc, buffers, _) = ::gltf::import_slice(&bytes).unwrap();
@@ -479,6 +493,7 @@ mod tests {
                 png: &png,
             }),
             masks: &masks,
+            mask_full_scale_kg_m2: &[("insoluble".to_string(), 0.19)],
         }])
         .unwrap();
         let (doc, _, images) = ::gltf::import_slice(&bytes).unwrap();
@@ -490,6 +505,7 @@ mod tests {
         assert!(prim.get(&::gltf::Semantic::Colors(0)).is_none());
         let extras: Value = serde_json::from_str(mat.extras().as_ref().unwrap().get()).unwrap();
         assert_eq!(extras["rainstain_masks"]["insoluble"], 1);
+        assert_eq!(extras["rainstain_mask_full_scale_kg_m2"]["insoluble"], 0.19);
     }
 
     #[test]
@@ -502,6 +518,7 @@ mod tests {
             channels: &[],
             preview: None,
             masks: &[],
+            mask_full_scale_kg_m2: &[],
         };
         let plain = encode_glb(&[o]).unwrap();
         let bytes = encode_glb_with(&[o], &GlbOptions { quantized: true }).unwrap();
@@ -563,6 +580,7 @@ mod tests {
             channels: &[],
             preview: None,
             masks: &[],
+            mask_full_scale_kg_m2: &[],
         }]);
         assert!(e.is_err());
     }
