@@ -122,6 +122,18 @@ pub fn paint_surface(
     palette: &DirtPalette,
 ) -> Result<PaintedSurface, OutputError> {
     let (mesh, automatic_uvs, uv_note) = uvs_for_bake(s, texture_px)?;
+    bake_painted(s, mesh, automatic_uvs, uv_note, texture_px, palette)
+}
+
+/// `s` baked on `mesh` (which has UVs) at `texture_px`² texels and coloured with `palette`.
+fn bake_painted(
+    s: &DirtySurface,
+    mesh: TriMesh,
+    automatic_uvs: bool,
+    uv_note: Option<String>,
+    texture_px: u32,
+    palette: &DirtPalette,
+) -> Result<PaintedSurface, OutputError> {
     let options = BakeOptions {
         width: texture_px,
         height: texture_px,
@@ -262,14 +274,56 @@ pub fn render_views(
         .filter(|s| is_drawn(scene, s))
         .map(|s| paint_surface(s, scene.outputs.texture_px, palette))
         .collect::<Result<Vec<_>, _>>()?;
-    render_painted(scene, &painted.iter().collect::<Vec<_>>())
+    render_painted(scene, &painted.iter().collect::<Vec<_>>(), false)
 }
 
-/// Renders every camera of `scene` over the painted surfaces, each textured with its
-/// `_dirt_texture.png` preview; returns (camera name, image).
+/// Side of the textures a time-lapse frame is painted with, texels (or `outputs.texture_px`
+/// when smaller): a quarter of the default's texels, so a frame costs a fraction of a run's
+/// steps (see [`FramePainter`]).
+pub const FRAME_TEXTURE_PX: u32 = 1024;
+
+/// Paints time-lapse frames: the first camera only, textures at [`FRAME_TEXTURE_PX`], and each
+/// object's UVs worked out once for the run (the meshes do not change, only their dirt).
+#[derive(Default)]
+pub struct FramePainter {
+    /// Per object: the mesh with its UVs, and whether they are automatic.
+    uvs: std::sync::Mutex<std::collections::HashMap<String, (TriMesh, bool)>>,
+}
+
+impl FramePainter {
+    /// The first camera's view of `surfaces` now, or `None` without drawn objects.
+    pub fn first_view(
+        &self,
+        scene: &Scene,
+        surfaces: &[DirtySurface],
+        palette: &DirtPalette,
+    ) -> Result<Option<(String, RgbImage)>, OutputError> {
+        let px = scene.outputs.texture_px.min(FRAME_TEXTURE_PX);
+        let mut cache = self.uvs.lock().unwrap_or_else(|e| e.into_inner());
+        let mut painted = Vec::new();
+        for s in surfaces.iter().filter(|s| is_drawn(scene, s)) {
+            let (mesh, automatic_uvs) = match cache.get(&s.name) {
+                Some(m) => m.clone(),
+                None => {
+                    let (mesh, automatic, _) = uvs_for_bake(s, px)?;
+                    cache.insert(s.name.clone(), (mesh.clone(), automatic));
+                    (mesh, automatic)
+                }
+            };
+            painted.push(bake_painted(s, mesh, automatic_uvs, None, px, palette)?);
+        }
+        Ok(render_painted(scene, &painted.iter().collect::<Vec<_>>(), true)?
+            .into_iter()
+            .next())
+    }
+}
+
+/// Renders every camera of `scene` (only the first when `first_only`) over the painted
+/// surfaces, each textured with its `_dirt_texture.png` preview; returns (camera name, image).
 pub fn render_painted(
     scene: &Scene,
     painted: &[&PaintedSurface],
+    first_only: bool,
 ) -> Result<Vec<(String, RgbImage)>, OutputError> {
     if painted.is_empty() {
         return Ok(Vec::new());
@@ -296,7 +350,11 @@ pub fn render_painted(
     let px = scene.outputs.image_px;
     let options = RenderOptions::default();
     let mut out = Vec::new();
-    for (name, camera) in cameras(scene, (lo, hi)) {
+    let mut views = cameras(scene, (lo, hi));
+    if first_only {
+        views.truncate(1);
+    }
+    for (name, camera) in views {
         out.push((name, render_drawables(&objects, &camera, px, px, &options)?));
     }
     Ok(out)
@@ -414,7 +472,7 @@ pub fn write_outputs(
             .filter(|(s, _)| is_drawn(scene, s))
             .filter_map(|(_, p)| p.as_ref())
             .collect();
-        for (name, img) in render_painted(scene, &drawn)? {
+        for (name, img) in render_painted(scene, &drawn, false)? {
             let path = dir.join(format!("render_{}.png", file_stem(&name)));
             rainstain_output::write_png(&path, &img)?;
             written.push(path);

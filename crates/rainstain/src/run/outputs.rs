@@ -11,7 +11,7 @@ use rainstain_sph::FluidArrays;
 use super::RunError;
 use super::stats::{ObjectVolume, object_volumes};
 use crate::export::{
-    DirtySurface, dirty_surface, file_stem, palette_for, render_views, write_outputs,
+    DirtySurface, FramePainter, dirty_surface, file_stem, palette_for, write_outputs,
 };
 use crate::saved_scene::scene_as_run;
 
@@ -24,6 +24,8 @@ pub struct OutputPlan {
     pub scene: Scene,
     /// The dirt colours of renders and exports.
     pub palette: DirtPalette,
+    /// Paints the time-lapse frames (keeps each object's UVs between frames).
+    frames: FramePainter,
 }
 
 impl OutputPlan {
@@ -38,6 +40,7 @@ impl OutputPlan {
             dir: dir.to_path_buf(),
             palette: palette_for(&scene),
             scene,
+            frames: FramePainter::default(),
         }
     }
 
@@ -64,7 +67,8 @@ impl OutputPlan {
     }
 
     /// A time-lapse frame: the first camera's view of the dirt now, as
-    /// `timelapse/<camera>_<milliseconds>.png`.
+    /// `timelapse/<camera>_<milliseconds>.png` (textures at most
+    /// [`crate::export::FRAME_TEXTURE_PX`] texels a side).
     pub fn write_timelapse_frame(&self, world: &mut World, time_s: f64) -> Result<(), RunError> {
         let surfaces = dirty_surfaces(object_volumes(world), false)?;
         if surfaces.is_empty() {
@@ -72,9 +76,9 @@ impl OutputPlan {
         }
         let sub = self.dir.join("timelapse");
         super::make_dir(&sub)?;
-        if let Some((camera, img)) = render_views(&self.scene, &surfaces, &self.palette)?
-            .into_iter()
-            .next()
+        if let Some((camera, img)) = self
+            .frames
+            .first_view(&self.scene, &surfaces, &self.palette)?
         {
             let ms = (time_s * 1000.0).round() as u64;
             let path = sub.join(format!("{}_{ms:07}.png", file_stem(&camera)));
