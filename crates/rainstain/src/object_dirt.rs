@@ -47,6 +47,16 @@ pub fn object_volumes(world: &mut World) -> Vec<ObjectVolume> {
         .collect()
 }
 
+/// The walls named in `names` (name, mesh, dirt volume), in query order: only their volumes
+/// are copied (a time-lapse frame draws the scene's objects, not the ground's 100 MB store).
+pub fn named_object_volumes(world: &mut World, names: &[&str]) -> Vec<ObjectVolume> {
+    let mut q = world.query::<(&Wall, &DirtVolume)>();
+    q.iter(world)
+        .filter(|(w, _)| names.contains(&w.name.as_str()))
+        .map(|(w, v)| (w.name.clone(), w.mesh.clone(), v.clone()))
+        .collect()
+}
+
 /// Per object and kind: what was washed off and what was added between `start` and `end`.
 pub fn object_dirt(start: &[ObjectVolume], end: &[ObjectVolume]) -> Vec<ObjectDirt> {
     let mut out = Vec::new();

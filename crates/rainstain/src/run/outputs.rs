@@ -9,10 +9,11 @@ use rainstain_scene::Scene;
 use rainstain_sph::FluidArrays;
 
 use super::RunError;
-use super::stats::{ObjectVolume, object_volumes};
+use super::stats::ObjectVolume;
 use crate::export::{
     DirtySurface, FramePainter, dirty_surface, file_stem, palette_for, write_outputs,
 };
+use crate::object_dirt::named_object_volumes;
 use crate::saved_scene::scene_as_run;
 
 /// The outputs of one run: where they go, the scene they describe (with the run's cadence
@@ -70,15 +71,16 @@ impl OutputPlan {
     /// `timelapse/<camera>_<milliseconds>.png` (textures at most
     /// [`crate::export::FRAME_TEXTURE_PX`] texels a side).
     pub fn write_timelapse_frame(&self, world: &mut World, time_s: f64) -> Result<(), RunError> {
-        let surfaces = dirty_surfaces(object_volumes(world), false)?;
+        let drawn: Vec<&str> = self.scene.objects.iter().map(|o| o.name.as_str()).collect();
+        let surfaces = dirty_surfaces(named_object_volumes(world, &drawn), false)?;
         if surfaces.is_empty() {
             return Ok(());
         }
         let sub = self.dir.join("timelapse");
         super::make_dir(&sub)?;
-        if let Some((camera, img)) = self
-            .frames
-            .first_view(&self.scene, &surfaces, &self.palette)?
+        if let Some((camera, img)) =
+            self.frames
+                .first_view(&self.scene, &surfaces, &self.palette)?
         {
             let ms = (time_s * 1000.0).round() as u64;
             let path = sub.join(format!("{}_{ms:07}.png", file_stem(&camera)));
