@@ -20,6 +20,41 @@ use crate::image::srgb_to_u8;
 use crate::sampling::{DirtField, surface_density_kg_m2};
 use crate::{DirtPalette, OutputError, RgbImage, write_png};
 
+/// Calls `f(x, y, weights)` for every texel of a `w` x `h` texture whose centre lies in the
+/// triangle `t` (texel units, y down) or on its edges, with the centre's barycentric weights;
+/// degenerate triangles cover nothing. The one rasterisation rule of the bake and its checks.
+pub(crate) fn texel_centres(
+    t: [Vec2; 3],
+    w: u32,
+    h: u32,
+    mut f: impl FnMut(usize, usize, [f32; 3]),
+) {
+    let area = (t[1] - t[0]).perp_dot(t[2] - t[0]);
+    if area == 0.0 || !area.is_finite() {
+        return;
+    }
+    let lo = t[0].min(t[1]).min(t[2]);
+    let hi = t[0].max(t[1]).max(t[2]);
+    let x0 = (lo.x - 0.5).ceil().max(0.0) as usize;
+    let y0 = (lo.y - 0.5).ceil().max(0.0) as usize;
+    let x1 = (hi.x - 0.5).floor().min(w as f32 - 1.0);
+    let y1 = (hi.y - 0.5).floor().min(h as f32 - 1.0);
+    if x1 < 0.0 || y1 < 0.0 {
+        return;
+    }
+    for y in y0..=y1 as usize {
+        for x in x0..=x1 as usize {
+            let c = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+            let b0 = (t[2] - t[1]).perp_dot(c - t[1]) / area;
+            let b1 = (t[0] - t[2]).perp_dot(c - t[2]) / area;
+            let b2 = 1.0 - b0 - b1;
+            if b0 >= 0.0 && b1 >= 0.0 && b2 >= 0.0 {
+                f(x, y, [b0, b1, b2]);
+            }
+        }
+    }
+}
+
 /// Texture size and seam dilation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BakeOptions {
@@ -143,32 +178,11 @@ pub fn bake_uv(
         let t = idx.map(|i| Vec2::new(uvs[i].x * w as f32, (1.0 - uvs[i].y) * h as f32));
         let p = idx.map(|i| mesh.positions[i]);
         let nn = idx.map(|i| normals[i]);
-        let area = (t[1] - t[0]).perp_dot(t[2] - t[0]);
-        if area == 0.0 || !area.is_finite() {
-            continue;
-        }
-        let lo = t[0].min(t[1]).min(t[2]);
-        let hi = t[0].max(t[1]).max(t[2]);
-        let x0 = (lo.x - 0.5).ceil().max(0.0) as usize;
-        let y0 = (lo.y - 0.5).ceil().max(0.0) as usize;
-        let x1 = ((hi.x - 0.5).floor()).min(w as f32 - 1.0);
-        let y1 = ((hi.y - 0.5).floor()).min(h as f32 - 1.0);
-        if x1 < 0.0 || y1 < 0.0 {
-            continue;
-        }
-        for y in y0..=y1 as usize {
-            for x in x0..=x1 as usize {
-                let c = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
-                let b0 = (t[2] - t[1]).perp_dot(c - t[1]) / area;
-                let b1 = (t[0] - t[2]).perp_dot(c - t[2]) / area;
-                let b2 = 1.0 - b0 - b1;
-                if b0 >= 0.0 && b1 >= 0.0 && b2 >= 0.0 {
-                    let q = b0 * p[0] + b1 * p[1] + b2 * p[2];
-                    let m = (b0 * nn[0] + b1 * nn[1] + b2 * nn[2]).normalize_or_zero();
-                    point[y * wu + x] = Some((q, m));
-                }
-            }
-        }
+        texel_centres(t, w, h, |x, y, [b0, b1, b2]| {
+            let q = b0 * p[0] + b1 * p[1] + b2 * p[2];
+            let m = (b0 * nn[0] + b1 * nn[1] + b2 * nn[2]).normalize_or_zero();
+            point[y * wu + x] = Some((q, m));
+        });
     }
     let covered: Vec<bool> = point.iter().map(Option::is_some).collect();
 

@@ -9,6 +9,8 @@
 use glam::Vec2;
 use rainstain_mesh::TriMesh;
 
+use crate::uv_bake::texel_centres;
+
 /// What [`uv_overlap`] found.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct UvOverlap {
@@ -57,37 +59,19 @@ pub fn uv_overlap(mesh: &TriMesh, side: u32) -> UvOverlap {
             out.outside_unit_square += 1;
         }
         let p = uv.map(|q| Vec2::new(q.x * side as f32, (1.0 - q.y) * side as f32));
-        let area = (p[1] - p[0]).perp_dot(p[2] - p[0]);
-        if area == 0.0 || !area.is_finite() {
-            continue;
-        }
-        let lo = p[0].min(p[1]).min(p[2]);
-        let hi = p[0].max(p[1]).max(p[2]);
-        let x0 = (lo.x - 0.5).ceil().max(0.0) as usize;
-        let y0 = (lo.y - 0.5).ceil().max(0.0) as usize;
-        let x1 = (hi.x - 0.5).floor().min(side as f32 - 1.0);
-        let y1 = (hi.y - 0.5).floor().min(side as f32 - 1.0);
-        if x1 < 0.0 || y1 < 0.0 {
-            continue;
-        }
-        for y in y0..=y1 as usize {
-            for x in x0..=x1 as usize {
-                let c = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
-                let b0 = (p[2] - p[1]).perp_dot(c - p[1]) / area;
-                let b1 = (p[0] - p[2]).perp_dot(c - p[2]) / area;
-                if b0 <= EDGE_EPS || b1 <= EDGE_EPS || 1.0 - b0 - b1 <= EDGE_EPS {
-                    continue;
-                }
-                let o = &mut owner[y * s + x];
-                if *o == u32::MAX {
-                    *o = t as u32;
-                } else {
-                    out.texels += 1;
-                    out.triangles[*o as usize] = true;
-                    out.triangles[t] = true;
-                }
+        texel_centres(p, side, side, |x, y, b| {
+            if b.iter().any(|&b| b <= EDGE_EPS) {
+                return;
             }
-        }
+            let o = &mut owner[y * s + x];
+            if *o == u32::MAX {
+                *o = t as u32;
+            } else {
+                out.texels += 1;
+                out.triangles[*o as usize] = true;
+                out.triangles[t] = true;
+            }
+        });
     }
     out
 }
