@@ -9,8 +9,8 @@ use rainstain_output::{
     BakeOptions, Camera, DEFAULT_CREASE_DEG, DirtField, DirtPalette, Drawable, GlbImage, GlbObject,
     GlbOptions, OutputError, Paint, RenderOptions, RgbImage, Texture, UvBake, VertexChannel,
     auto_uvs, bake_uv, encode_mask_exr, encode_mask_png, encode_png, mask_mapping,
-    render_drawables, sample_vertex_dirt, weld_for_export, write_atomically, write_glb_with,
-    write_mesh_obj, write_mesh_ply, write_volume,
+    render_drawables, sample_vertex_dirt, uv_overlap, weld_for_export, write_atomically,
+    write_glb_with, write_mesh_obj, write_mesh_ply, write_volume,
 };
 use rainstain_scene::Scene;
 
@@ -63,20 +63,77 @@ pub fn dirty_surface(
 pub struct PaintedSurface {
     /// The mesh with UVs.
     pub mesh: TriMesh,
+    /// Whether `mesh` has automatic UVs (the input had none, or its own overlap).
+    pub automatic_uvs: bool,
+    /// What is wrong with the input's own UVs for a bake, if anything (for a warning that
+    /// names the file): texels claimed twice (then `automatic_uvs`), or UVs outside `[0, 1]²`.
+    pub uv_note: Option<String>,
     /// Its dirt per texel, kg/m².
     pub bake: UvBake,
     /// The bake coloured with the run's palette: the `_dirt_texture.png` preview.
     pub preview: RgbImage,
 }
 
-/// `s` unwrapped (when it has no UVs), baked at `texture_px`² texels and coloured with
-/// `palette`.
+/// The mesh `s` is baked on and whether its UVs are automatic, with a note on the input's own
+/// UVs: kept when no texel at `texture_px`² is claimed by two triangles, else replaced by
+/// automatic ones (a bake holds one value per texel, so overlapping UVs, e.g. mirrored halves,
+/// would show one side's dirt on the other).
+fn uvs_for_bake(
+    s: &DirtySurface,
+    texture_px: u32,
+) -> Result<(TriMesh, bool, Option<String>), OutputError> {
+    if s.mesh.uvs.is_none() {
+        return Ok((auto_uvs(&s.mesh, texture_px, GUTTER_TEXELS)?, true, None));
+    }
+    let overlap = uv_overlap(&s.mesh, texture_px);
+    let triangles = s.mesh.triangles.len();
+    if overlap.is_clean() {
+        let note = (overlap.outside_unit_square > 0).then(|| {
+            format!(
+                "{} of {triangles} triangles have UVs outside [0, 1]²; the textures are clamped \
+                 there (the part outside shows the edge texels' dirt)",
+                overlap.outside_unit_square
+            )
+        });
+        return Ok((s.mesh.clone(), false, note));
+    }
+    let shared = overlap.triangles.iter().filter(|&&b| b).count();
+    let note = format!(
+        "its UVs overlap: {shared} of {triangles} triangles share {} texels of the {texture_px}² \
+         textures with another, so the masks could not tell them apart; the textures, `_uv.obj` \
+         and `dirt.glb` use automatic UVs instead",
+        overlap.texels
+    );
+    let mut bare = s.mesh.clone();
+    bare.uvs = None;
+    let bare = weld_for_export(&bare, DEFAULT_CREASE_DEG);
+    Ok((
+        auto_uvs(&bare, texture_px, GUTTER_TEXELS)?,
+        true,
+        Some(note),
+    ))
+}
+
+/// `s` on the UVs it is baked with ([`uvs_for_bake`]: its own, or automatic ones when it has
+/// none or they overlap), baked at `texture_px`² texels and coloured with `palette`.
 pub fn paint_surface(
     s: &DirtySurface,
     texture_px: u32,
     palette: &DirtPalette,
 ) -> Result<PaintedSurface, OutputError> {
-    let mesh = auto_uvs(&s.mesh, texture_px, GUTTER_TEXELS)?;
+    let (mesh, automatic_uvs, uv_note) = uvs_for_bake(s, texture_px)?;
+    bake_painted(s, mesh, automatic_uvs, uv_note, texture_px, palette)
+}
+
+/// `s` baked on `mesh` (which has UVs) at `texture_px`² texels and coloured with `palette`.
+fn bake_painted(
+    s: &DirtySurface,
+    mesh: TriMesh,
+    automatic_uvs: bool,
+    uv_note: Option<String>,
+    texture_px: u32,
+    palette: &DirtPalette,
+) -> Result<PaintedSurface, OutputError> {
     let options = BakeOptions {
         width: texture_px,
         height: texture_px,
@@ -86,6 +143,8 @@ pub fn paint_surface(
     let preview = bake.preview(palette);
     Ok(PaintedSurface {
         mesh,
+        automatic_uvs,
+        uv_note,
         bake,
         preview,
     })
@@ -167,6 +226,21 @@ pub fn output_stem(scene: &Scene, object: &str) -> String {
     file_stem(from_file.as_deref().unwrap_or(object))
 }
 
+/// What a warning about `object` names: its mesh file (as the scene resolves it), or the
+/// object itself when it is not read from a file.
+pub fn object_source(scene: &Scene, object: &str) -> String {
+    scene
+        .objects
+        .iter()
+        .find_map(|o| match &o.shape {
+            rainstain_scene::Shape::Mesh(m) if o.name == object => {
+                Some(scene.resolve_path(&m.path).display().to_string())
+            }
+            _ => None,
+        })
+        .unwrap_or_else(|| format!("object `{object}`"))
+}
+
 /// A file-name-safe version of an object name.
 pub fn file_stem(name: &str) -> String {
     let s: String = name
@@ -200,14 +274,74 @@ pub fn render_views(
         .filter(|s| is_drawn(scene, s))
         .map(|s| paint_surface(s, scene.outputs.texture_px, palette))
         .collect::<Result<Vec<_>, _>>()?;
-    render_painted(scene, &painted.iter().collect::<Vec<_>>())
+    let all = usize::MAX;
+    render_painted(
+        scene,
+        &painted.iter().collect::<Vec<_>>(),
+        all,
+        &RenderOptions::default(),
+    )
 }
 
-/// Renders every camera of `scene` over the painted surfaces, each textured with its
-/// `_dirt_texture.png` preview; returns (camera name, image).
+/// Side of the textures a time-lapse frame is painted with, texels (or `outputs.texture_px`
+/// when smaller): a quarter of the default's texels, so a frame costs a fraction of a run's
+/// steps (see [`FramePainter`]).
+pub const FRAME_TEXTURE_PX: u32 = 1024;
+
+/// Supersampling of a time-lapse frame per axis (the end renders take 3).
+pub const FRAME_SUPERSAMPLE: u32 = 2;
+
+/// Paints time-lapse frames: the first camera only, textures at [`FRAME_TEXTURE_PX`], 2x2
+/// supersampling ([`FRAME_SUPERSAMPLE`]), and each object's UVs worked out once for the run
+/// (the meshes do not change, only their dirt). On the default scene a frame went from 3.36 s
+/// to 0.91 s (medians of 3 one-second runs with 4 frames each, back to back, loaded machine).
+#[derive(Default)]
+pub struct FramePainter {
+    /// Per object: the mesh with its UVs, and whether they are automatic.
+    uvs: std::sync::Mutex<std::collections::HashMap<String, (TriMesh, bool)>>,
+}
+
+impl FramePainter {
+    /// The first camera's view of `surfaces` now, or `None` without drawn objects.
+    pub fn first_view(
+        &self,
+        scene: &Scene,
+        surfaces: &[DirtySurface],
+        palette: &DirtPalette,
+    ) -> Result<Option<(String, RgbImage)>, OutputError> {
+        let px = scene.outputs.texture_px.min(FRAME_TEXTURE_PX);
+        let mut cache = self.uvs.lock().unwrap_or_else(|e| e.into_inner());
+        let mut painted = Vec::new();
+        for s in surfaces.iter().filter(|s| is_drawn(scene, s)) {
+            let (mesh, automatic_uvs) = match cache.get(&s.name) {
+                Some(m) => m.clone(),
+                None => {
+                    let (mesh, automatic, _) = uvs_for_bake(s, px)?;
+                    cache.insert(s.name.clone(), (mesh.clone(), automatic));
+                    (mesh, automatic)
+                }
+            };
+            painted.push(bake_painted(s, mesh, automatic_uvs, None, px, palette)?);
+        }
+        let options = RenderOptions {
+            supersample: FRAME_SUPERSAMPLE,
+            ..RenderOptions::default()
+        };
+        Ok(
+            render_painted(scene, &painted.iter().collect::<Vec<_>>(), 1, &options)?
+                .into_iter()
+                .next(),
+        )
+    }
+}
+
+/// Renders the first `views` cameras of `scene` over the painted surfaces, each textured with
+/// its `_dirt_texture.png` preview, with `options`; returns (camera name, image).
 pub fn render_painted(
     scene: &Scene,
     painted: &[&PaintedSurface],
+    views: usize,
+    options: &RenderOptions,
 ) -> Result<Vec<(String, RgbImage)>, OutputError> {
     if painted.is_empty() {
         return Ok(Vec::new());
@@ -232,10 +366,9 @@ pub fn render_painted(
         })
         .collect();
     let px = scene.outputs.image_px;
-    let options = RenderOptions::default();
     let mut out = Vec::new();
-    for (name, camera) in cameras(scene, (lo, hi)) {
-        out.push((name, render_drawables(&objects, &camera, px, px, &options)?));
+    for (name, camera) in cameras(scene, (lo, hi)).into_iter().take(views) {
+        out.push((name, render_drawables(&objects, &camera, px, px, options)?));
     }
     Ok(out)
 }
@@ -252,6 +385,8 @@ struct Textures {
     preview: Vec<u8>,
     /// Per channel: (name, 16-bit PNG mask).
     masks: Vec<(String, Vec<u8>)>,
+    /// Per channel: (name, kg/m² a mask value of 1 stands for).
+    full_scale_kg_m2: Vec<(String, f64)>,
 }
 
 /// Writes the bake of `painted`: the preview, per channel the 16-bit PNG mask, the EXR and the
@@ -269,6 +404,7 @@ fn write_textures(
     write_atomically(&preview_path, &preview)?;
     written.push(preview_path);
     let mut masks = Vec::new();
+    let mut full_scale_kg_m2 = Vec::new();
     let mut sidecar = serde_json::Map::new();
     for (name, _) in &bake.channels {
         let Some(mapping) = mask_mapping(bake, name) else {
@@ -288,6 +424,7 @@ fn write_textures(
         entry["exr_file"] = file_name(&exr_path).into();
         sidecar.insert(name.clone(), entry);
         masks.push((name.clone(), png));
+        full_scale_kg_m2.push((name.clone(), mapping.full_scale_kg_m2));
     }
     let obj_path = dir.join(format!("{stem}_uv.obj"));
     write_mesh_obj(&obj_path, mesh)?;
@@ -304,7 +441,11 @@ fn write_textures(
     let text = serde_json::to_string_pretty(&doc).unwrap_or_default();
     write_atomically(&json_path, text.as_bytes())?;
     written.push(json_path);
-    Ok(Textures { preview, masks })
+    Ok(Textures {
+        preview,
+        masks,
+        full_scale_kg_m2,
+    })
 }
 
 fn file_name(p: &Path) -> String {
@@ -332,6 +473,11 @@ pub fn write_outputs(
                 .transpose()
         })
         .collect::<Result<_, _>>()?;
+    for (s, p) in surfaces.iter().zip(&painted) {
+        if let Some(note) = p.as_ref().and_then(|p| p.uv_note.as_ref()) {
+            eprintln!("warning: {}: {note}", object_source(scene, &s.name));
+        }
+    }
     if o.png {
         let drawn: Vec<&PaintedSurface> = surfaces
             .iter()
@@ -339,7 +485,7 @@ pub fn write_outputs(
             .filter(|(s, _)| is_drawn(scene, s))
             .filter_map(|(_, p)| p.as_ref())
             .collect();
-        for (name, img) in render_painted(scene, &drawn)? {
+        for (name, img) in render_painted(scene, &drawn, usize::MAX, &RenderOptions::default())? {
             let path = dir.join(format!("render_{}.png", file_stem(&name)));
             rainstain_output::write_png(&path, &img)?;
             written.push(path);
@@ -350,12 +496,14 @@ pub fn write_outputs(
     let mut exported: Vec<Exported> = Vec::new();
     for (s, p) in surfaces.iter().zip(&painted) {
         let stem = output_stem(scene, &s.name);
-        let (mesh, channels) = match p {
-            Some(p) if o.uv_texture && s.mesh.uvs.is_none() => {
+        let (mut mesh, channels) = match p {
+            Some(p) if o.uv_texture && p.automatic_uvs => {
                 (p.mesh.clone(), sample_vertex_dirt(&s.field, &p.mesh))
             }
             _ => (s.mesh.clone(), s.channels.clone()),
         };
+        // The mesh, node and material inside the files carry the files' own name.
+        mesh.name = stem.clone();
         let colours = palette.vertex_colours(&channels, mesh.positions.len());
         if o.ply {
             let path = dir.join(format!("{stem}_dirt.ply"));
@@ -414,6 +562,7 @@ pub fn write_outputs(
                         png: &t.preview,
                     }),
                     masks,
+                    mask_full_scale_kg_m2: t.as_ref().map_or(&[], |t| &t.full_scale_kg_m2),
                 },
             )
             .collect();
@@ -484,6 +633,59 @@ mod tests {
                 .iter()
                 .all(|c| c.name != rainstain_dirt::AREA_CHANNEL)
         );
+    }
+
+    #[test]
+    fn a_time_lapse_frame_is_the_first_view_of_the_dirt_now() {
+        let mut scene = Scene::default_scene();
+        scene.outputs.image_px = 96;
+        let mesh = crate::scene_build::object_meshes(&scene).unwrap().remove(0);
+        let dusty = |kg_m2: f64| {
+            let mut v = DirtVolume::around_mesh(&mesh, 0.04, 0.02).unwrap();
+            let dust = v.ensure_channel(rainstain_dirt::INSOLUBLE);
+            let samples = rainstain_dirt::surface_samples(&mesh, 0.02);
+            v.splat_surface_area(samples.iter().map(|s| (s.point, s.area_m2)));
+            for s in samples.iter().filter(|s| s.point.x < 0.0) {
+                v.deposit_at(dust, s.point, kg_m2 * s.area_m2);
+            }
+            dirty_surface(&mesh, v, false).unwrap()
+        };
+        let palette = palette_for(&scene);
+        let frames = FramePainter::default();
+        let frame = |kg_m2: f64| {
+            frames
+                .first_view(&scene, &[dusty(kg_m2)], &palette)
+                .unwrap()
+        };
+        let (camera, clean) = frame(0.0).unwrap();
+        assert_eq!(camera, scene.cameras[0].name);
+        assert_eq!((clean.width, clean.height), (96, 96));
+        // The UVs are kept between frames, the dirt is not: dust on the left half shows.
+        let (_, dirty) = frame(0.05).unwrap();
+        let lum = |img: &RgbImage, left: bool| -> u64 {
+            (0..96u32)
+                .flat_map(|y| (0..48u32).map(move |x| (x, y)))
+                .map(|(x, y)| {
+                    let x = if left { x } else { x + 48 };
+                    img.get(x, y)
+                        .unwrap()
+                        .iter()
+                        .map(|&c| u64::from(c))
+                        .sum::<u64>()
+                })
+                .sum()
+        };
+        let change = |left: bool| 1.0 - lum(&dirty, left) as f64 / lum(&clean, left) as f64;
+        // (The right half holds a strip of the dusty half: the camera looks a little from the
+        // side.)
+        assert!(change(true) > 0.05, "{}", change(true));
+        assert!(
+            change(false).abs() < 0.3 * change(true),
+            "{}",
+            change(false)
+        );
+        // Nothing drawn, no frame.
+        assert!(frames.first_view(&scene, &[], &palette).unwrap().is_none());
     }
 
     #[test]
