@@ -151,6 +151,36 @@ impl WallContacts {
     }
 }
 
+/// The iteration of the terms that change a velocity after the motion and move the particle
+/// with it (pinning, the film contact): `f(i, &mut velocity[i], &mut position[i], walls within
+/// h of i)` for every slot with a wall within h, in parallel (fixed chunks). Does nothing and
+/// returns false when the contacts were not computed for these slots.
+pub fn for_each_moving_slot(
+    contacts: &WallContacts,
+    velocity: &mut [Vec3A],
+    position: &mut [Vec3A],
+    f: impl Fn(usize, &mut Vec3A, &mut Vec3A, &[WallContact]) + Send + Sync,
+) -> bool {
+    if contacts.len() != velocity.len()
+        || position.len() != velocity.len()
+        || contacts.near_start.len() != velocity.len() + 1
+    {
+        return false;
+    }
+    velocity
+        .par_iter_mut()
+        .zip(position.par_iter_mut())
+        .enumerate()
+        .with_min_len(4 * CHUNK)
+        .for_each(|(i, (v, x))| {
+            let near = contacts.near(i);
+            if !near.is_empty() {
+                f(i, v, x, near);
+            }
+        });
+    true
+}
+
 /// The force iteration: `a_i += term(slot, walls within h)` for every slot with a wall within h
 /// and a positive density. The acceleration is the term's own (a force density divides by ρ
 /// itself).

@@ -44,9 +44,8 @@
 
 use bevy_ecs::prelude::*;
 use rainstain_sph::{FluidArrays, SimClock, SphParams};
-use rayon::prelude::*;
 
-use crate::contacts::WallContacts;
+use crate::contacts::{WallContacts, for_each_moving_slot};
 use crate::params::WallParams;
 use rainstain_sph::wall_table::WallTables;
 
@@ -123,30 +122,29 @@ pub fn apply_film_contact(
     let Some(film) = FilmContact::new(&params, &wall_params, &tables) else {
         return;
     };
-    if contacts.len() != arrays.len() {
-        return;
-    }
     let dt = clock.dt_s;
     let denominator = 1.0 + film.damping_per_s * dt + film.spring_per_s2 * dt * dt;
     let impact_speed = wall_params.impact_speed_m_s.max(0.0);
     let keep_tangential = 1.0 - wall_params.impact_friction.clamp(0.0, 1.0);
     let a = &mut *arrays;
     let (rho, p) = (&a.density, &a.pressure);
-    a.velocity
-        .par_iter_mut()
-        .zip(a.position.par_iter_mut())
-        .enumerate()
-        .with_min_len(4096)
-        .for_each(|(i, (v, x))| {
-            let d = contacts.distance_m[i];
-            if !contacts.in_contact(i) || d >= film.rest_distance_m {
+    if rho.len() != a.velocity.len() || p.len() != rho.len() {
+        return;
+    }
+    for_each_moving_slot(
+        &contacts,
+        &mut a.velocity,
+        &mut a.position,
+        |i, v, x, near| {
+            // The nearest wall (the first of those within h).
+            let (d, n) = (near[0].distance_m, near[0].normal);
+            if d >= film.rest_distance_m {
                 return;
             }
             let push = film.acceleration_m_s2(&tables, d, rho[i], p[i]);
             if push <= 0.0 {
                 return;
             }
-            let n = contacts.normal[i];
             let vn = v.dot(n);
             if -vn > impact_speed {
                 *v = n * vn + (*v - n * vn) * keep_tangential;
@@ -154,7 +152,8 @@ pub fn apply_film_contact(
             let dv = (vn + push * dt) / denominator - vn;
             *v += n * dv;
             *x += n * (dv * dt);
-        });
+        },
+    );
 }
 
 #[cfg(test)]

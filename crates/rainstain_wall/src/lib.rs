@@ -19,8 +19,9 @@
 //!
 //! The sums are over every wall within h of the particle; each term is one closure over the
 //! contact iteration [`WallContacts::for_each_slot`] / [`wall_acceleration`] (see
-//! [`contacts`]), which a new wall force adopts the same way (the film contact, which moves
-//! positions and velocities together, still reads the nearest wall only).
+//! [`contacts`]), which a new wall force adopts the same way; the terms that change velocities
+//! after the motion and move the particles with them (pinning, the film contact) use
+//! [`contacts::for_each_moving_slot`] (the film contact reads the nearest wall only).
 //!
 //! [`WallPlugin`] (a plugin group) adds them all: [`WallCollisionPlugin`] (contacts, collision)
 //! and [`WallWeightsPlugin`] (tables, density and forces), so another boundary method can

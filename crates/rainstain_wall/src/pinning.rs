@@ -27,9 +27,8 @@
 use bevy_ecs::prelude::*;
 use rainstain_sph::wall_table::WallTables;
 use rainstain_sph::{FluidArrays, SimClock};
-use rayon::prelude::*;
 
-use crate::contacts::WallContacts;
+use crate::contacts::{WallContacts, for_each_moving_slot};
 use crate::params::WallParams;
 
 /// |v_t| ← max(0, |v_t| − μ k_w Z_w(d) dt / ρ) for every particle within h of a wall, for each
@@ -49,17 +48,15 @@ pub fn apply_wall_pinning(
     let dt = clock.dt_s;
     let a = &mut *arrays;
     let rho = &a.density;
-    if rho.len() != a.velocity.len() || contacts.len() != rho.len() {
+    if rho.len() != a.velocity.len() {
         return;
     }
-    a.velocity
-        .par_iter_mut()
-        .zip(a.position.par_iter_mut())
-        .enumerate()
-        .with_min_len(4096)
-        .for_each(|(i, (v, x))| {
-            let near = contacts.near(i);
-            if near.is_empty() || !(rho[i] > 0.0) {
+    for_each_moving_slot(
+        &contacts,
+        &mut a.velocity,
+        &mut a.position,
+        |i, v, x, near| {
+            if !(rho[i] > 0.0) {
                 return;
             }
             let before = *v;
@@ -73,10 +70,11 @@ pub fn apply_wall_pinning(
                 let cut = mu * k_w * tables.z_adhesion(contact.distance_m) / rho[i] * dt;
                 *v -= vt * (cut.min(speed) / speed);
             }
-            // The step has already moved the particle with the velocity before the cut: take
-            // that part of the move back, or a pinned drop would creep at g·dt (dt-dependent).
+            // The step has already moved the particle with the velocity before the cut: take that
+            // part of the move back, or a pinned drop would creep at g·dt (dt-dependent).
             *x += (*v - before) * dt;
-        });
+        },
+    );
 }
 
 #[cfg(test)]
