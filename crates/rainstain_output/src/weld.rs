@@ -36,20 +36,63 @@ fn position_classes(mesh: &TriMesh) -> (Vec<u32>, usize) {
 }
 
 /// `mesh` with corners that share a position, a UV and a smoothing group merged into one
-/// vertex. Faces around a position fall into smoothing groups greedily in face order: a face
-/// joins the first group whose first face's normal is within `crease_deg` of its own. Unused
-/// vertices are dropped; the triangle list, its order and orientation are kept.
+/// vertex. Smoothing groups are edge-based, as Blender's "smooth by angle": two triangles that
+/// share an edge are smooth across it when their normals are within `crease_deg`, and the
+/// corners at a position fall into the groups connected that way round it. (Comparing every
+/// face of a fan with the fan's first face instead split the fans of the bunny's ear rim,
+/// whose faces turn by a few steps of less than 40° each, into a saw-tooth of crisp edges.)
+/// Unused vertices are dropped; the triangle list, its order and orientation are kept.
 pub fn weld_for_export(mesh: &TriMesh, crease_deg: f32) -> TriMesh {
     let cos_crease = crease_deg.to_radians().cos();
-    let (class, classes) = position_classes(mesh);
+    let (class, _) = position_classes(mesh);
     let face_n: Vec<Vec3> = (0..mesh.triangles.len())
         .map(|t| {
             let [a, b, c] = mesh.triangle(t);
             (b - a).cross(c - a).normalize_or_zero()
         })
         .collect();
-    // Smoothing groups per position class: the normal of each group's first face.
-    let mut groups: Vec<Vec<Vec3>> = vec![Vec::new(); classes];
+    // Corners (3 t + k) joined across the smooth edges: per edge of position classes, the
+    // corner at each end of every triangle on it.
+    let mut by_edge: HashMap<[u32; 2], Vec<[u32; 2]>> = HashMap::new();
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        for k in 0..3 {
+            let k2 = (k + 1) % 3;
+            let (a, b) = (class[tri[k] as usize], class[tri[k2] as usize]);
+            if a == b {
+                continue;
+            }
+            let (ca, cb) = ((3 * t + k) as u32, (3 * t + k2) as u32);
+            let (key, ends) = if a < b {
+                ([a, b], [ca, cb])
+            } else {
+                ([b, a], [cb, ca])
+            };
+            by_edge.entry(key).or_default().push(ends);
+        }
+    }
+    let mut group: Vec<u32> = (0..3 * mesh.triangles.len() as u32).collect();
+    fn root(group: &mut [u32], mut c: u32) -> u32 {
+        while group[c as usize] != c {
+            group[c as usize] = group[group[c as usize] as usize];
+            c = group[c as usize];
+        }
+        c
+    }
+    let mut edges: Vec<_> = by_edge.into_iter().collect();
+    edges.sort_unstable_by_key(|(k, _)| *k);
+    for (_, ends) in edges {
+        for (i, e) in ends.iter().enumerate() {
+            for f in &ends[i + 1..] {
+                if face_n[e[0] as usize / 3].dot(face_n[f[0] as usize / 3]) >= cos_crease {
+                    for end in 0..2 {
+                        let (x, y) = (root(&mut group, e[end]), root(&mut group, f[end]));
+                        // The smaller corner leads, so the grouping does not depend on order.
+                        group[x.max(y) as usize] = x.min(y);
+                    }
+                }
+            }
+        }
+    }
     let mut out = TriMesh {
         name: mesh.name.clone(),
         positions: Vec::new(),
@@ -58,26 +101,21 @@ pub fn weld_for_export(mesh: &TriMesh, crease_deg: f32) -> TriMesh {
     };
     let mut vertex: HashMap<(u32, u32, [u32; 2]), u32> = HashMap::new();
     for (t, tri) in mesh.triangles.iter().enumerate() {
-        let n = face_n[t];
-        let corners = tri.map(|i| {
-            let c = class[i as usize];
-            let list = &mut groups[c as usize];
-            let g = match list.iter().position(|&g| g.dot(n) >= cos_crease) {
-                Some(g) => g,
-                None => {
-                    list.push(n);
-                    list.len() - 1
-                }
-            } as u32;
+        let mut corners = [0u32; 3];
+        for k in 0..3 {
+            let i = tri[k];
+            let g = root(&mut group, (3 * t + k) as u32);
             let uv = mesh.uvs.as_ref().map_or(Vec2::ZERO, |u| u[i as usize]);
-            *vertex.entry((c, g, key2(uv))).or_insert_with(|| {
-                out.positions.push(mesh.positions[i as usize]);
-                if let Some(u) = &mut out.uvs {
-                    u.push(uv);
-                }
-                (out.positions.len() - 1) as u32
-            })
-        });
+            corners[k] = *vertex
+                .entry((class[i as usize], g, key2(uv)))
+                .or_insert_with(|| {
+                    out.positions.push(mesh.positions[i as usize]);
+                    if let Some(u) = &mut out.uvs {
+                        u.push(uv);
+                    }
+                    (out.positions.len() - 1) as u32
+                });
+        }
         out.triangles.push(corners);
     }
     out
@@ -226,6 +264,37 @@ mod tests {
         // Each side alone leans away from the seam; both together point outwards.
         assert!(worst(&per_chart) < 0.99, "{}", worst(&per_chart));
         assert!(worst(&seamless) > 0.995, "{}", worst(&seamless));
+    }
+
+    #[test]
+    fn a_fan_that_turns_in_small_steps_is_one_smooth_vertex() {
+        // A blunt cone (faces 30° off its axis, 24 round): neighbours differ by 8°, faces across
+        // the apex by 60°. Smooth across every edge, so the apex is one vertex along the axis;
+        // comparing with the fan's first face split it into two groups (a crease through it).
+        let n = 24;
+        let mut cone = TriMesh {
+            name: "cone".into(),
+            positions: vec![Vec3::Y],
+            ..Default::default()
+        };
+        let slope = 30f32.to_radians().tan();
+        for k in 0..n {
+            let a = std::f32::consts::TAU * k as f32 / n as f32;
+            cone.positions
+                .push(Vec3::new(a.cos(), 1.0 - slope, -a.sin()));
+        }
+        for k in 0..n {
+            cone.triangles
+                .push([0, 1 + k as u32, 1 + ((k + 1) % n) as u32]);
+        }
+        let welded = weld_for_export(&unshared(&cone), DEFAULT_CREASE_DEG);
+        let apex: Vec<usize> = (0..welded.positions.len())
+            .filter(|&v| welded.positions[v] == Vec3::Y)
+            .collect();
+        assert_eq!(apex.len(), 1, "{apex:?}");
+        assert!(welded.vertex_normals()[apex[0]].dot(Vec3::Y) > 0.999);
+        // Open at its base: the rim's n edges.
+        assert_eq!(open_edge_count(&welded), n);
     }
 
     #[test]
