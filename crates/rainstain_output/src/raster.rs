@@ -57,6 +57,9 @@ pub struct RenderOptions {
     /// Faces meeting at more than this angle (degrees) are shaded with separate normals (the
     /// export's smoothing groups, [`DEFAULT_CREASE_DEG`]).
     pub crease_angle_deg: f32,
+    /// Read textures through their mip pyramids where a texel is smaller than a sample (see
+    /// [`Texture`]), so a far texture averages instead of aliasing. Default `true`.
+    pub mipmaps: bool,
 }
 
 impl Default for RenderOptions {
@@ -71,6 +74,7 @@ impl Default for RenderOptions {
             key: 0.85,
             fill: 0.25,
             crease_angle_deg: DEFAULT_CREASE_DEG,
+            mipmaps: true,
         }
     }
 }
@@ -496,6 +500,23 @@ fn render_band(scene: &BandScene, bin: &[u32], y0: u32, rows: u32) -> Vec<u8> {
                 let n = b0 * v[0].n_over_d + b1 * v[1].n_over_d + b2 * v[2].n_over_d;
                 let a = (b0 * v[0].a_over_d + b1 * v[1].a_over_d + b2 * v[2].a_over_d) / inv_d;
                 let c = match texture {
+                    Some(tex) if options.mipmaps => {
+                        // The UVs one sample to the right and one below: the footprint.
+                        let at = |q: Vec2| {
+                            let c0 = (p2 - p1).perp_dot(q - p1) * inv_area;
+                            let c1 = (p0 - p2).perp_dot(q - p2) * inv_area;
+                            let c2 = 1.0 - c0 - c1;
+                            let w = c0 * v[0].inv_d + c1 * v[1].inv_d + c2 * v[2].inv_d;
+                            ((c0 * v[0].a_over_d + c1 * v[1].a_over_d + c2 * v[2].a_over_d) / w)
+                                .truncate()
+                        };
+                        let uv = a.truncate();
+                        let (size_x, size_y) = tex.size();
+                        let scale = Vec2::new(size_x as f32, size_y as f32);
+                        let dx = (at(p + Vec2::X) - uv) * scale;
+                        let dy = (at(p + Vec2::Y) - uv) * scale;
+                        tex.sample_footprint(uv, dx.length().max(dy.length()))
+                    }
                     Some(tex) => tex.sample(a.truncate()),
                     None => a,
                 };

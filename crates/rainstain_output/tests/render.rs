@@ -527,3 +527,64 @@ fn visual_check() {
     write_png(&path, &tex).unwrap();
     println!("wrote {}", path.display());
 }
+
+#[test]
+fn a_fine_texture_far_away_averages_to_grey_instead_of_aliasing() {
+    // A 512² checker of single texels on a 2 m quad seen from 40 m: a pixel spans about 29
+    // texels, so point samples alias into a speckle of black and white and the mip pyramid
+    // reads the mean. In linear light the mean is 0.5, sRGB byte 188.
+    let quad = TriMesh {
+        name: "quad".into(),
+        positions: vec![
+            Vec3::new(-1.0, -1.0, 0.0),
+            Vec3::new(1.0, -1.0, 0.0),
+            Vec3::new(1.0, 1.0, 0.0),
+            Vec3::new(-1.0, 1.0, 0.0),
+        ],
+        triangles: vec![[0, 1, 2], [0, 2, 3]],
+        uvs: Some(vec![
+            Vec2::new(0.0, 0.0),
+            Vec2::new(1.0, 0.0),
+            Vec2::new(1.0, 1.0),
+            Vec2::new(0.0, 1.0),
+        ]),
+    };
+    let side = 512u32;
+    let texels: Vec<Vec3> = (0..side * side)
+        .map(|i| Vec3::splat(((i % side + i / side) % 2) as f32))
+        .collect();
+    let tex = Texture::from_srgb(side, side, &texels).unwrap();
+    let cam = Camera {
+        eye: Vec3::new(0.3, 0.2, 40.0),
+        target: Vec3::ZERO,
+        up: Vec3::Y,
+        fov_y_deg: 40.0,
+    };
+    let objects = [Drawable {
+        mesh: &quad,
+        paint: Paint::Texture(&tex),
+    }];
+    let px = 256u32;
+    // The quad covers about 17 pixels across the middle of the image: read the middle 8 x 8.
+    let stats = |mipmaps: bool| {
+        let options = RenderOptions {
+            mipmaps,
+            ..unlit_options()
+        };
+        let img = render_drawables(&objects, &cam, px, px, &options).unwrap();
+        let v: Vec<f64> = (124..132)
+            .flat_map(|y| (124..132).map(move |x| (x, y)))
+            .map(|(x, y)| f64::from(img.get(x, y).unwrap()[0]))
+            .collect();
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        let var = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / v.len() as f64;
+        (mean, var)
+    };
+    let (mean_mip, var_mip) = stats(true);
+    let (mean_point, var_point) = stats(false);
+    eprintln!(
+        "mipmapped: mean {mean_mip:.1} variance {var_mip:.2}; bilinear only: mean {mean_point:.1} variance {var_point:.2}"
+    );
+    assert!((mean_mip - 188.0).abs() < 3.0, "{mean_mip}");
+    assert!(var_mip * 10.0 < var_point, "{var_mip} vs {var_point}");
+}
