@@ -262,11 +262,9 @@ fn unlit_options() -> RenderOptions {
     }
 }
 
-#[test]
-fn a_textured_quad_shows_its_texture_at_texel_resolution() {
-    // Two triangles, four vertices, and a 32x32 texture of 8x8 checker cells: vertex colours
-    // could not show one cell of it.
-    let quad = TriMesh {
+/// A 2 m square in the z = 0 plane facing +z, two triangles, UVs over the whole texture.
+fn unit_quad() -> TriMesh {
+    TriMesh {
         name: "quad".into(),
         positions: vec![
             Vec3::new(-1.0, -1.0, 0.0),
@@ -281,7 +279,14 @@ fn a_textured_quad_shows_its_texture_at_texel_resolution() {
             Vec2::new(1.0, 1.0),
             Vec2::new(0.0, 1.0),
         ]),
-    };
+    }
+}
+
+#[test]
+fn a_textured_quad_shows_its_texture_at_texel_resolution() {
+    // Two triangles, four vertices, and a 32x32 texture of 8x8 checker cells: vertex colours
+    // could not show one cell of it.
+    let quad = unit_quad();
     let (dark, light) = (0.25f32, 0.75f32);
     let cell_of = |x: u32, y: u32| (x / 4 + y / 4) % 2;
     let texels: Vec<Vec3> = (0..32 * 32)
@@ -533,22 +538,7 @@ fn a_fine_texture_far_away_averages_to_grey_instead_of_aliasing() {
     // A 512² checker of single texels on a 2 m quad seen from 40 m: a pixel spans about 29
     // texels, so point samples alias into a speckle of black and white and the mip pyramid
     // reads the mean. In linear light the mean is 0.5, sRGB byte 188.
-    let quad = TriMesh {
-        name: "quad".into(),
-        positions: vec![
-            Vec3::new(-1.0, -1.0, 0.0),
-            Vec3::new(1.0, -1.0, 0.0),
-            Vec3::new(1.0, 1.0, 0.0),
-            Vec3::new(-1.0, 1.0, 0.0),
-        ],
-        triangles: vec![[0, 1, 2], [0, 2, 3]],
-        uvs: Some(vec![
-            Vec2::new(0.0, 0.0),
-            Vec2::new(1.0, 0.0),
-            Vec2::new(1.0, 1.0),
-            Vec2::new(0.0, 1.0),
-        ]),
-    };
+    let quad = unit_quad();
     let side = 512u32;
     let texels: Vec<Vec3> = (0..side * side)
         .map(|i| Vec3::splat(((i % side + i / side) % 2) as f32))
