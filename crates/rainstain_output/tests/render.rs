@@ -262,11 +262,9 @@ fn unlit_options() -> RenderOptions {
     }
 }
 
-#[test]
-fn a_textured_quad_shows_its_texture_at_texel_resolution() {
-    // Two triangles, four vertices, and a 32x32 texture of 8x8 checker cells: vertex colours
-    // could not show one cell of it.
-    let quad = TriMesh {
+/// A 2 m square in the z = 0 plane facing +z, two triangles, UVs over the whole texture.
+fn unit_quad() -> TriMesh {
+    TriMesh {
         name: "quad".into(),
         positions: vec![
             Vec3::new(-1.0, -1.0, 0.0),
@@ -281,7 +279,14 @@ fn a_textured_quad_shows_its_texture_at_texel_resolution() {
             Vec2::new(1.0, 1.0),
             Vec2::new(0.0, 1.0),
         ]),
-    };
+    }
+}
+
+#[test]
+fn a_textured_quad_shows_its_texture_at_texel_resolution() {
+    // Two triangles, four vertices, and a 32x32 texture of 8x8 checker cells: vertex colours
+    // could not show one cell of it.
+    let quad = unit_quad();
     let (dark, light) = (0.25f32, 0.75f32);
     let cell_of = |x: u32, y: u32| (x / 4 + y / 4) % 2;
     let texels: Vec<Vec3> = (0..32 * 32)
@@ -526,4 +531,50 @@ fn visual_check() {
     let path = std::env::temp_dir().join("rainstain_visual_uv.png");
     write_png(&path, &tex).unwrap();
     println!("wrote {}", path.display());
+}
+
+#[test]
+fn a_fine_texture_far_away_averages_to_grey_instead_of_aliasing() {
+    // A 512² checker of single texels on a 2 m quad seen from 40 m: a pixel spans about 29
+    // texels, so point samples alias into a speckle of black and white and the mip pyramid
+    // reads the mean. In linear light the mean is 0.5, sRGB byte 188.
+    let quad = unit_quad();
+    let side = 512u32;
+    let texels: Vec<Vec3> = (0..side * side)
+        .map(|i| Vec3::splat(((i % side + i / side) % 2) as f32))
+        .collect();
+    let tex = Texture::from_srgb(side, side, &texels).unwrap();
+    let cam = Camera {
+        eye: Vec3::new(0.3, 0.2, 40.0),
+        target: Vec3::ZERO,
+        up: Vec3::Y,
+        fov_y_deg: 40.0,
+    };
+    let objects = [Drawable {
+        mesh: &quad,
+        paint: Paint::Texture(&tex),
+    }];
+    let px = 256u32;
+    // The quad covers about 17 pixels across the middle of the image: read the middle 8 x 8.
+    let stats = |mipmaps: bool| {
+        let options = RenderOptions {
+            mipmaps,
+            ..unlit_options()
+        };
+        let img = render_drawables(&objects, &cam, px, px, &options).unwrap();
+        let v: Vec<f64> = (124..132)
+            .flat_map(|y| (124..132).map(move |x| (x, y)))
+            .map(|(x, y)| f64::from(img.get(x, y).unwrap()[0]))
+            .collect();
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        let var = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / v.len() as f64;
+        (mean, var)
+    };
+    let (mean_mip, var_mip) = stats(true);
+    let (mean_point, var_point) = stats(false);
+    eprintln!(
+        "mipmapped: mean {mean_mip:.1} variance {var_mip:.2}; bilinear only: mean {mean_point:.1} variance {var_point:.2}"
+    );
+    assert!((mean_mip - 188.0).abs() < 3.0, "{mean_mip}");
+    assert!(var_mip * 10.0 < var_point, "{var_mip} vs {var_point}");
 }
