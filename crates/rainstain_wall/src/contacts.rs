@@ -152,31 +152,42 @@ impl WallContacts {
 }
 
 /// The iteration of the terms that change a velocity after the motion and move the particle
-/// with it (pinning, the film contact): `f(i, &mut velocity[i], &mut position[i], walls within
-/// h of i)` for every slot with a wall within h, in parallel (fixed chunks). Does nothing and
-/// returns false when the contacts were not computed for these slots.
+/// with it (pinning, the film contact): `f(slot, &mut velocity, &mut position, walls within h)`
+/// for every slot with a wall within h and a positive density, in parallel (fixed chunks). Does
+/// nothing and returns false when the contacts were not computed for these slots.
 pub fn for_each_moving_slot(
     contacts: &WallContacts,
-    velocity: &mut [Vec3A],
-    position: &mut [Vec3A],
-    f: impl Fn(usize, &mut Vec3A, &mut Vec3A, &[WallContact]) + Send + Sync,
+    arrays: &mut FluidArrays,
+    f: impl Fn(&SlotState, &mut Vec3A, &mut Vec3A, &[WallContact]) + Send + Sync,
 ) -> bool {
-    if contacts.len() != velocity.len()
-        || position.len() != velocity.len()
-        || contacts.near_start.len() != velocity.len() + 1
+    let a = &mut *arrays;
+    let (rho, p) = (&a.density, &a.pressure);
+    let n = a.velocity.len();
+    if contacts.len() != n
+        || a.position.len() != n
+        || rho.len() != n
+        || p.len() != n
+        || contacts.near_start.len() != n + 1
     {
         return false;
     }
-    velocity
+    a.velocity
         .par_iter_mut()
-        .zip(position.par_iter_mut())
+        .zip(a.position.par_iter_mut())
         .enumerate()
         .with_min_len(4 * CHUNK)
         .for_each(|(i, (v, x))| {
             let near = contacts.near(i);
-            if !near.is_empty() {
-                f(i, v, x, near);
+            if near.is_empty() || !(rho[i] > 0.0) {
+                return;
             }
+            let slot = SlotState {
+                index: i,
+                density: rho[i],
+                pressure: p[i],
+                velocity: *v,
+            };
+            f(&slot, v, x, near);
         });
     true
 }

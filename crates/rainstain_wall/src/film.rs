@@ -126,34 +126,24 @@ pub fn apply_film_contact(
     let denominator = 1.0 + film.damping_per_s * dt + film.spring_per_s2 * dt * dt;
     let impact_speed = wall_params.impact_speed_m_s.max(0.0);
     let keep_tangential = 1.0 - wall_params.impact_friction.clamp(0.0, 1.0);
-    let a = &mut *arrays;
-    let (rho, p) = (&a.density, &a.pressure);
-    if rho.len() != a.velocity.len() || p.len() != rho.len() {
-        return;
-    }
-    for_each_moving_slot(
-        &contacts,
-        &mut a.velocity,
-        &mut a.position,
-        |i, v, x, near| {
-            // The nearest wall (the first of those within h).
-            let (d, n) = (near[0].distance_m, near[0].normal);
-            if d >= film.rest_distance_m {
-                return;
-            }
-            let push = film.acceleration_m_s2(&tables, d, rho[i], p[i]);
-            if push <= 0.0 {
-                return;
-            }
-            let vn = v.dot(n);
-            if -vn > impact_speed {
-                *v = n * vn + (*v - n * vn) * keep_tangential;
-            }
-            let dv = (vn + push * dt) / denominator - vn;
-            *v += n * dv;
-            *x += n * (dv * dt);
-        },
-    );
+    for_each_moving_slot(&contacts, &mut arrays, |slot, v, x, near| {
+        // The nearest wall (the first of those within h).
+        let (d, n) = (near[0].distance_m, near[0].normal);
+        if d >= film.rest_distance_m {
+            return;
+        }
+        let push = film.acceleration_m_s2(&tables, d, slot.density, slot.pressure);
+        if push <= 0.0 {
+            return;
+        }
+        let vn = v.dot(n);
+        if -vn > impact_speed {
+            *v = n * vn + (*v - n * vn) * keep_tangential;
+        }
+        let dv = (vn + push * dt) / denominator - vn;
+        *v += n * dv;
+        *x += n * (dv * dt);
+    });
 }
 
 #[cfg(test)]

@@ -46,35 +46,21 @@ pub fn apply_wall_pinning(
         return;
     }
     let dt = clock.dt_s;
-    let a = &mut *arrays;
-    let rho = &a.density;
-    if rho.len() != a.velocity.len() {
-        return;
-    }
-    for_each_moving_slot(
-        &contacts,
-        &mut a.velocity,
-        &mut a.position,
-        |i, v, x, near| {
-            if !(rho[i] > 0.0) {
-                return;
+    for_each_moving_slot(&contacts, &mut arrays, |slot, v, x, near| {
+        for contact in near {
+            let n = contact.normal;
+            let vt = *v - n * v.dot(n);
+            let speed = vt.length();
+            if speed == 0.0 {
+                continue;
             }
-            let before = *v;
-            for contact in near {
-                let n = contact.normal;
-                let vt = *v - n * v.dot(n);
-                let speed = vt.length();
-                if speed == 0.0 {
-                    continue;
-                }
-                let cut = mu * k_w * tables.z_adhesion(contact.distance_m) / rho[i] * dt;
-                *v -= vt * (cut.min(speed) / speed);
-            }
-            // The step has already moved the particle with the velocity before the cut: take that
-            // part of the move back, or a pinned drop would creep at g·dt (dt-dependent).
-            *x += (*v - before) * dt;
-        },
-    );
+            let cut = mu * k_w * tables.z_adhesion(contact.distance_m) / slot.density * dt;
+            *v -= vt * (cut.min(speed) / speed);
+        }
+        // The step has already moved the particle with the velocity before the cut: take that
+        // part of the move back, or a pinned drop would creep at g·dt (dt-dependent).
+        *x += (*v - slot.velocity) * dt;
+    });
 }
 
 #[cfg(test)]
