@@ -18,9 +18,12 @@ const TOP: f32 = 0.6;
 const HALF_WIDTH: f32 = 0.15;
 
 /// Per 1 cm column across the wall (z from −HALF_WIDTH), the particle-steps seen in the band.
-fn column_counts(k_w: f32, rate: f32) -> Vec<u64> {
+fn column_counts(k_w: f32, rate: f32, cohesion: bool) -> Vec<u64> {
     let mut scene = shipped_scene([-0.12, -0.05, -0.25], [0.12, 0.7, 0.25]);
     scene.wall.adhesion_k_w = k_w;
+    if !cohesion {
+        scene.sph.surface_tension = rainstain_scene::SurfaceTension::Off;
+    }
     scene
         .objects
         .push(box_object("wall", [-0.1, 0.0, -0.22], [0.0, TOP, 0.22]));
@@ -70,15 +73,16 @@ fn wet_columns(counts: &[u64]) -> (Vec<bool>, usize) {
 }
 
 /// The wet fraction across the wall and the rivulet count at a feed of `rate` drops/s.
-fn measure(k_w: f32, rate: f32) -> (f32, usize) {
-    let counts = column_counts(k_w, rate);
+fn measure(k_w: f32, rate: f32, cohesion: bool) -> (f32, usize) {
+    let counts = column_counts(k_w, rate, cohesion);
     assert!(counts.iter().sum::<u64>() > 0, "no water reached the band");
     let (wet, rivulets) = wet_columns(&counts);
     let fraction = wet.iter().filter(|&&w| w).count() as f32 / wet.len() as f32;
     let map: String = wet.iter().map(|&w| if w { '#' } else { '.' }).collect();
     eprintln!(
-        "k_w = {k_w}, feed {:.2} drops/(s·cm): wet fraction across the wall {:.0} %, \
+        "k_w = {k_w}{}, feed {:.2} drops/(s·cm): wet fraction across the wall {:.0} %, \
          {rivulets} rivulets: |{map}|",
+        if cohesion { "" } else { ", no cohesion" },
         rate / (200.0 * HALF_WIDTH),
         fraction * 100.0
     );
@@ -91,7 +95,7 @@ fn water_fed_along_the_top_of_a_wall_runs_down_in_rivulets() {
     // About what a sill sheds at the default facade's rain (a few drops per second over its
     // 20 cm) and ten times that: separate rivulets.
     for rate in [9.0, 30.0] {
-        let (fraction, rivulets) = measure(k_w, rate);
+        let (fraction, rivulets) = measure(k_w, rate, true);
         assert!(
             fraction < 0.75,
             "an even sheet: {:.0} % wet",
@@ -101,7 +105,13 @@ fn water_fed_along_the_top_of_a_wall_runs_down_in_rivulets() {
     }
     // A flood (10 drops/(s·cm), a litre a second per metre) covers the wall: a film breaks up
     // into rivulets only below a flow rate, as on a real wall.
-    let (flood, _) = measure(k_w, 300.0);
+    let (flood, _) = measure(k_w, 300.0, true);
+    // For comparison, printed only: the same feeds with the cohesion off. Measured: the same
+    // map at 0.3 drops/(s·cm) (6 paths, 30 %) and 73 % in 8 at 1: the separate runs come from
+    // the drops of the feed and the wall's drag and pinning, not from the cohesion.
+    for rate in [9.0, 30.0] {
+        measure(k_w, rate, false);
+    }
     assert!(
         flood > 0.9,
         "a flood should wet the whole width: {:.0} %",
