@@ -1,4 +1,5 @@
-//! Films feel the wall (`rainstain_wall::film`): with the shipped SPH and wall parameters, a
+//! Films feel the wall (`rainstain_wall::film`, at `film_stiffness_ratio` 1; the shipped
+//! scenes leave it off, see the README): with the shipped SPH and wall parameters, a
 //! thin patch of water on a vertical wall rests where the film contact and the adhesion balance,
 //! about half a spacing from the surface, held there by the force and not by the collision
 //! projection; the film's thickness follows, and a stronger adhesion makes it thinner. Water
