@@ -7,6 +7,8 @@
 //! And the time step (issue 11 item 5): the same scene with the Courant number halved. The dust
 //! washed off the sill and the number of particles that evaporated may change by at most 10 %.
 
+mod water_common;
+
 use rainstain::dirt::INSOLUBLE;
 use rainstain::scene::Scene;
 use rainstain_sph::{ParticleCounters, SimClock};
@@ -24,13 +26,9 @@ struct SillRun {
     evaporated: u64,
 }
 
-/// One run of `scene`.
-fn run_sill(scene: &Scene) -> SillRun {
-    run_sill_named(scene, "sill")
-}
-
-/// One run of `scene`, the dust washed off the object `sill`, the figure below the first sill.
-fn run_sill_named(scene: &Scene, sill: &str) -> SillRun {
+/// One run of `scene`: the dust washed off the object `sill`, the figure on the object `wall`
+/// below the first sill.
+fn run_sill(scene: &Scene, sill: &str, wall: &str) -> SillRun {
     let mut app = rainstain::build_app(scene).expect("the scene builds");
     let world = app.world_mut();
     rainstain::step(world).unwrap();
@@ -49,7 +47,6 @@ fn run_sill_named(scene: &Scene, sill: &str) -> SillRun {
         .find(|o| o.object == sill)
         .and_then(|o| o.kinds.get(INSOLUBLE))
         .map_or(0.0, |k| k.removed);
-    let wall = if sill == "sill" { "wall" } else { sill };
     let f = figure(&volume_of(world, wall), &windows[0].window);
     SillRun {
         figure: f.anisotropy(),
@@ -61,7 +58,7 @@ fn run_sill_named(scene: &Scene, sill: &str) -> SillRun {
 
 /// (streak figure below the sill, kg washed off the sill) of one run of `scene`.
 fn run(scene: &Scene) -> (f64, f64) {
-    let r = run_sill(scene);
+    let r = run_sill(scene, "sill", "wall");
     (r.figure, r.washed_kg)
 }
 
@@ -70,25 +67,13 @@ fn shipped_sill_wall() -> Scene {
     Scene::from_path(path).expect("sill_wall.ron parses")
 }
 
-/// `scene` with the Courant number (and the step cap) halved.
-fn halved_courant(scene: &Scene) -> Scene {
-    let mut fine = scene.clone();
-    let rainstain::scene::TimeStep::Adaptive { cfl, max_dt_s } = &mut fine.sph.time_step else {
-        panic!("the scene has an adaptive step");
-    };
-    *cfl *= 0.5;
-    *max_dt_s *= 0.5;
-    fine
-}
-
-/// Runs `scene` and `halved_courant(scene)`; prints and returns the relative changes of the
+/// Runs `scene` and `scene` with the Courant number halved; prints and returns the relative changes of the
 /// dust taken off `sill` (voxel by voxel: what a facade loses under the sills is not offset by
 /// what its lower parts gain) and of the evaporated particles.
-fn courant_changes(scene: &Scene, sill: &str) -> (f64, f64) {
-    let (a, b) = (
-        run_sill_named(scene, sill),
-        run_sill_named(&halved_courant(scene), sill),
-    );
+fn courant_changes(scene: &Scene, sill: &str, wall: &str) -> (f64, f64) {
+    let mut fine = scene.clone();
+    water_common::halve_courant(&mut fine);
+    let (a, b) = (run_sill(scene, sill, wall), run_sill(&fine, sill, wall));
     let dw = b.removed_kg / a.removed_kg - 1.0;
     let de = b.evaporated as f64 / a.evaporated.max(1) as f64 - 1.0;
     println!(
@@ -109,7 +94,7 @@ fn courant_changes(scene: &Scene, sill: &str) -> (f64, f64) {
 fn the_dust_washed_off_the_sill_does_not_depend_on_the_time_step() {
     // Few particles dry on this wall in 2.5 s (2 at the shipped step), too few for a count to
     // converge: the evaporation is checked on the facade (the ignored test below).
-    let (dw, _) = courant_changes(&shipped_sill_wall(), "sill");
+    let (dw, _) = courant_changes(&shipped_sill_wall(), "sill", "wall");
     assert!(
         dw.abs() <= 0.10,
         "the dust taken off changed by {:.1} %",
@@ -122,7 +107,7 @@ fn the_dust_washed_off_the_sill_does_not_depend_on_the_time_step() {
 #[test]
 #[ignore = "two default-scene runs, minutes: run with --ignored"]
 fn the_facade_washed_dust_and_evaporation_do_not_depend_on_the_time_step() {
-    let (dw, de) = courant_changes(&Scene::default_scene(), "facade");
+    let (dw, de) = courant_changes(&Scene::default_scene(), "facade", "facade");
     assert!(
         dw.abs() <= 0.10,
         "the dust taken off changed by {:.1} %",

@@ -5,7 +5,8 @@
 //! `g/c`), and it does not see k_w, so the paper's contrast "strong adhesion, slower water"
 //! would come from the number of particles in contact alone. We add Coulomb friction whose
 //! normal load is the adhesion pull that presses the particle onto the wall,
-//! `a_w = k_w Z_w(d) / ρ_i` (balanced by the film contact, [`crate::film`]):
+//! `a_w = k_w Z_w(d) / ρ_i` (balanced by the collision projection, or by the film contact
+//! [`crate::film`] where that is on):
 //!
 //! ```text
 //! |v_t| ← max(0, |v_t| − μ a_w dt)           (μ = WallParams::pinning_mu, dimensionless)
@@ -20,7 +21,7 @@
 //! The shipped coefficient is 0.005: at the facade's k_w = 40000 it holds 3.2 m/s² per
 //! particle in contact, so water slows on a vertical wall (a lone particle slides at 0.15 m/s
 //! instead of g/c = 0.33) and stands on a 10° sill (g sin 10° = 1.7 m/s²), and the paper's
-//! incline contrast holds (k_w 10000 runs 7 % slower than 100). Four times that pins drops of up
+//! incline contrast holds (k_w 10000 runs 11 % slower than 100, `tests/tests/walls_adhesion.rs`). Four times that pins drops of up
 //! to 8 particles on a vertical wall (`tests/tests/water_pinned_drop.rs`), but then every
 //! raindrop stays where it lands, which a shower of a few seconds turns into dots.
 
