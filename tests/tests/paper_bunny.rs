@@ -6,12 +6,12 @@ use std::path::Path;
 use rainstain::dirt::DirtLedger;
 use rainstain::scene::Scene;
 use rainstain_sph::{ParticleCounters, SimClock};
-use rainstain_tests::streaks::object_fall_line_anisotropy;
+use rainstain_tests::chart::{ChartChange, bunny_charts, change_figure};
 
 struct Outcome {
     stain_kg: f64,
-    /// The streak figure of what the rain changed on the bunny's steep faces.
-    streaks: f64,
+    /// The streak figure of what the rain changed on the bunny's chest (`chart::bunny_charts`).
+    chest: ChartChange,
     dust_moved_kg: f64,
     inside: usize,
     conservation: f64,
@@ -61,14 +61,21 @@ fn run(k_w: &str, model: &Path) -> Outcome {
         .filter(|(w, _)| w.name == "bunny")
         .map(|(_, v)| v.channel_total_kg("soluble"))
         .sum();
-    let streaks = q
+    let chest = q
         .iter(world)
         .find(|(w, _)| w.name == "bunny")
-        .map(|(w, v)| object_fall_line_anisotropy(w.mesh.as_ref().unwrap(), &start, v))
+        .map(|(w, v)| {
+            let mesh = w.mesh.as_ref().unwrap();
+            let (_, chart) = bunny_charts(mesh)
+                .into_iter()
+                .next()
+                .expect("a chest chart");
+            change_figure(&chart, mesh, &start, v)
+        })
         .unwrap();
     Outcome {
         stain_kg,
-        streaks,
+        chest,
         dust_moved_kg: seeded.unwrap() - dust.on_surface_kg + dust.carried_kg,
         inside: rainstain::wall::particles_inside(world),
         conservation: ledger.max_error(),
@@ -89,10 +96,8 @@ fn strong_adhesion_keeps_more_water_on_the_bunny() {
     }
     let weak = run("100", &model);
     let strong = run("10000", &model);
-    println!(
-        "streak figure of the change on the steep faces: k_w = 100: {:.2}, k_w = 10000: {:.2}",
-        weak.streaks, strong.streaks
-    );
+    println!("chest, k_w = 100:   {}", weak.chest);
+    println!("chest, k_w = 10000: {}", strong.chest);
     println!(
         "k_w = 100: stain {:.3e} kg, dust moved {:.3e} kg, {} left the domain; \
          k_w = 10000: stain {:.3e} kg, dust moved {:.3e} kg, {} left the domain",
@@ -114,7 +119,24 @@ fn strong_adhesion_keeps_more_water_on_the_bunny() {
         strong.stain_kg,
         weak.stain_kg
     );
-    // Issue 12 item 6 asks for streaks down the chest at k_w 10000, fewer at 100. Not asserted:
-    // on this run (1.6 s) the figure of the change on the steep faces is 1.00 at both k_w
-    // (printed above): at 1 cm dirt cells the change is blotches, in both cases alike.
+    // Issue 12 item 6: streaks down the chest at k_w 10000, fewer at 100. On the chest chart
+    // (the surface under the chin, unrolled) the change at k_w 100 is a few percent of the
+    // chest's dust and no longer than 3 mm (1.6 s; 0.07 and 15 mm on the full 4 s): the water
+    // falls off the chin. At 10000 it runs down the chest and leaves stripes of deposit, half
+    // the dust strong and 2 cm long (1.4 and 8 cm on 4 s).
+    assert!(
+        strong.chest.contrast() > 5.0 * weak.chest.contrast(),
+        "chest change {} vs {}",
+        strong.chest.contrast(),
+        weak.chest.contrast()
+    );
+    assert!(
+        strong.chest.figure.along_m > 3.0 * weak.chest.figure.along_m,
+        "along the fall line {} m vs {} m",
+        strong.chest.figure.along_m,
+        weak.chest.figure.along_m
+    );
+    // Longer than wide: streaks, not spots (2.8 on 1.6 s, 7.4 on 4 s; STREAKS.md's 8 is a
+    // facade's after many showers).
+    assert!(strong.chest.figure.anisotropy() > 2.0, "{}", strong.chest);
 }

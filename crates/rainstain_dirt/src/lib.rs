@@ -81,6 +81,6 @@ pub use plugin::{
     sync_channels,
 };
 pub use removal::book_removed_particles;
-pub use streaks::{FaceWindow, StreakFigure, fall_line_anisotropy, streak_figure};
+pub use streaks::{FaceWindow, StreakFigure, fall_line_anisotropy, grid_figure, streak_figure};
 pub use surface::surface_point;
 pub use volume::{AREA_CHANNEL, BRICK, BRICK_VOXELS, DirtChannel, DirtVolume, VolumeError};

@@ -136,29 +136,63 @@ impl std::fmt::Display for StreakFigure {
 /// each grid point. See the module docs.
 pub fn streak_figure(window: &FaceWindow, density_kg_m2: impl Fn(Vec3) -> f64) -> StreakFigure {
     let (cols, rows) = window.grid();
-    let mut raw = vec![0.0f64; cols * rows];
-    for r in 0..rows {
-        for c in 0..cols {
-            let v = density_kg_m2(window.point(c, r));
-            raw[r * cols + c] = if v.is_finite() { v } else { 0.0 };
-        }
+    let samples: Vec<Option<f64>> = (0..rows * cols)
+        .map(|i| Some(density_kg_m2(window.point(i % cols, i / cols))))
+        .collect();
+    grid_figure(cols, rows, window.cell_m, &samples)
+}
+
+/// The streak figure of a grid of `cols` × `rows` samples (kg/m², row by row from the top, rows
+/// along the fall line) `cell_m` apart, where `None` marks a point off the surface being measured
+/// (a chart of a curved object: [`streak_figure`] is the case where every point is on it). The
+/// row means, the variance and the autocorrelation use only the points present (a pair counts
+/// only when both ends are), so a hole in the chart is neither a dark nor a light spot. A
+/// non-finite reading counts as 0, as in [`streak_figure`].
+pub fn grid_figure(cols: usize, rows: usize, cell_m: f32, samples: &[Option<f64>]) -> StreakFigure {
+    assert_eq!(samples.len(), cols * rows, "one sample per grid point");
+    let raw: Vec<Option<f64>> = samples
+        .iter()
+        .map(|v| v.map(|v| if v.is_finite() { v } else { 0.0 }))
+        .collect();
+    let present = raw.iter().flatten().count();
+    if present == 0 {
+        return StreakFigure {
+            samples: (cols, rows),
+            ..StreakFigure::default()
+        };
     }
-    let n = raw.len() as f64;
-    let mean = raw.iter().sum::<f64>() / n;
-    let var_raw = raw.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n;
+    let n = present as f64;
+    let mean = raw.iter().flatten().sum::<f64>() / n;
+    let var_raw = raw
+        .iter()
+        .flatten()
+        .map(|v| (v - mean) * (v - mean))
+        .sum::<f64>()
+        / n;
     let cv = if mean.abs() > 0.0 {
         var_raw.sqrt() / mean.abs()
     } else {
         0.0
     };
-    // Residual: each row minus its mean.
+    // Residual: each row minus the mean of its points present.
     let mut res = raw;
     for row in res.chunks_mut(cols) {
-        let m = row.iter().sum::<f64>() / cols as f64;
-        row.iter_mut().for_each(|v| *v -= m);
+        let k = row.iter().flatten().count();
+        if k == 0 {
+            continue;
+        }
+        let m = row.iter().flatten().sum::<f64>() / k as f64;
+        row.iter_mut().flatten().for_each(|v| *v -= m);
     }
     let at = |c: usize, r: usize| res[r * cols + c];
-    let cell = f64::from(window.cell_m);
+    // The sum of products and the number of pairs, over pairs with both ends present.
+    let pair = |acc: &mut (f64, usize), a: Option<f64>, b: Option<f64>| {
+        if let (Some(a), Some(b)) = (a, b) {
+            acc.0 += a * b;
+            acc.1 += 1;
+        }
+    };
+    let cell = f64::from(cell_m);
     // Normalised autocorrelation at lag k (mean product over the overlap / variance).
     let correlation_length = |steps: usize, lagged: &dyn Fn(usize) -> (f64, usize)| -> f64 {
         let (c0, n0) = lagged(0);
@@ -183,22 +217,22 @@ pub fn streak_figure(window: &FaceWindow, density_kg_m2: impl Fn(Vec3) -> f64) -
         max_lag as f64 * cell
     };
     let along = correlation_length(rows, &|k| {
-        let mut s = 0.0;
+        let mut acc = (0.0, 0);
         for r in 0..rows.saturating_sub(k) {
             for c in 0..cols {
-                s += at(c, r) * at(c, r + k);
+                pair(&mut acc, at(c, r), at(c, r + k));
             }
         }
-        (s, rows.saturating_sub(k) * cols)
+        acc
     });
     let across = correlation_length(cols, &|k| {
-        let mut s = 0.0;
+        let mut acc = (0.0, 0);
         for r in 0..rows {
             for c in 0..cols.saturating_sub(k) {
-                s += at(c, r) * at(c + k, r);
+                pair(&mut acc, at(c, r), at(c + k, r));
             }
         }
-        (s, cols.saturating_sub(k) * rows)
+        acc
     });
     StreakFigure {
         along_m: along,
@@ -250,6 +284,39 @@ mod tests {
         assert!(f.across_m > 0.5 * sx && f.across_m < 2.0 * sx, "{f}");
         assert!(f.along_m > 0.5 * sy && f.along_m < 2.0 * sy, "{f}");
         assert!(f.anisotropy() > 5.0, "{f}");
+    }
+
+    #[test]
+    fn holes_in_a_grid_are_left_out() {
+        // Stripes 1 cm wide with every third row and a block missing: still streaks, and the
+        // same lengths as the full grid; an even face with holes has no figure.
+        let (cols, rows) = (100, 150);
+        let stripe = |c: usize| if (c / 5) % 2 == 0 { 0.02 } else { 0.0 };
+        let full: Vec<_> = (0..cols * rows).map(|i| Some(stripe(i % cols))).collect();
+        let holed: Vec<_> = (0..cols * rows)
+            .map(|i| {
+                let (c, r) = (i % cols, i / cols);
+                (r % 3 != 0 && !(20..40).contains(&c)).then_some(stripe(c))
+            })
+            .collect();
+        let (f, h) = (
+            grid_figure(cols, rows, 0.002, &full),
+            grid_figure(cols, rows, 0.002, &holed),
+        );
+        assert!(h.anisotropy() > 8.0, "{h}");
+        assert!(
+            (h.across_m - f.across_m).abs() < 0.2 * f.across_m,
+            "{h} vs {f}"
+        );
+        let even: Vec<_> = holed.iter().map(|v| v.map(|_| 0.01)).collect();
+        assert_eq!(grid_figure(cols, rows, 0.002, &even).anisotropy(), 0.0);
+        assert_eq!(
+            grid_figure(2, 2, 0.002, &[None; 4]),
+            StreakFigure {
+                samples: (2, 2),
+                ..StreakFigure::default()
+            }
+        );
     }
 
     #[test]

@@ -137,12 +137,75 @@ fn print_object_figures(
         let stem = rainstain::export::file_stem(&o.name);
         let path = dir.join(format!("volume_{stem}.ron"));
         match rainstain::output::read_volume(&path) {
-            Ok(end) => println!(
-                "{:<14} object  fall-line figure of the change {:.2}",
-                o.name,
-                rainstain_tests::streaks::object_fall_line_anisotropy(&meshes[i], &start, &end)
-            ),
+            Ok(end) => {
+                println!(
+                    "{:<14} object  fall-line figure of the change {:.2}",
+                    o.name,
+                    rainstain_tests::streaks::object_fall_line_anisotropy(&meshes[i], &start, &end)
+                );
+                print_charts(dir, &o.name, &meshes[i], &start, &end);
+            }
             Err(e) => eprintln!("{}: {e}", path.display()),
+        }
+    }
+}
+
+/// The chart figures of one object (`rainstain_tests::chart`), and with `--png` each chart's
+/// change as `OUT_DIR/chart_<object>_<chart>.png` (mid grey = no change, white / black = the
+/// chart's largest gain / loss, blue = off the chart; one pixel per 2 mm).
+fn print_charts(
+    dir: &std::path::Path,
+    name: &str,
+    mesh: &rainstain::mesh::TriMesh,
+    start: &rainstain::dirt::DirtVolume,
+    end: &rainstain::dirt::DirtVolume,
+) {
+    use rainstain_tests::chart::{change_figure, change_samples, named_charts};
+    let png = std::env::args().any(|a| a == "--png");
+    for (chart_name, chart) in named_charts(mesh) {
+        let (cols, rows) = chart.grid();
+        let samples = change_samples(&chart, mesh, start, end);
+        let f = change_figure(&chart, mesh, start, end);
+        let on = samples.iter().flatten().count();
+        println!(
+            "{name:<14} chart {chart_name:<6} change {f}, {:.0} % on the chart",
+            100.0 * on as f64 / samples.len().max(1) as f64
+        );
+        let stem = rainstain::export::file_stem(name);
+        if std::env::args().any(|a| a == "--csv") {
+            let text: String = samples
+                .chunks(cols)
+                .map(|row| {
+                    let row: Vec<String> = row
+                        .iter()
+                        .map(|v| v.map_or(String::new(), |v| format!("{v:e}")))
+                        .collect();
+                    row.join(",") + "\n"
+                })
+                .collect();
+            let out = dir.join(format!("chart_{stem}_{chart_name}.csv"));
+            if let Err(e) = std::fs::write(&out, text) {
+                eprintln!("{}: {e}", out.display());
+            }
+        }
+        if !png {
+            continue;
+        }
+        let scale = samples
+            .iter()
+            .flatten()
+            .fold(0.0f64, |m, v| m.max(v.abs()))
+            .max(1e-30);
+        let mut img = rainstain::output::RgbImage::filled(cols as u32, rows as u32, [40, 60, 140]);
+        for (i, v) in samples.iter().enumerate() {
+            if let Some(v) = v {
+                let g = (127.5 + 127.5 * v / scale).clamp(0.0, 255.0) as u8;
+                img.put((i % cols) as u32, (i / cols) as u32, [g, g, g]);
+            }
+        }
+        let out = dir.join(format!("chart_{stem}_{chart_name}.png"));
+        if let Err(e) = rainstain::output::write_png(&out, &img) {
+            eprintln!("{}: {e}", out.display());
         }
     }
 }
