@@ -79,34 +79,32 @@ impl CylinderChart {
             .collect()
     }
 
-    /// The chart about the vertical axis through the centre of `mesh`'s bounds, its radius the
-    /// median distance of the centre column's hits (so that the grid cell is `cell_m` on the
-    /// surface there); `None` if the centre column meets nothing.
-    pub fn about_bounds(
+    /// The chart of `mesh` between the angles `from_deg` and `to_deg` (degrees, 0 = +z,
+    /// 90 = +x) about the vertical axis through the centre of its bounds, from `top_m` down to
+    /// `bottom_m`; its radius is the median distance of the centre column's hits, so that the
+    /// grid cell is `cell_m` on the surface there. `None` if the centre column meets nothing.
+    pub fn arc(
         mesh: &TriMesh,
-        centre_rad: f32,
-        width_m: f32,
-        top_m: f32,
-        height_m: f32,
+        (from_deg, to_deg): (f32, f32),
+        (top_m, bottom_m): (f32, f32),
         cell_m: f32,
     ) -> Option<Self> {
         let (lo, hi) = mesh.bounds();
         let c = 0.5 * (lo + hi);
+        // Width 0 first: column 0 is then the centre column (less half a cell).
         let mut chart = Self {
             axis: Vec2::new(c.x, c.z),
-            centre_rad,
+            centre_rad: 0.5 * (from_deg + to_deg).to_radians(),
             radius_m: 1.0,
             width_m: 0.0,
             top_m,
-            height_m,
+            height_m: top_m - bottom_m,
             cell_m,
         };
-        let index = RowIndex::new(mesh, top_m - height_m, top_m, cell_m);
-        let rows = chart.grid().1;
-        let mut radii: Vec<f32> = (0..rows)
+        let index = RowIndex::new(mesh, bottom_m, top_m, cell_m);
+        let mut radii: Vec<f32> = (0..chart.grid().1)
             .filter_map(|r| {
                 let (o, d) = chart.ray(0, r);
-                // Width 0: column 0 is the centre column, less half a cell.
                 index.outermost_hit(mesh, o, d).map(|(t, _)| t)
             })
             .collect();
@@ -115,54 +113,47 @@ impl CylinderChart {
         }
         radii.sort_by(f32::total_cmp);
         chart.radius_m = radii[radii.len() / 2];
-        chart.width_m = width_m;
+        chart.width_m = (to_deg - from_deg).to_radians() * chart.radius_m;
         Some(chart)
     }
 }
 
 /// The charts the reports use on a scanned object: `all`, the whole steep surface unrolled
-/// (360° at the centre column's radius, from 2 mm above the top down to the ground), for
-/// looking at.
+/// (360°, from 2 mm above the top down to the ground), for looking at; and on the bunny
+/// (0.6 m tall) its `chest` and `paws` ([`bunny_charts`]).
 pub fn named_charts(mesh: &TriMesh) -> Vec<(&'static str, CylinderChart)> {
     let (lo, hi) = mesh.bounds();
-    let top = hi.y + 0.002;
-    let height = top - lo.y;
-    let mut out = Vec::new();
-    if let Some(mut all) = CylinderChart::about_bounds(
-        mesh,
-        0.0,
-        0.0,
-        top,
-        height,
-        rainstain_dirt::FaceWindow::CELL_M,
-    ) {
-        all.width_m = std::f32::consts::TAU * all.radius_m;
-        out.push(("all", all));
+    let cell = rainstain_dirt::FaceWindow::CELL_M;
+    let all = CylinderChart::arc(mesh, (-180.0, 180.0), (hi.y + 0.002, lo.y), cell);
+    let mut out: Vec<_> = all.map(|c| ("all", c)).into_iter().collect();
+    if (hi.y - lo.y - 0.6).abs() < 0.01 {
+        out.extend(bunny_charts(mesh));
     }
-    out.extend(bunny_charts(mesh));
     out
 }
 
-/// The bunny's chest: the steep surface under its chin, for `scenes/bunny.ron`'s fit (0.6 m
-/// tall, centred on the y axis, the head towards −x and a little +z). Below the head from
-/// 45° to 90° round from +z towards −x (the head's direction is −60° to −75°), from 0.27 m (just
-/// under the chin's flat underside, which the chart leaves out) down to 0.10 m (above the front
-/// paws), the arc measured at the chest's own radius. The front camera sees it from the side.
+/// The bunny's chest and front paws, for `scenes/bunny.ron`'s fit (0.6 m tall, centred on the
+/// y axis, the head towards −x and a little +z: −60° to −75° round from +z).
+///
+/// `chest`: the steep surface under the head, −90° to −45°, from 0.27 m down to 0.10 m (above
+/// the paws). The chin's flat underside, which the chart leaves out, reaches down to 0.285 m;
+/// like the sill windows (`streaks::sill_windows`), the chart starts one particle spacing
+/// (1 cm) below it, since the water hanging under the chin dries in a band of blotches there,
+/// not streaks (measured on the 4 s k_w 10000 run: from 0.30 m the figure is 1.4 of blotches,
+/// from 0.28 m 4.9, from 0.27 or 0.25 m 9-10; the chart at 0.205 m). The front camera sees it
+/// from the side.
+///
+/// `paws`: −110° to −30°, from 0.09 m down to 4 mm above the ground (where the ground's store
+/// meets the bunny's): the band where the water reaching the ground pools and dries against
+/// the body. Its pattern is a tide line along the foot, long across, not a streak.
 pub fn bunny_charts(mesh: &TriMesh) -> Vec<(&'static str, CylinderChart)> {
-    let (a, b) = (-90f32.to_radians(), -45f32.to_radians());
-    let mut out = Vec::new();
-    if let Some(mut chest) = CylinderChart::about_bounds(
-        mesh,
-        0.5 * (a + b),
-        0.0,
-        0.27,
-        0.17,
-        rainstain_dirt::FaceWindow::CELL_M,
-    ) {
-        chest.width_m = (b - a) * chest.radius_m;
-        out.push(("chest", chest));
-    }
-    out
+    let cell = rainstain_dirt::FaceWindow::CELL_M;
+    let chest = CylinderChart::arc(mesh, (-90.0, -45.0), (0.27, 0.10), cell);
+    let paws = CylinderChart::arc(mesh, (-110.0, -30.0), (0.09, 0.004), cell);
+    [("chest", chest), ("paws", paws)]
+        .into_iter()
+        .filter_map(|(n, c)| Some((n, c?)))
+        .collect()
 }
 
 /// What the rain changed on a chart: the streak figure of the change, and how strong it is.
@@ -381,7 +372,7 @@ mod tests {
     #[test]
     fn a_cylinder_unrolls_to_its_own_lengths() {
         let mesh = cylinder(400);
-        let chart = CylinderChart::about_bounds(&mesh, 0.0, 0.1, 0.5, 0.3, 0.002).unwrap();
+        let chart = CylinderChart::arc(&mesh, (-14.3, 14.3), (0.5, 0.2), 0.002).unwrap();
         assert!((chart.radius_m - 0.2).abs() < 1e-3, "{chart:?}");
         let points = chart.points(&mesh);
         assert!(points.iter().all(Option::is_some));
@@ -397,7 +388,7 @@ mod tests {
     #[test]
     fn stripes_down_a_cylinder_are_streaks_and_blotches_are_not() {
         let mesh = cylinder(400);
-        let chart = CylinderChart::about_bounds(&mesh, 0.0, 0.15, 0.55, 0.4, 0.002).unwrap();
+        let chart = CylinderChart::arc(&mesh, (-21.5, 21.5), (0.55, 0.15), 0.002).unwrap();
         let (cols, rows) = chart.grid();
         let points = chart.points(&mesh);
         let figure = |f: &dyn Fn(Vec3) -> f64| {

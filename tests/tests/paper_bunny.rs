@@ -10,8 +10,10 @@ use rainstain_tests::chart::{ChartChange, bunny_charts, change_figure};
 
 struct Outcome {
     stain_kg: f64,
-    /// The streak figure of what the rain changed on the bunny's chest (`chart::bunny_charts`).
+    /// The streak figure of what the rain changed on the bunny's chest and front paws
+    /// (`chart::bunny_charts`).
     chest: ChartChange,
+    paws: ChartChange,
     dust_moved_kg: f64,
     inside: usize,
     conservation: f64,
@@ -61,21 +63,21 @@ fn run(k_w: &str, model: &Path) -> Outcome {
         .filter(|(w, _)| w.name == "bunny")
         .map(|(_, v)| v.channel_total_kg("soluble"))
         .sum();
-    let chest = q
-        .iter(world)
-        .find(|(w, _)| w.name == "bunny")
-        .map(|(w, v)| {
-            let mesh = w.mesh.as_ref().unwrap();
-            let (_, chart) = bunny_charts(mesh)
-                .into_iter()
-                .next()
-                .expect("a chest chart");
-            change_figure(&chart, mesh, &start, v)
-        })
-        .unwrap();
+    let (w, end) = q.iter(world).find(|(w, _)| w.name == "bunny").unwrap();
+    let mesh = w.mesh.as_ref().unwrap();
+    let charts = bunny_charts(mesh);
+    let chart = |name: &str| {
+        let (_, c) = charts
+            .iter()
+            .find(|(n, _)| *n == name)
+            .expect("the bunny's charts");
+        change_figure(c, mesh, &start, end)
+    };
+    let (chest, paws) = (chart("chest"), chart("paws"));
     Outcome {
         stain_kg,
         chest,
+        paws,
         dust_moved_kg: seeded.unwrap() - dust.on_surface_kg + dust.carried_kg,
         inside: rainstain::wall::particles_inside(world),
         conservation: ledger.max_error(),
@@ -98,6 +100,8 @@ fn strong_adhesion_keeps_more_water_on_the_bunny() {
     let strong = run("10000", &model);
     println!("chest, k_w = 100:   {}", weak.chest);
     println!("chest, k_w = 10000: {}", strong.chest);
+    println!("paws,  k_w = 100:   {}", weak.paws);
+    println!("paws,  k_w = 10000: {}", strong.paws);
     println!(
         "k_w = 100: stain {:.3e} kg, dust moved {:.3e} kg, {} left the domain; \
          k_w = 10000: stain {:.3e} kg, dust moved {:.3e} kg, {} left the domain",

@@ -4,9 +4,12 @@
 //! insoluble surface density is also written as `OUT_DIR/streaks_<sill>.png` (grey, white =
 //! twice the window's mean; one pixel per 2 mm sample); with `--csv`, the samples themselves
 //! (kg/m², one row of the grid per line, top row first) as `OUT_DIR/streaks_<sill>.csv`.
-//! With `--objects`, also the figure of each object loaded from a mesh file, as a whole (the dirt's gradient
-//! across the fall line over along it on its faces steeper than 45°, of the change from the
-//! seeded state, which it rebuilds from the scene: `object_fall_line_anisotropy`).
+//! With `--objects`, also the figures of each object loaded from a mesh file, of the change from
+//! the seeded state (which it rebuilds from the scene): as a whole (the dirt's gradient across
+//! the fall line over along it on its faces steeper than 45°: `object_fall_line_anisotropy`),
+//! and on its charts (`rainstain_tests::chart`: the steep surface unrolled about the vertical
+//! axis, `all` of it and the bunny's `chest` and `paws`; with `--png` / `--csv` each chart's
+//! change is written as `chart_<object>_<chart>.png` / `.csv`).
 
 use std::path::PathBuf;
 
@@ -151,8 +154,9 @@ fn print_object_figures(
 }
 
 /// The chart figures of one object (`rainstain_tests::chart`), and with `--png` each chart's
-/// change as `OUT_DIR/chart_<object>_<chart>.png` (mid grey = no change, white / black = the
-/// chart's largest gain / loss, blue = off the chart; one pixel per 2 mm).
+/// change as `OUT_DIR/chart_<object>_<chart>.png` (mid grey = no change, white / black = a gain
+/// / loss of twice the chart's mean starting dust or more, blue = off the chart; one pixel per
+/// 2 mm, the top row first) and with `--csv` as `.csv` (kg/m², empty off the chart).
 fn print_charts(
     dir: &std::path::Path,
     name: &str,
@@ -191,11 +195,8 @@ fn print_charts(
         if !png {
             continue;
         }
-        let scale = samples
-            .iter()
-            .flatten()
-            .fold(0.0f64, |m, v| m.max(v.abs()))
-            .max(1e-30);
+        // One scale for every run of a scene: the start is the same.
+        let scale = (2.0 * f.start_kg_m2).max(1e-30);
         let mut img = rainstain::output::RgbImage::filled(cols as u32, rows as u32, [40, 60, 140]);
         for (i, v) in samples.iter().enumerate() {
             if let Some(v) = v {
