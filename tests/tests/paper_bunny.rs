@@ -1,5 +1,7 @@
 //! The paper's experiment (§4): rain on the Stanford bunny with k_w = 100 against k_w = 10000,
-//! everything else equal, from `scenes/bunny.ron`. Needs `../shared/models`; skips without it.
+//! everything else equal, from `scenes/bunny.ron` (shortened to 1.6 s). Asserts the stain
+//! contrast and the streak figure on the bunny's chest (`rainstain_tests::chart`). Needs
+//! `../shared/models`; skips without it.
 
 use std::path::Path;
 
@@ -125,9 +127,10 @@ fn strong_adhesion_keeps_more_water_on_the_bunny() {
     );
     // Issue 12 item 6: streaks down the chest at k_w 10000, fewer at 100. On the chest chart
     // (the surface under the chin, unrolled) the change at k_w 100 is a few percent of the
-    // chest's dust and no longer than 3 mm (1.6 s; 0.07 and 15 mm on the full 4 s): the water
-    // falls off the chin. At 10000 it runs down the chest and leaves stripes of deposit, half
-    // the dust strong and 2 cm long (1.4 and 8 cm on 4 s).
+    // chest's dust and no longer than 3 mm (1.6 s; 0.07 and 15 mm on the full 4 s): hardly any
+    // water runs over it (99 % of its points unchanged, 60 % at 10000). At 10000 water runs
+    // down the chest and leaves stripes of deposit, half the dust strong and 2 cm long (1.4 and
+    // 8 cm on 4 s).
     assert!(
         strong.chest.contrast() > 5.0 * weak.chest.contrast(),
         "chest change {} vs {}",
@@ -140,7 +143,7 @@ fn strong_adhesion_keeps_more_water_on_the_bunny() {
         strong.chest.figure.along_m,
         weak.chest.figure.along_m
     );
-    // Longer than wide: streaks, not spots (2.8 on 1.6 s, 7.4 on 4 s; STREAKS.md's 8 is a
-    // facade's after many showers).
+    // Longer than wide: streaks, not spots (2.8 on 1.6 s, 7.4 on 4 s; STREAKS.md gives 8 or
+    // more for streaks many times longer than wide).
     assert!(strong.chest.figure.anisotropy() > 2.0, "{}", strong.chest);
 }

@@ -291,7 +291,7 @@ mod tests {
         // Stripes 1 cm wide with every third row and a block missing: still streaks, and the
         // same lengths as the full grid; an even face with holes has no figure.
         let (cols, rows) = (100, 150);
-        let stripe = |c: usize| if (c / 5) % 2 == 0 { 0.02 } else { 0.0 };
+        let stripe = |c: usize| if c % 10 < 5 { 0.02 } else { 0.0 };
         let full: Vec<_> = (0..cols * rows).map(|i| Some(stripe(i % cols))).collect();
         let holed: Vec<_> = (0..cols * rows)
             .map(|i| {
