@@ -6,12 +6,15 @@
 //! streaks. So the surface is unrolled about a vertical axis: a horizontal ray from the axis at
 //! height y and angle θ meets the object's outermost surface there (what a viewer level with
 //! it sees), and the chart's point (arc length R·θ across, height down) reads the dirt at
-//! that hit. On a surface that faces outward and runs roughly vertical the chart keeps both
-//! lengths (to R over the surface's own radius across), the fall line is the chart's column,
-//! and the 2 mm grid is a 2 mm grid on the surface. Points that do not meet such a surface
-//! are left out of the figure ([`rainstain_dirt::grid_figure`]): no hit, a face flatter than
-//! 45° (tops and undersides, where the fall line does not run down the column), or one seen
-//! at a grazing angle (where a step across the chart is a long way along the surface).
+//! that hit. On a vertical surface facing the axis's outward ray at radius R the chart keeps
+//! both lengths, its columns are fall lines and its 2 mm grid is a 2 mm grid on the surface;
+//! elsewhere a cell is longer on the surface (across by the surface's radius over R and by the
+//! turn of its normal from the ray, down by the face's tilt: up to 1.4× at the 45° kept), and
+//! the fall line leans off the column only where a face is both tilted and turned from the
+//! ray. Points that do not meet such a surface are left out of the figure
+//! ([`rainstain_dirt::grid_figure`]): no hit, a face flatter than 45° (tops and undersides),
+//! or one seen at a grazing angle (where a step across the chart is a long way along the
+//! surface).
 
 use glam::{Vec2, Vec3};
 use rainstain_dirt::{DirtVolume, StreakFigure, grid_figure};
