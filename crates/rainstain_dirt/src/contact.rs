@@ -7,7 +7,8 @@ use rainstain_wall::Wall;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::surface::surface_point;
+use crate::surface::surface_point_from;
+use rainstain_wall::contacts::{SharedSdf, for_each_candidate_wall};
 use crate::volume::DirtVolume;
 
 /// How contact with a wall is decided, and when a touching particle rests.
@@ -158,7 +159,9 @@ pub fn update_contacts(
     out.time_s = clock.time_s;
     out.footprint_width_m = sph.spacing_m;
 
-    // Per-slot SDF queries in parallel: each slot is computed by one thread alone.
+    // Per-slot SDF queries in parallel: each slot is computed by one thread alone. Walls that
+    // cannot be the nearest are not looked up (`for_each_candidate_wall`).
+    let sdfs: Vec<SharedSdf> = walls.iter().map(|(_, w)| w.sdf.clone()).collect();
     nearest.clear();
     arrays
         .position
@@ -167,12 +170,12 @@ pub fn update_contacts(
         .map(|&x: &Vec3A| {
             let x = Vec3::from(x);
             let mut best: Nearest = None;
-            for (w, (_, wall)) in walls.iter().enumerate() {
-                let (p, d, n) = surface_point(&*wall.sdf, x);
+            for_each_candidate_wall(&sdfs, x, f32::NEG_INFINITY, |w, d, n| {
+                let (p, d, n) = surface_point_from(x, d, n);
                 if d.is_finite() && best.is_none_or(|b| d < b.1) {
                     best = Some((w, d, n, p));
                 }
-            }
+            });
             best
         })
         .collect_into_vec(&mut nearest);

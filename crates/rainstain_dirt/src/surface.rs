@@ -20,6 +20,12 @@ use rainstain_mesh::SignedDistance;
 /// ```
 pub fn surface_point(sdf: &(impl SignedDistance + ?Sized), x: Vec3) -> (Vec3, f32, Vec3) {
     let (d, n) = sdf.distance_and_normal(x);
+    surface_point_from(x, d, n)
+}
+
+/// [`surface_point`] from an SDF's answer `(d, n)` at `x` already looked up: `(x, f32::MAX,
+/// +Y)` for a broken one (non-finite, or farther than 10³⁰ m).
+pub fn surface_point_from(x: Vec3, d: f32, n: Vec3) -> (Vec3, f32, Vec3) {
     if !d.is_finite() || !n.is_finite() || d.abs() > 1e30 {
         return (x, f32::MAX, Vec3::Y);
     }

@@ -36,6 +36,8 @@ fn agree(dense: &SdfGrid, sparse: &SparseSdf, what: &str) -> usize {
     for p in points(lo - pad, hi + pad, 200_000) {
         let (d, n) = dense.distance_and_normal(p);
         let (s, m) = sparse.distance_and_normal(p);
+        let bound = sparse.distance_lower_bound(p);
+        assert!(bound <= s, "{what} at {p}: lower bound {bound} above the distance {s}");
         if d.abs() < sparse.band_m {
             in_band += 1;
             assert_eq!(
@@ -92,6 +94,39 @@ fn sparse_matches_dense_on_the_facade() {
     agree(&dense, &sparse, "facade");
     // No memory bound here: at 8 mm nodes nearly every brick of the facade's box is near its
     // surface (at the default 5 mm: 22.5 MB sparse, 25.9 MB dense, `sdf_lookup_bench`).
+}
+
+/// The bound that lets a query skip a wall: never above the distance, anywhere around the
+/// facade (near its SDF box, where the bound is −∞ or barely positive, and a metre out, where
+/// it must be nearly the distance to be of use).
+#[test]
+fn the_lower_bound_is_below_the_distance_and_close_to_it_far_out() {
+    let mesh = default_facade();
+    let settings = SdfSettings {
+        cell_m: Some(0.008),
+        margin_m: 0.04,
+        ..Default::default()
+    };
+    let sparse = SparseSdf::from_grid(&SdfGrid::build(&mesh, &settings).unwrap(), 0.036);
+    let (lo, hi) = sparse.bounds();
+    let far = Vec3::splat(1.0);
+    let mut outside = 0;
+    for p in points(lo - far, hi + far, 100_000) {
+        let (d, _) = sparse.distance_and_normal(p);
+        let bound = sparse.distance_lower_bound(p);
+        assert!(bound <= d, "at {p}: lower bound {bound} above the distance {d}");
+        let out = (p - p.clamp(lo, hi)).length();
+        if out > 0.5 {
+            outside += 1;
+            // Outside, every answer is a face's value plus the distance to the box, and every
+            // face is at least the margin (4 cm) from the closed mesh: the bound is at least
+            // the distance to the box, which is what lets a far wall be skipped.
+            assert!(bound >= out, "at {p}: bound {bound}, {out} m outside the box");
+        } else if out == 0.0 {
+            assert_eq!(bound, f32::NEG_INFINITY);
+        }
+    }
+    assert!(outside > 10_000, "{outside} points far out");
 }
 
 fn bunny() -> Option<TriMesh> {

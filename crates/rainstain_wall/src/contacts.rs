@@ -219,18 +219,74 @@ pub fn wall_acceleration(
     });
 }
 
+/// Calls `visit(index, distance, normal)`, in index order, for every wall of `sdfs` at `p`
+/// that may be the nearest or closer than `reach` metres; the others are not looked up.
+///
+/// The wall with the smallest [`SignedDistance::distance_lower_bound`] is looked up first;
+/// a wall whose bound is above the nearest distance found so far and not below `reach` can
+/// be neither, so it is skipped. The visited walls and their answers are the same as
+/// without the skipping, so every result built from them is, bit for bit. (A raindrop over
+/// the ground is far outside the facade's SDF box and a film on the facade far above the
+/// ground's: in the default scene this halves the lookups, the largest single cost of its
+/// wall stages.)
+#[inline]
+pub fn for_each_candidate_wall(
+    sdfs: &[SharedSdf],
+    p: Vec3,
+    reach: f32,
+    mut visit: impl FnMut(usize, f32, Vec3),
+) {
+    if let [only] = sdfs {
+        let (d, n) = only.distance_and_normal(p);
+        visit(0, d, n);
+        return;
+    }
+    // The bounds are a few flops each (a box distance): taken again below, not stored.
+    let mut first = (0, f32::INFINITY);
+    for (w, sdf) in sdfs.iter().enumerate() {
+        let b = sdf.distance_lower_bound(p);
+        if b < first.1 {
+            first = (w, b);
+        }
+    }
+    let Some(sdf) = sdfs.get(first.0) else {
+        return;
+    };
+    let looked_up = sdf.distance_and_normal(p);
+    // NaN never lowers the nearest distance, so it skips nothing.
+    let mut nearest = if looked_up.0 < f32::INFINITY {
+        looked_up.0
+    } else {
+        f32::INFINITY
+    };
+    for (w, sdf) in sdfs.iter().enumerate() {
+        if w == first.0 {
+            visit(w, looked_up.0, looked_up.1);
+            continue;
+        }
+        let b = sdf.distance_lower_bound(p);
+        if b > nearest && b >= reach {
+            continue;
+        }
+        let (d, n) = sdf.distance_and_normal(p);
+        if d < nearest {
+            nearest = d;
+        }
+        visit(w, d, n);
+    }
+}
+
 /// The nearest of `sdfs` at `p`: `(index, distance, normal)`; the first wins a tie.
 /// `(NO_WALL, ∞, +Y)` when there are none.
 #[inline]
 pub fn nearest_wall(sdfs: &[SharedSdf], p: Vec3) -> (u32, f32, Vec3) {
     let mut best = (NO_WALL, f32::INFINITY, Vec3::Y);
-    for (w, sdf) in sdfs.iter().enumerate() {
-        let (d, n) = sdf.distance_and_normal(p);
+    for_each_candidate_wall(sdfs, p, f32::NEG_INFINITY, |w, d, n| {
         // NaN distances (a broken SDF) never win.
         if d < best.1 {
             best = (w as u32, d, n);
         }
-    }
+    });
     best
 }
 
@@ -250,8 +306,7 @@ fn slot_contacts(
 ) -> (u32, f32, Vec3) {
     let first = near.len();
     let mut best = (NO_WALL, f32::INFINITY, Vec3::Y);
-    for (w, sdf) in sdfs.iter().enumerate() {
-        let (d, n) = sdf.distance_and_normal(p);
+    for_each_candidate_wall(sdfs, p, h, |w, d, n| {
         if d < best.1 {
             best = (w as u32, d, n);
         }
@@ -262,7 +317,7 @@ fn slot_contacts(
                 normal: n.into(),
             });
         }
-    }
+    });
     // A stable sort: equal distances keep the query order.
     near[first..].sort_by(|a, b| a.distance_m.total_cmp(&b.distance_m));
     best
@@ -324,6 +379,71 @@ mod tests {
     use super::*;
     use rainstain_mesh::Plane;
     use rainstain_sph::testing::{run_system, world_with_particles};
+
+    /// The skipping in `for_each_candidate_wall` changes no answer: the nearest wall and the
+    /// walls within h, against every wall looked up, around a wall standing on a slab (the
+    /// default scene's layout), a plane (no bound) and a wall far away.
+    #[test]
+    fn skipped_walls_change_no_nearest_wall_and_no_contact() {
+        use rainstain_mesh::{SdfGrid, SdfSettings, SparseSdf, box_mesh};
+        let sparse = |lo: Vec3, hi: Vec3| -> SharedSdf {
+            let s = SdfSettings {
+                cell_m: Some(0.02),
+                margin_m: 0.08,
+                ..Default::default()
+            };
+            let grid = SdfGrid::build(&box_mesh(lo, hi), &s).unwrap();
+            Arc::new(SparseSdf::from_grid(&grid, 0.08))
+        };
+        let sdfs: Vec<SharedSdf> = vec![
+            sparse(Vec3::new(-1.0, -0.1, -1.0), Vec3::new(1.0, 0.0, 1.0)),
+            sparse(Vec3::new(-0.5, 0.0, -0.2), Vec3::new(0.5, 1.5, 0.0)),
+            Arc::new(Plane::through(Vec3::new(0.0, 0.0, 1.2), -Vec3::Z)),
+            sparse(Vec3::new(5.0, 0.0, 5.0), Vec3::new(5.5, 0.5, 5.5)),
+        ];
+        let h = 0.04;
+        let mut seed = 1u64;
+        let mut r = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let mut skipped = 0;
+        for _ in 0..20_000 {
+            let p = Vec3::new(3.0 * r() - 1.5, 2.0 * r() - 0.2, 3.0 * r() - 1.5);
+            let all: Vec<(f32, Vec3)> = sdfs.iter().map(|s| s.distance_and_normal(p)).collect();
+            let mut want = (NO_WALL, f32::INFINITY, Vec3::Y);
+            for (w, &(d, n)) in all.iter().enumerate() {
+                if d < want.1 {
+                    want = (w as u32, d, n);
+                }
+            }
+            let got = nearest_wall(&sdfs, p);
+            assert_eq!(
+                (got.0, got.1.to_bits(), got.2),
+                (want.0, want.1.to_bits(), want.2),
+                "{p}"
+            );
+            let mut near = Vec::new();
+            let best = slot_contacts(&sdfs, p, h, &mut near);
+            assert_eq!((best.0, best.1.to_bits()), (want.0, want.1.to_bits()));
+            let mut want_near: Vec<(u32, f32)> = all
+                .iter()
+                .enumerate()
+                .filter(|(_, a)| a.0 < h)
+                .map(|(w, a)| (w as u32, a.0))
+                .collect();
+            want_near.sort_by(|a, b| a.1.total_cmp(&b.1));
+            let got_near: Vec<(u32, f32)> = near.iter().map(|c| (c.wall, c.distance_m)).collect();
+            assert_eq!(got_near, want_near, "{p}");
+            let mut visited = 0;
+            for_each_candidate_wall(&sdfs, p, h, |_, _, _| visited += 1);
+            skipped += sdfs.len() - visited;
+        }
+        // The far wall is always skipped, the slab or the standing wall often.
+        assert!(skipped > 25_000, "{skipped} lookups skipped");
+    }
 
     #[test]
     fn nearest_of_two_planes_per_slot() {

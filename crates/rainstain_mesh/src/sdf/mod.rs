@@ -26,6 +26,13 @@ pub use winding::WindingTree;
 pub trait SignedDistance {
     /// Signed distance (positive in the fluid) and unit normal (pointing into the fluid).
     fn distance_and_normal(&self, p: Vec3) -> (f32, Vec3);
+
+    /// A value the distance at `p` is never below, found without a lookup (`−∞` where there
+    /// is none). Lets a query over several walls skip one that cannot be the nearest.
+    #[inline]
+    fn distance_lower_bound(&self, _p: Vec3) -> f32 {
+        f32::NEG_INFINITY
+    }
 }
 
 /// A half-space wall `normal · p = offset`: fluid on the side the normal points to.

@@ -53,6 +53,11 @@ pub struct SparseSdf {
     pub band_m: f32,
     /// Bricks along each axis.
     bricks_dims: UVec3,
+    /// The smallest value a lookup can give on the node box's faces (their nodes, and the
+    /// fill of a left-out brick there): outside the box every answer is the interpolant on a
+    /// face plus the distance to it (`extend_outside`), so at least this plus the distance to
+    /// the box.
+    boundary_min: f32,
     /// Per brick (x fastest): its slot in `bricks`, or [`FAR`].
     table: Vec<u32>,
     /// Per brick: the clamped distance a left-out brick answers with, metres.
@@ -74,6 +79,7 @@ impl SparseSdf {
             dims: UVec3::ZERO,
             band_m,
             bricks_dims: UVec3::ZERO,
+            boundary_min: f32::NEG_INFINITY,
             table: Vec::new(),
             fill: Vec::new(),
             bricks: Vec::new(),
@@ -126,7 +132,31 @@ impl SparseSdf {
         }
         out.dims = dims;
         out.bricks_dims = bd;
+        // A left-out brick on a face answers with its fill there, which may be below the
+        // face's own nodes (it is the brick's least |d|).
+        let fill_on_faces = ids
+            .iter()
+            .zip(out.fill.iter().zip(&out.table))
+            .filter(|&(b, (_, &slot))| {
+                slot == FAR && (b.cmpeq(UVec3::ZERO).any() || b.cmpeq(bd - UVec3::ONE).any())
+            })
+            .map(|(_, (&f, _))| f)
+            .fold(f32::INFINITY, f32::min);
+        out.boundary_min = boundary_min(grid).min(fill_on_faces);
         out
+    }
+
+    /// See [`SignedDistance::distance_lower_bound`]: outside the node box, the smallest
+    /// value on its faces plus the distance to it, less a rounding margin; `−∞` inside.
+    #[inline]
+    pub fn distance_lower_bound(&self, p: Vec3) -> f32 {
+        let (lo, hi) = self.bounds();
+        let out = (p - p.clamp(lo, hi)).length();
+        if out > 0.0 {
+            self.boundary_min + out - ROUNDING_MARGIN_M
+        } else {
+            f32::NEG_INFINITY
+        }
     }
 
     /// Bytes held by the field's arrays.
@@ -199,9 +229,44 @@ impl SparseSdf {
     }
 }
 
+/// Slack of [`SparseSdf::distance_lower_bound`], metres: a tenth of a millimetre covers the
+/// rounding of the interpolant and of the distance to the box.
+const ROUNDING_MARGIN_M: f32 = 1e-4;
+
+/// The smallest node value on the six faces of `grid`'s node box (`−∞` for an empty grid or
+/// a NaN node).
+fn boundary_min(grid: &SdfGrid) -> f32 {
+    let d = grid.dims;
+    if d.min_element() < 2 || grid.values.len() != d.x as usize * d.y as usize * d.z as usize {
+        return f32::NEG_INFINITY;
+    }
+    let mut least = f32::INFINITY;
+    let mut nan = false;
+    let mut see = |i: u32, j: u32, k: u32| {
+        let v = grid.node(i, j, k);
+        nan |= v.is_nan();
+        least = least.min(v);
+    };
+    for k in [0, d.z - 1] {
+        (0..d.y).for_each(|j| (0..d.x).for_each(|i| see(i, j, k)));
+    }
+    for j in [0, d.y - 1] {
+        (0..d.z).for_each(|k| (0..d.x).for_each(|i| see(i, j, k)));
+    }
+    for i in [0, d.x - 1] {
+        (0..d.z).for_each(|k| (0..d.y).for_each(|j| see(i, j, k)));
+    }
+    if nan { f32::NEG_INFINITY } else { least }
+}
+
 impl SignedDistance for SparseSdf {
     #[inline]
     fn distance_and_normal(&self, p: Vec3) -> (f32, Vec3) {
         SparseSdf::distance_and_normal(self, p)
+    }
+
+    #[inline]
+    fn distance_lower_bound(&self, p: Vec3) -> f32 {
+        SparseSdf::distance_lower_bound(self, p)
     }
 }
