@@ -313,14 +313,14 @@ fn drive(
     if matches!(stop, Stop::Interrupted) {
         checkpoint_dir = Some(book.checkpoint(world, &plan)?);
     }
-    finish(world, &plan, &book, stop, checkpoint_dir, resume.from_step)
+    finish(world, &plan, book, stop, checkpoint_dir, resume.from_step)
 }
 
 /// After the loop: `stats.json` and (unless the simulation failed) the end outputs.
 fn finish(
     world: &mut World,
     plan: &OutputPlan,
-    book: &Bookkeeping,
+    mut book: Bookkeeping,
     stop: Stop,
     checkpoint_dir: Option<PathBuf>,
     resumed_from_step: Option<u64>,
@@ -345,6 +345,9 @@ fn finish(
             end: &end,
         },
     );
+    // The start copy of every store has served the stats: free it before the end outputs
+    // bake and render (the default scene's stores are 275 MB a copy).
+    drop(book.after_first.take());
     let write = plan.scene.outputs.stats;
     if let Stop::Failed(e) = stop {
         if write {

@@ -57,6 +57,7 @@ mod record;
 pub use dry::{Dried, dry_all_water};
 pub use record::{EventKindDirt, EventStats, event_record};
 
+use std::borrow::Cow;
 use std::collections::BTreeMap;
 
 use bevy_ecs::prelude::*;
@@ -100,19 +101,22 @@ pub fn event_end_s(scene: &Scene, event: u32) -> f64 {
 }
 
 /// The volumes the current event started from: `first` (the run's state after its first step)
-/// in the first event, the book's in later ones, with the names and meshes of `now`.
-pub fn event_start(
+/// in the first event, borrowed (the default scene's stores are 275 MB a copy); the book's in
+/// later ones, with the names and meshes of `now`.
+pub fn event_start<'a>(
     book: &WeatherBook,
-    first: &[ObjectVolume],
+    first: &'a [ObjectVolume],
     now: &[ObjectVolume],
-) -> Vec<ObjectVolume> {
+) -> Cow<'a, [ObjectVolume]> {
     if book.start_volumes.is_empty() {
-        return first.to_vec();
+        return Cow::Borrowed(first);
     }
-    now.iter()
-        .zip(&book.start_volumes)
-        .map(|((name, mesh, _), v)| (name.clone(), mesh.clone(), v.clone()))
-        .collect()
+    Cow::Owned(
+        now.iter()
+            .zip(&book.start_volumes)
+            .map(|((name, mesh, _), v)| (name.clone(), mesh.clone(), v.clone()))
+            .collect(),
+    )
 }
 
 /// Whether the current event of `world` is over and another follows (the run loop then
