@@ -98,10 +98,11 @@ pub enum Evaporation {
     /// Water never evaporates (it only leaves through the domain boundary).
     #[default]
     Off,
-    /// A particle is removed this many seconds after it first touched an object or the
-    /// ground, seconds, > 0.
+    /// A particle that rests on an object or the ground (touching it, slower than 0.05 m/s)
+    /// this many seconds without a break is removed, seconds, > 0. Water that lands on
+    /// standing water touches no surface, so a puddle dries from the bottom layer up.
     LifetimeS(f32),
-    /// A particle touching an object or the ground evaporates with this probability per second,
-    /// 1/s, > 0.
+    /// The same with a rest of 1 / this many seconds, 1/s, > 0 (not a random draw: every
+    /// particle resting that long evaporates).
     RatePerS(f32),
 }
