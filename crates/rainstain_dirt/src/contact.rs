@@ -8,8 +8,8 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::surface::surface_point_from;
-use rainstain_wall::contacts::{SharedSdf, for_each_candidate_wall};
 use crate::volume::DirtVolume;
+use rainstain_wall::contacts::{SharedSdf, for_each_candidate_wall};
 
 /// How contact with a wall is decided, and when a touching particle rests.
 #[derive(Resource, Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

@@ -37,7 +37,10 @@ fn agree(dense: &SdfGrid, sparse: &SparseSdf, what: &str) -> usize {
         let (d, n) = dense.distance_and_normal(p);
         let (s, m) = sparse.distance_and_normal(p);
         let bound = sparse.distance_lower_bound(p);
-        assert!(bound <= s, "{what} at {p}: lower bound {bound} above the distance {s}");
+        assert!(
+            bound <= s,
+            "{what} at {p}: lower bound {bound} above the distance {s}"
+        );
         if d.abs() < sparse.band_m {
             in_band += 1;
             assert_eq!(
@@ -114,14 +117,20 @@ fn the_lower_bound_is_below_the_distance_and_close_to_it_far_out() {
     for p in points(lo - far, hi + far, 100_000) {
         let (d, _) = sparse.distance_and_normal(p);
         let bound = sparse.distance_lower_bound(p);
-        assert!(bound <= d, "at {p}: lower bound {bound} above the distance {d}");
+        assert!(
+            bound <= d,
+            "at {p}: lower bound {bound} above the distance {d}"
+        );
         let out = (p - p.clamp(lo, hi)).length();
         if out > 0.5 {
             outside += 1;
             // Outside, every answer is a face's value plus the distance to the box, and every
             // face is at least the margin (4 cm) from the closed mesh: the bound is at least
             // the distance to the box, which is what lets a far wall be skipped.
-            assert!(bound >= out, "at {p}: bound {bound}, {out} m outside the box");
+            assert!(
+                bound >= out,
+                "at {p}: bound {bound}, {out} m outside the box"
+            );
         } else if out == 0.0 {
             assert_eq!(bound, f32::NEG_INFINITY);
         }
