@@ -18,7 +18,7 @@
 
 use glam::{Vec2, Vec3};
 use rainstain_dirt::{DirtVolume, StreakFigure, grid_figure};
-use rainstain_mesh::TriMesh;
+use rainstain_mesh::{TriMesh, ray_triangle};
 
 /// Faces whose normal's vertical share |n·y| is at least this are left out: flatter than 45°.
 pub const MAX_UP: f32 = 0.7;
@@ -311,7 +311,7 @@ impl RowIndex {
         let mut best: Option<(f32, Vec3)> = None;
         for &t in &self.slabs[s as usize] {
             let [p0, p1, p2] = mesh.triangle(t as usize);
-            let Some(hit) = ray_triangle(o, d, p0, p1, p2) else {
+            let Some(hit) = ray_triangle(o, d, &[p0, p1, p2]).filter(|&t| t > 0.0) else {
                 continue;
             };
             if best.is_none_or(|b| hit > b.0) {
@@ -320,29 +320,6 @@ impl RowIndex {
         }
         best
     }
-}
-
-/// Möller–Trumbore: the ray parameter t > 0 where `o + t d` meets the triangle, if it does.
-fn ray_triangle(o: Vec3, d: Vec3, p0: Vec3, p1: Vec3, p2: Vec3) -> Option<f32> {
-    let (e1, e2) = (p1 - p0, p2 - p0);
-    let h = d.cross(e2);
-    let a = e1.dot(h);
-    if a.abs() < 1e-12 {
-        return None;
-    }
-    let f = 1.0 / a;
-    let s = o - p0;
-    let u = f * s.dot(h);
-    if !(0.0..=1.0).contains(&u) {
-        return None;
-    }
-    let q = s.cross(e1);
-    let v = f * d.dot(q);
-    if v < 0.0 || u + v > 1.0 {
-        return None;
-    }
-    let t = f * e2.dot(q);
-    (t > 0.0).then_some(t)
 }
 
 #[cfg(test)]

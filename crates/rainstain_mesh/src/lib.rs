@@ -36,7 +36,7 @@ pub use loader::{LoadReport, LoadSettings, load_obj, load_obj_bytes};
 pub use sdf::{
     BoxInterior, MAX_AXIS_NODES, MAX_TOTAL_NODES, Plane, SdfError, SdfGrid, SdfSettings, SdfUnion,
     SignedDistance, SparseSdf, ThinPart, WindingTree, point_segment_dist2, point_triangle_dist2,
-    thinnest_part,
+    ray_triangle, thinnest_part,
 };
 pub use shapes::{box_mesh, ground_slab, incline, uv_sphere};
 pub use transform::MeshTransform;

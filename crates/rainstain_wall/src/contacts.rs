@@ -253,12 +253,8 @@ pub fn for_each_candidate_wall(
         return;
     };
     let looked_up = sdf.distance_and_normal(p);
-    // NaN never lowers the nearest distance, so it skips nothing.
-    let mut nearest = if looked_up.0 < f32::INFINITY {
-        looked_up.0
-    } else {
-        f32::INFINITY
-    };
+    // `min` ignores a NaN: a broken answer lowers nothing, so it skips nothing.
+    let mut nearest = f32::INFINITY.min(looked_up.0);
     for (w, sdf) in sdfs.iter().enumerate() {
         if w == first.0 {
             visit(w, looked_up.0, looked_up.1);

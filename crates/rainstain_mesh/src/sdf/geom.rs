@@ -78,3 +78,26 @@ fn segment_dist2(p: Vec3, a: Vec3, b: Vec3) -> f32 {
 pub fn point_segment_dist2(p: Vec3, a: Vec3, b: Vec3) -> f32 {
     segment_dist2(p, a, b)
 }
+
+/// Möller-Trumbore: the ray parameter `s` (of either sign) where `o + s d` meets triangle
+/// `t`, if it does.
+pub fn ray_triangle(o: Vec3, d: Vec3, t: &[Vec3; 3]) -> Option<f32> {
+    let (e1, e2) = (t[1] - t[0], t[2] - t[0]);
+    let p = d.cross(e2);
+    let det = e1.dot(p);
+    if det.abs() < 1e-12 {
+        return None;
+    }
+    let inv = 1.0 / det;
+    let s = o - t[0];
+    let u = s.dot(p) * inv;
+    if !(0.0..=1.0).contains(&u) {
+        return None;
+    }
+    let q = s.cross(e1);
+    let v = d.dot(q) * inv;
+    if v < 0.0 || u + v > 1.0 {
+        return None;
+    }
+    Some(e2.dot(q) * inv)
+}

@@ -16,7 +16,7 @@ mod winding;
 use glam::Vec3;
 
 pub use build::{MAX_AXIS_NODES, MAX_TOTAL_NODES, SdfError, SdfSettings};
-pub use geom::{point_segment_dist2, point_triangle_dist2};
+pub use geom::{point_segment_dist2, point_triangle_dist2, ray_triangle};
 pub use grid::SdfGrid;
 pub use sparse::SparseSdf;
 pub use thin::{ThinPart, thinnest_part};

@@ -5,6 +5,7 @@ use std::collections::HashMap;
 
 use glam::{IVec3, Vec3};
 
+use super::geom::ray_triangle;
 use super::winding::WindingTree;
 
 /// What a ray from a surface point into the solid found.
@@ -123,26 +124,4 @@ impl<'a> ThicknessProbe<'a> {
             .find(|&s| !self.inside(c + (s + eps) * dir))
             .map_or(Thickness::Thick, Thickness::Thin)
     }
-}
-
-/// Möller-Trumbore: the ray parameter where `o + s d` meets triangle `t`, if it does.
-fn ray_triangle(o: Vec3, d: Vec3, t: &[Vec3; 3]) -> Option<f32> {
-    let (e1, e2) = (t[1] - t[0], t[2] - t[0]);
-    let p = d.cross(e2);
-    let det = e1.dot(p);
-    if det.abs() < 1e-12 {
-        return None;
-    }
-    let inv = 1.0 / det;
-    let s = o - t[0];
-    let u = s.dot(p) * inv;
-    if !(0.0..=1.0).contains(&u) {
-        return None;
-    }
-    let q = s.cross(e1);
-    let v = d.dot(q) * inv;
-    if v < 0.0 || u + v > 1.0 {
-        return None;
-    }
-    Some(e2.dot(q) * inv)
 }
