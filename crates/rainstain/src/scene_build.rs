@@ -7,13 +7,14 @@ use bevy_app::{App, PluginGroup};
 use glam::{Affine3A, Vec2, Vec3};
 use rainstain_dirt::{DirtPlugin, DirtVolumeSettings, Evaporation};
 use rainstain_mesh::{
-    FacadeParams, LoadSettings, MeshTransform, TriMesh, box_mesh, facade, ground_slab, incline,
-    load_obj, uv_sphere,
+    BoxSdf, FacadeParams, LoadSettings, MeshTransform, TriMesh, box_mesh, facade, ground_slab,
+    incline, load_obj, uv_sphere,
 };
 use rainstain_scene::{BoundaryMethod, Eos, Scene, Shape, TimeStep};
 use rainstain_sph::{
     DomainBox, EquationOfState, ParticleLimit, SphParams, SphPlugin, TimeStepMode,
 };
+use rainstain_wall::contacts::SharedSdf;
 use rainstain_wall::{Wall, WallParams, WallPlugin, WallWeightsPlugin};
 
 pub use crate::build_error::BuildError;
@@ -146,7 +147,7 @@ pub fn build_app_with(scene: &Scene, registry: &Registry) -> Result<App, BuildEr
     let domain = DomainBox::open(Vec3::from(scene.domain.min), Vec3::from(scene.domain.max));
     let meshes = object_meshes(scene)?;
     check_inside_domain(&meshes, &domain)?;
-    let (walls, _sdf_cell) = build_walls(scene, meshes, &domain, params.support_radius_m)?;
+    let walls = build_walls(scene, meshes, &domain, params.support_radius_m)?;
 
     let mut app = App::new();
     app.insert_resource(params.clone());
@@ -250,22 +251,24 @@ fn add_plugins(app: &mut App, scene: &Scene, registry: &Registry) -> Result<(), 
     Ok(())
 }
 
-/// One wall per object (its SDF at the scene's resolution, see [`wall_sdf`]) and the ground
-/// slab, with the finest SDF cell, metres.
+/// One wall per object and the ground slab. A mesh that is a box's surface (Box objects, the
+/// ground slab, the incline, a box from a file) gets the box's exact field ([`BoxSdf`]); any
+/// other its SDF at the scene's resolution (see [`wall_sdf`]).
 fn build_walls(
     scene: &Scene,
     meshes: Vec<TriMesh>,
     domain: &DomainBox,
     h: f32,
-) -> Result<(Vec<Wall>, f32), BuildError> {
-    let mut sdf_cell = f32::INFINITY;
+) -> Result<Vec<Wall>, BuildError> {
     let mut walls = Vec::new();
     let mut add = |name: String, field: &str, mesh: TriMesh| -> Result<(), BuildError> {
-        let built = wall_sdf(scene, &mesh, field, h)?;
-        sdf_cell = sdf_cell.min(built.sdf.cell_m);
+        let sdf: SharedSdf = match BoxSdf::from_mesh(&mesh) {
+            Some(b) => Arc::new(b),
+            None => Arc::new(wall_sdf(scene, &mesh, field, h)?.sdf),
+        };
         walls.push(Wall {
             name,
-            sdf: Arc::new(built.sdf),
+            sdf,
             mesh: Some(Arc::new(mesh)),
         });
         Ok(())
@@ -285,7 +288,7 @@ fn build_walls(
         );
         add("ground".into(), "ground", slab)?;
     }
-    Ok((walls, sdf_cell))
+    Ok(walls)
 }
 
 /// The facade generator's parameters for a scene's `Facade` shape (also what tools that find

@@ -1,6 +1,7 @@
 //! Each wall's SDF at the scene's resolution: the node spacing from the particle spacing (or
 //! the explicit `resolution.sdf_nodes`), refined where a part is thinner than two nodes,
-//! stored as a narrow-band [`SparseSdf`].
+//! stored as a narrow-band [`SparseSdf`]. (A mesh that is a box takes the box's exact field,
+//! [`BoxSdf`](rainstain_mesh::BoxSdf), instead: see `scene_build`.)
 //!
 //! Thin parts: with the spacing from `sdf_spacing_fraction` (the default), an object whose
 //! thinnest part spans fewer than two nodes gets nodes half that part's thickness apart (the

@@ -18,7 +18,7 @@
 //!
 //! OBJ files: [`load_obj`] with [`LoadSettings`] (merge objects, [`MeshTransform`],
 //! fit into a box). Shapes: [`box_mesh`], [`uv_sphere`], [`ground_slab`], [`incline`],
-//! [`facade`] (one solid from boxes, [`BoxSolid`]). Walls: [`Plane`], [`BoxInterior`], [`SdfUnion`], all [`SignedDistance`].
+//! [`facade`] (one solid from boxes, [`BoxSolid`]). Walls: [`Plane`], [`BoxInterior`], [`BoxSdf`], [`SdfUnion`], all [`SignedDistance`].
 
 mod box_solid;
 mod error;
@@ -34,9 +34,9 @@ pub use error::MeshError;
 pub use facade::{FacadeParams, facade, facade_layout};
 pub use loader::{LoadReport, LoadSettings, load_obj, load_obj_bytes};
 pub use sdf::{
-    BoxInterior, MAX_AXIS_NODES, MAX_TOTAL_NODES, Plane, SdfError, SdfGrid, SdfSettings, SdfUnion,
-    SignedDistance, SparseSdf, ThinPart, WindingTree, point_segment_dist2, point_triangle_dist2,
-    ray_triangle, thinnest_part,
+    BoxInterior, BoxSdf, MAX_AXIS_NODES, MAX_TOTAL_NODES, Plane, SdfError, SdfGrid, SdfSettings,
+    SdfUnion, SignedDistance, SparseSdf, ThinPart, WindingTree, point_segment_dist2,
+    point_triangle_dist2, ray_triangle, thinnest_part,
 };
 pub use shapes::{box_mesh, ground_slab, incline, uv_sphere};
 pub use transform::MeshTransform;

@@ -1,10 +1,11 @@
 //! Signed distances: the sampled [`SdfGrid`] built from meshes and its narrow-band
-//! [`SparseSdf`], analytic walls, unions.
+//! [`SparseSdf`], analytic walls ([`BoxSdf`], [`Plane`], [`BoxInterior`]), unions.
 //!
 //! Convention everywhere: distance is positive in the fluid (outside solids, inside the
 //! domain box), negative in solids, metres; the normal is the unit gradient, pointing into
 //! the fluid.
 
+mod box_sdf;
 mod build;
 mod geom;
 mod grid;
@@ -15,6 +16,7 @@ mod winding;
 
 use glam::Vec3;
 
+pub use box_sdf::BoxSdf;
 pub use build::{MAX_AXIS_NODES, MAX_TOTAL_NODES, SdfError, SdfSettings};
 pub use geom::{point_segment_dist2, point_triangle_dist2, ray_triangle};
 pub use grid::SdfGrid;
