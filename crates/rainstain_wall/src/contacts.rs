@@ -241,10 +241,17 @@ pub fn for_each_candidate_wall(
         visit(0, d, n);
         return;
     }
-    // The bounds are a few flops each (a box distance): taken again below, not stored.
+    // The bounds of the first walls are kept for the second pass (a bound costs about as
+    // much as a box wall's lookup, so taking it twice doubled the box walls' cost); past
+    // `KEPT` walls they are taken again.
+    const KEPT: usize = 16;
+    let mut bounds = [0.0f32; KEPT];
     let mut first = (0, f32::INFINITY);
     for (w, sdf) in sdfs.iter().enumerate() {
         let b = sdf.distance_lower_bound(p);
+        if let Some(kept) = bounds.get_mut(w) {
+            *kept = b;
+        }
         if b < first.1 {
             first = (w, b);
         }
@@ -260,7 +267,10 @@ pub fn for_each_candidate_wall(
             visit(w, looked_up.0, looked_up.1);
             continue;
         }
-        let b = sdf.distance_lower_bound(p);
+        let b = match bounds.get(w) {
+            Some(&kept) => kept,
+            None => sdf.distance_lower_bound(p),
+        };
         if b > nearest && b >= reach {
             continue;
         }
