@@ -15,6 +15,15 @@
 //! single events, so "random splashes average out" fails. (Before, with pickup 100/m and
 //! v_d 0.1 m/s, on branch `events` at 753f4f5: 8.94, 2.20, 7.49, the mean falling every event
 //! and the events anti-correlated, -0.11 and -0.89.)
+//!
+//! Re-run 2026-12-22 (one run each, machine loaded): on main at 243758f the figure is 13.22
+//! after one event (72 mm along), 9.49 after two, 7.64 after three (40 mm), the events'
+//! patterns correlate 0.258 (1-2) and -0.033 (2-3), 1+2 against 3 -0.085: they no longer share
+//! a pattern. With the wall and sill exact box walls (8dabc1d, same physics otherwise): 12.42
+//! (89 mm), 0.78, 0.54 (3.4 mm: spots of dried water dominate after the dry spells), the
+//! patterns 0.070 and 0.345, 1+2 against 3 0.341. A straight, level sill gives its water no
+//! preferred place to run off, so each event's drips fall where its own rain put them; real
+//! sills have low points and ends that collect the water every time, which this sill lacks.
 
 use rainstain::dirt::{DirtLedger, DirtVolume, FaceWindow, INSOLUBLE, StreakFigure};
 use rainstain::run::object_volumes;
