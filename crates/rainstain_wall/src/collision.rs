@@ -107,6 +107,26 @@ fn collide(
     (outcome, d >= 0.0 || !d.is_finite())
 }
 
+/// How much faster than the path a wall field may change, at most: √3, that of a trilinear
+/// interpolant whose nodes differ by at most their spacing along each axis (a sampled distance);
+/// an exact distance changes no faster than the path (1).
+const FIELD_SLOPE_MAX: f32 = 1.75;
+
+/// True when a particle that was `start_m` from the nearest wall when the contacts were taken,
+/// and is `moved_m` from that point now, after a step of `v dt` = `step_m`, can be neither
+/// within `skin_m` of a wall nor have gone through one: the nearest distance now is at least
+/// `start_m − FIELD_SLOPE_MAX · moved_m`, and the leak check passes every path shorter than
+/// its start distance (see [`leak_back_point`]). `moved_m` is measured, not taken as `step_m`,
+/// so a system that moves particles between the two stages cannot make a particle skip.
+#[inline]
+fn clear_of_walls(start_m: f32, moved_m: f32, step_m: f32, skin_m: f32) -> bool {
+    start_m.is_finite()
+        && moved_m.is_finite()
+        && step_m.is_finite()
+        && start_m - FIELD_SLOPE_MAX * moved_m >= skin_m
+        && start_m > 1.02 * step_m
+}
+
 /// Puts every particle whose step went through a wall back before it, and every particle that
 /// ended the motion inside (or within the skin of) a wall back out.
 pub fn resolve_wall_collisions(
@@ -139,6 +159,11 @@ pub fn resolve_wall_collisions(
         .as_deref()
         .map(|c| c.distance_m.as_slice())
         .filter(|d| d.len() == a.position.len());
+    // And where the slots were then.
+    let start_x = contacts
+        .as_deref()
+        .map(|c| c.position.as_slice())
+        .filter(|x| x.len() == a.position.len());
     // Integer counts: order-independent sums, so the result does not depend on threads.
     let (inside, skinned, unresolved, through) = a
         .position
@@ -147,6 +172,13 @@ pub fn resolve_wall_collisions(
         .enumerate()
         .with_min_len(1024)
         .map(|(i, (x, v))| {
+            // Started farther from every wall than this step can bring it within the skin:
+            // nothing to check or push (the lookups below would say so, at a cost).
+            if let (Some(d), Some(x_start)) = (start_d, start_x)
+                && clear_of_walls(d[i], x.distance(x_start[i]), (*v * dt).length(), skin)
+            {
+                return (0, 0, 0, 0);
+            }
             let (_, d1, n1) = nearest_wall(&sdfs, Vec3::from(*x));
             let x0 = *x - *v * dt;
             let d0 = match start_d {
@@ -197,6 +229,19 @@ mod tests {
     use crate::testing::world_on_floor;
     use rainstain_mesh::{Plane, box_mesh};
     use rainstain_sph::testing::run_system;
+
+    #[test]
+    fn only_particles_that_cannot_reach_a_wall_skip_the_collision() {
+        // 10 cm from the nearest wall, a skin of 2.5 mm, steps of 1 cm.
+        assert!(clear_of_walls(0.1, 0.01, 0.01, 0.0025));
+        // Moved (by any system) farther than the field can change over the gap: checked.
+        assert!(!clear_of_walls(0.1, 0.06, 0.01, 0.0025));
+        // A step longer than the start distance: the leak check must see it.
+        assert!(!clear_of_walls(0.01, 0.0, 0.02, 0.0));
+        // No wall found at the start, or a broken number: checked.
+        assert!(!clear_of_walls(f32::INFINITY, 0.0, 0.0, 0.0));
+        assert!(!clear_of_walls(0.1, f32::NAN, 0.01, 0.0025));
+    }
 
     #[test]
     fn a_particle_inside_the_floor_is_put_back_and_stops_sinking() {

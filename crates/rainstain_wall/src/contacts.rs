@@ -82,6 +82,9 @@ pub struct WallContacts {
     pub walls: Vec<Entity>,
     /// The support radius h these contacts were computed with, metres.
     pub support_radius_m: f32,
+    /// Where each slot was when these contacts were computed, metres: the collision skips a
+    /// particle that has not moved far enough since to reach a wall.
+    pub position: Vec<Vec3A>,
 }
 
 impl WallContacts {
@@ -342,6 +345,8 @@ pub fn compute_wall_contacts(
     let c = &mut *contacts;
     c.walls = entities;
     c.support_radius_m = h;
+    c.position.clear();
+    c.position.extend_from_slice(&arrays.position);
     c.distance_m.resize(n, f32::INFINITY);
     c.normal.resize(n, Vec3A::Y);
     c.nearest.resize(n, NO_WALL);
