@@ -74,7 +74,7 @@ pub use evaporation::{Evaporation, evaporate_resting};
 pub use footprint::{Footprint, VoxelFootprint};
 pub use kinds::{DirtKind, DirtKinds, INSOLUBLE, MAX_DIRT_KINDS, SOLUBLE};
 pub use ledger::{ConservationError, DirtLedger, KindLedger, update_ledger};
-pub use mesh_samples::{SurfaceSample, surface_samples};
+pub use mesh_samples::{ExposedSurface, ExposedSurfaces, SurfaceSample, surface_samples};
 pub use plugin::{
     DirtPlugin, DirtSet, DirtVolumeSettings, SurfaceAreaSplatted, attach_volumes,
     dirt_stage_needed, insert_missing_components, register_kind, splat_surface_areas,

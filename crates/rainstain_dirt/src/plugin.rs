@@ -16,7 +16,7 @@ use crate::contact_footprints::{ContactFootprints, resolve_contact_footprints};
 use crate::evaporation::{Evaporation, evaporate_resting};
 use crate::kinds::{DirtKind, DirtKinds};
 use crate::ledger::{DirtLedger, update_ledger};
-use crate::mesh_samples::surface_samples;
+use crate::mesh_samples::ExposedSurfaces;
 use crate::removal::book_removed_particles;
 use crate::surface::surface_point;
 use crate::volume::DirtVolume;
@@ -61,6 +61,7 @@ impl Plugin for DirtPlugin {
             .init_resource::<DirtLedger>()
             .init_resource::<DirtContacts>()
             .init_resource::<ContactFootprints>()
+            .init_resource::<ExposedSurfaces>()
             .init_resource::<ContactParams>()
             .init_resource::<Evaporation>()
             .init_resource::<DirtVolumeSettings>();
@@ -199,12 +200,13 @@ pub struct SurfaceAreaSplatted;
 pub fn splat_surface_areas(
     mut commands: Commands,
     mut volumes: Query<(Entity, &Wall, &mut DirtVolume), Without<SurfaceAreaSplatted>>,
+    mut exposed: ResMut<ExposedSurfaces>,
 ) {
     for (e, wall, mut volume) in &mut volumes {
         match &wall.mesh {
             Some(mesh) => {
-                let samples = surface_samples(mesh, volume.voxel_size_m);
-                volume.splat_surface_area(samples.into_iter().map(|s| (s.point, s.area_m2)));
+                let surface = exposed.get_or_make(e, mesh, volume.voxel_size_m);
+                volume.splat_exposed_surface(&surface);
             }
             None => {
                 let s = volume.voxel_size_m;

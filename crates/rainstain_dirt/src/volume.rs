@@ -6,6 +6,7 @@ use glam::{UVec3, Vec3};
 use crate::brick_sums::BrickSums;
 use crate::bricks::Bricks;
 pub use crate::bricks::{BRICK, BRICK_VOXELS};
+use crate::mesh_samples::ExposedSurface;
 
 /// One named dirt kind stored in a volume (for example `"insoluble"` or `"soluble"`).
 #[derive(Clone, Debug, PartialEq)]
@@ -460,6 +461,17 @@ impl DirtVolume {
             .into_iter()
             .map(|(p, area)| self.deposit_at(a, p, area))
             .sum()
+    }
+
+    /// [`splat_surface_area`](Self::splat_surface_area) of a mesh's exposed samples, streamed
+    /// (the facade has about ten million; they are not collected).
+    pub fn splat_exposed_surface(&mut self, surface: &ExposedSurface) -> f64 {
+        let a = self.ensure_channel(AREA_CHANNEL);
+        self.channels[a].amount_kg.fill(0.0);
+        self.sums.mark_all(a);
+        let mut total = 0.0;
+        surface.for_each_sample(|s| total += self.deposit_at(a, s.point, s.area_m2));
+        total
     }
 
     /// Surface density of `channel` at the surface point `point`, kg/m²: the stencil's dirt

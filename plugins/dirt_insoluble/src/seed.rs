@@ -2,7 +2,7 @@
 
 use bevy_ecs::prelude::*;
 use rainstain_dirt::{
-    DirtKinds, DirtLedger, DirtVolume, INSOLUBLE, surface_point, surface_samples,
+    DirtKinds, DirtLedger, DirtVolume, ExposedSurface, ExposedSurfaces, INSOLUBLE, surface_point,
 };
 use rainstain_mesh::{SignedDistance, TriMesh};
 use rainstain_wall::Wall;
@@ -23,13 +23,25 @@ pub fn seed_from_mesh(
     mesh: &TriMesh,
     params: &InsolubleParams,
 ) -> f64 {
+    let surface = ExposedSurface::new(mesh, volume.voxel_size_m);
+    seed_from_surface(volume, channel, &surface, params)
+}
+
+/// [`seed_from_mesh`] on a mesh's exposed surface made beforehand (the one the area channel
+/// was splatted from, [`ExposedSurfaces`]).
+pub fn seed_from_surface(
+    volume: &mut DirtVolume,
+    channel: usize,
+    surface: &ExposedSurface,
+    params: &InsolubleParams,
+) -> f64 {
     let mut total = 0.0;
-    for s in surface_samples(mesh, volume.voxel_size_m) {
+    surface.for_each_sample(|s| {
         let kg = params.density_kg_m2(s.normal) * s.area_m2;
         if kg > 0.0 && kg.is_finite() {
             total += volume.deposit_at(channel, s.point, kg);
         }
-    }
+    });
     total
 }
 
@@ -66,6 +78,7 @@ pub fn seed_insoluble(
     params: Res<InsolubleParams>,
     kinds: Res<DirtKinds>,
     mut ledger: ResMut<DirtLedger>,
+    mut exposed: Option<ResMut<ExposedSurfaces>>,
 ) {
     let Some(kind) = kinds.get(INSOLUBLE) else {
         return;
@@ -75,7 +88,13 @@ pub fn seed_insoluble(
     for (e, wall, mut volume) in list {
         let channel = volume.ensure_channel(INSOLUBLE);
         let kg = match &wall.mesh {
-            Some(mesh) => seed_from_mesh(&mut volume, channel, mesh, &params),
+            Some(mesh) => match exposed.as_deref_mut() {
+                Some(cache) => {
+                    let surface = cache.get_or_make(e, mesh, volume.voxel_size_m);
+                    seed_from_surface(&mut volume, channel, &surface, &params)
+                }
+                None => seed_from_mesh(&mut volume, channel, mesh, &params),
+            },
             None => seed_from_sdf(&mut volume, channel, &*wall.sdf, &params),
         };
         ledger.add_initial(kind, kg);
