@@ -24,6 +24,14 @@
 //! patterns 0.070 and 0.345, 1+2 against 3 0.341. A straight, level sill gives its water no
 //! preferred place to run off, so each event's drips fall where its own rain put them; real
 //! sills have low points and ends that collect the water every time, which this sill lacks.
+//!
+//! 2026-12-25, drying over two spacings (`rainstain_dirt::DRYING_FOOTPRINT_SPACINGS`; one
+//! run, machine loaded): 12.42 (89 mm), 1.15 (7.5 mm), 0.56 (3.7 mm), the patterns 0.071 and
+//! 0.362, 1+2 against 3 0.351: only the streak's length fails. 696 of the 700 particles of
+//! an event dry where they stand (the adhesion holds them on the sill, in the corner under it
+//! and on the wall below; a second more without rain did not drain them), so each dry spell
+//! prints a dark line under the sill and isolated drops, which the residual's
+//! autocorrelation then measures.
 
 use rainstain::dirt::{DirtLedger, DirtVolume, FaceWindow, INSOLUBLE, StreakFigure};
 use rainstain::run::object_volumes;

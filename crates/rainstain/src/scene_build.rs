@@ -144,6 +144,9 @@ pub fn build_app(scene: &Scene) -> Result<App, BuildError> {
 /// (as a resource) for its checkpoints.
 pub fn build_app_with(scene: &Scene, registry: &Registry) -> Result<App, BuildError> {
     let (params, wall_params) = checked_params(scene)?;
+    if let Some(w) = crate::weather::drain_warning(scene) {
+        eprintln!("warning: {w}");
+    }
     let domain = DomainBox::open(Vec3::from(scene.domain.min), Vec3::from(scene.domain.max));
     let meshes = object_meshes(scene)?;
     check_inside_domain(&meshes, &domain)?;

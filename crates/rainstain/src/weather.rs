@@ -95,6 +95,39 @@ pub struct WeatherBook {
     pub start_volumes: Vec<DirtVolume>,
 }
 
+/// A warning for a scene of several events in which some rain lasts to each event's end:
+/// the water still running when an event ends dries where it stands (spots) instead of
+/// running off first, so the dry spells print drops on the surfaces. `None` when every
+/// rain, drip line and tap stops before `duration_s`, or for one event.
+pub fn drain_warning(scene: &Scene) -> Option<String> {
+    use rainstain_scene::EmitterSection;
+    if scene.weather.events <= 1 {
+        return None;
+    }
+    let late: Vec<String> = scene
+        .emitters
+        .iter()
+        .enumerate()
+        .filter(|(_, e)| {
+            matches!(
+                e,
+                EmitterSection::Rain(_) | EmitterSection::DripLine(_) | EmitterSection::Point(_)
+            ) && e.stop_s().is_none_or(|stop| stop >= scene.duration_s)
+        })
+        .map(|(i, _)| format!("emitters.{i}"))
+        .collect();
+    (!late.is_empty()).then(|| {
+        format!(
+            "{} emit(s) until the end of each of the {} events (duration_s {} s): the water \
+             still on the surfaces when an event ends dries where it stands and leaves spots; \
+             set stop_s a second or so before duration_s to let the water run off first",
+            late.join(", "),
+            scene.weather.events,
+            scene.duration_s
+        )
+    })
+}
+
 /// When rain event `event` (0-based) of `scene` ends, seconds.
 pub fn event_end_s(scene: &Scene, event: u32) -> f64 {
     f64::from(event + 1) * f64::from(scene.duration_s)
@@ -208,4 +241,40 @@ pub fn left_domain_by_kind(ledger: &DirtLedger) -> BTreeMap<String, f64> {
         .iter()
         .map(|k| (k.name.clone(), k.left_domain_kg))
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scene(events: u32, stop: &str) -> Scene {
+        Scene::from_str(
+            &format!(
+                "(duration_s: 4.0, weather: (events: {events}),
+                  emitters: [Rain({stop}), Block(min: [0, 1, 0], max: [0.1, 1.1, 0.1])])"
+            ),
+            "drain.ron",
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn rain_to_the_end_of_several_events_is_warned_about() {
+        let w = drain_warning(&scene(3, "stop_s: 4.0")).expect("a warning");
+        assert!(w.contains("emitters.0") && !w.contains("emitters.1"), "{w}");
+        assert!(
+            drain_warning(&scene(3, "")).is_some(),
+            "no stop_s: rains to the end"
+        );
+        assert_eq!(
+            drain_warning(&scene(3, "stop_s: 3.0")),
+            None,
+            "a second to run off"
+        );
+        assert_eq!(
+            drain_warning(&scene(1, "")),
+            None,
+            "one event has no dry spell"
+        );
+    }
 }

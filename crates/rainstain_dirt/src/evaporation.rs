@@ -11,10 +11,16 @@ use crate::kinds::DirtKinds;
 use crate::ledger::DirtLedger;
 use crate::volume::DirtVolume;
 
+/// Width of what drying water leaves, in contact widths (particle spacings): a particle is
+/// the water within about a spacing of it, part of a film or a drop; its load is spread over
+/// the kernel's reach, twice the contact strip, so that a film of particles dries into an
+/// even layer (at one spacing each particle left a dot, and a drying film a lattice of dots).
+pub const DRYING_FOOTPRINT_SPACINGS: f32 = 2.0;
+
 /// When resting water evaporates. A particle resting on a dirty wall (slower than
 /// [`ContactParams::resting_speed_m_s`](crate::ContactParams)) for `lifetime_s` without a break
-/// deposits everything it carries over its footprint (a patch one spacing wide around its
-/// surface point) and is removed (counted in `ParticleCounters::removed_other`).
+/// deposits everything it carries over its footprint (a patch [`DRYING_FOOTPRINT_SPACINGS`]
+/// spacings wide around its surface point) and is removed (counted in `ParticleCounters::removed_other`).
 #[derive(Resource, Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Evaporation {
     /// Off: particles never evaporate (they still rest and count resting time).
@@ -57,7 +63,11 @@ pub fn evaporate_resting(
         let Ok(mut volume) = volumes.get_mut(c.wall) else {
             continue;
         };
-        let footprint = Footprint::at(c.surface_point, c.normal, contacts.footprint_width_m);
+        let footprint = Footprint::at(
+            c.surface_point,
+            c.normal,
+            DRYING_FOOTPRINT_SPACINGS * contacts.footprint_width_m,
+        );
         for (kind, name) in kinds.iter() {
             let kg = dirt.take_all(kind);
             if kg == 0.0 {
@@ -141,6 +151,46 @@ mod tests {
         assert!(
             touched >= 16 && biggest < 0.2e-6,
             "{touched} voxels, largest {biggest:e}"
+        );
+    }
+
+    /// The relative spread (max − min) / mean of the surface density over the middle of a
+    /// 1 cm lattice of equal deposits on the floor y = 0, each `width_m` wide.
+    fn lattice_spread(width_m: f32) -> f64 {
+        let mut v =
+            DirtVolume::around_box(Vec3::splat(-0.05), Vec3::splat(0.05), 0.0, 0.0025).unwrap();
+        let c = v.ensure_channel(crate::INSOLUBLE);
+        for i in -4..=4 {
+            for k in -4..=4 {
+                let p = Vec3::new(i as f32 * 0.01, 0.0, k as f32 * 0.01);
+                v.deposit_over(c, &Footprint::at(p, Vec3::Y, width_m), 1e-6);
+            }
+        }
+        let face = 0.0025f64 * 0.0025;
+        let mut read = Vec::new();
+        for a in 0..=8 {
+            for b in 0..=8 {
+                let p = Vec3::new(-0.01 + a as f32 * 0.0025, 0.0, -0.01 + b as f32 * 0.0025);
+                read.push(v.sample(c, p) / face);
+            }
+        }
+        let mean = read.iter().sum::<f64>() / read.len() as f64;
+        let (lo, hi) = read
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(lo, hi), &x| (lo.min(x), hi.max(x)));
+        (hi - lo) / mean
+    }
+
+    #[test]
+    fn a_drying_film_leaves_an_even_layer_not_a_lattice_of_dots() {
+        let (one, shipped) = (
+            lattice_spread(0.01),
+            lattice_spread(DRYING_FOOTPRINT_SPACINGS * 0.01),
+        );
+        println!("spread {shipped:.3} at {DRYING_FOOTPRINT_SPACINGS} spacings, {one:.3} at one");
+        assert!(
+            shipped < 0.2 && one > 2.0 * shipped,
+            "spread {shipped:.3} at {DRYING_FOOTPRINT_SPACINGS} spacings, {one:.3} at one"
         );
     }
 }

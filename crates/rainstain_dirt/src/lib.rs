@@ -70,7 +70,7 @@ pub use contact::{
     update_contacts,
 };
 pub use contact_footprints::{ContactFootprints, resolve_contact_footprints};
-pub use evaporation::{Evaporation, evaporate_resting};
+pub use evaporation::{DRYING_FOOTPRINT_SPACINGS, Evaporation, evaporate_resting};
 pub use footprint::{Footprint, VoxelFootprint};
 pub use kinds::{DirtKind, DirtKinds, INSOLUBLE, MAX_DIRT_KINDS, SOLUBLE};
 pub use ledger::{ConservationError, DirtLedger, KindLedger, update_ledger};

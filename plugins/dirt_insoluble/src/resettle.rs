@@ -2,11 +2,11 @@
 //! layer ([`InsolubleParams::density_kg_m2`]), scaled by the spell's share of that layer.
 
 use bevy_ecs::prelude::*;
-use rainstain_dirt::{DirtKinds, DirtLedger, DirtVolume, INSOLUBLE};
+use rainstain_dirt::{DirtKinds, DirtLedger, DirtVolume, ExposedSurfaces, INSOLUBLE};
 use rainstain_wall::Wall;
 
 use crate::params::InsolubleParams;
-use crate::seed::{InsolubleSeeded, seed_from_mesh, seed_from_sdf};
+use crate::seed::{InsolubleSeeded, seed_from_mesh, seed_from_sdf, seed_from_surface};
 
 /// Settles `fraction` of the initial dust layer again on every seeded volume (walls in entity
 /// order, so the float sums are the same in every run), on top of what lies there, and books
@@ -31,18 +31,27 @@ pub fn resettle_dust(world: &mut World, fraction: f64) -> f64 {
         floor_kg_m2: base.floor_kg_m2 * fraction,
         ..base
     };
+    // The seeding's exposed surfaces, made once (their winding queries are the costly part).
+    let mut exposed = world.remove_resource::<ExposedSurfaces>();
     let mut q = world.query_filtered::<(Entity, &Wall, &mut DirtVolume), With<InsolubleSeeded>>();
     let mut walls: Vec<_> = q.iter_mut(world).collect();
     walls.sort_by_key(|(e, _, _)| *e);
     let mut total = 0.0;
-    for (_, wall, mut volume) in walls {
+    for (e, wall, mut volume) in walls {
         let Some(channel) = volume.channel_index(INSOLUBLE) else {
             continue;
         };
-        total += match &wall.mesh {
-            Some(mesh) => seed_from_mesh(&mut volume, channel, mesh, &params),
-            None => seed_from_sdf(&mut volume, channel, &*wall.sdf, &params),
+        total += match (&wall.mesh, exposed.as_mut()) {
+            (Some(mesh), Some(cache)) => {
+                let surface = cache.get_or_make(e, mesh, volume.voxel_size_m);
+                seed_from_surface(&mut volume, channel, &surface, &params)
+            }
+            (Some(mesh), None) => seed_from_mesh(&mut volume, channel, mesh, &params),
+            (None, _) => seed_from_sdf(&mut volume, channel, &*wall.sdf, &params),
         };
+    }
+    if let Some(cache) = exposed {
+        world.insert_resource(cache);
     }
     world.resource_mut::<DirtLedger>().add_initial(kind, total);
     total

@@ -4,7 +4,10 @@ use std::collections::BTreeMap;
 
 use bevy_ecs::prelude::*;
 use glam::Vec3;
-use rainstain_dirt::{CarriedDirt, DirtKinds, DirtLedger, DirtVolume, Footprint, surface_point};
+use rainstain_dirt::{
+    CarriedDirt, DRYING_FOOTPRINT_SPACINGS, DirtKinds, DirtLedger, DirtVolume, Footprint,
+    surface_point,
+};
 use rainstain_sph::{FluidParticle, ParticleCounters, Position, SphParams};
 use rainstain_wall::Wall;
 
@@ -22,13 +25,16 @@ pub struct Dried {
 
 /// Dries every particle, in query order (the order a resumed run has too). Water within the
 /// support radius h of a dirty wall (the film on it) leaves its load over the footprint the
-/// core's evaporation uses (one spacing wide, at its surface point on the nearest such wall,
+/// core's evaporation uses ([`DRYING_FOOTPRINT_SPACINGS`] spacings wide, at its surface point on the nearest such wall,
 /// walls in entity order); water farther out, falling or dripping, drains away with its load
 /// (booked as `removed_other_kg`). Every particle is despawned and counted as removed.
 pub fn dry_all_water(world: &mut World) -> Dried {
     let (reach, width) = {
         let sph = world.resource::<SphParams>();
-        (sph.support_radius_m, sph.spacing_m)
+        (
+            sph.support_radius_m,
+            DRYING_FOOTPRINT_SPACINGS * sph.spacing_m,
+        )
     };
     let names: Vec<(rainstain_dirt::DirtKind, String)> = world
         .get_resource::<DirtKinds>()
