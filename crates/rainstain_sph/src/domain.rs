@@ -91,9 +91,10 @@ pub struct PendingRemovals {
     pub other: Vec<Entity>,
 }
 
-/// The distance to each wall face within h, with the face's inward normal axis and sign.
+/// Calls `f(axis, d, sign)` for each wall face within h of `x`: the distance `d` (metres) and
+/// the face's inward normal, `sign` (±1) along `axis`.
 #[inline]
-fn for_each_near_face(walls: &DomainBox, x: Vec3A, h: f32, mut f: impl FnMut(usize, f32, f32)) {
+pub fn for_each_near_face(walls: &DomainBox, x: Vec3A, h: f32, mut f: impl FnMut(usize, f32, f32)) {
     for axis in 0..3 {
         if walls.is_wall(axis, false) {
             let d = x[axis] - walls.min[axis];
@@ -121,7 +122,8 @@ pub struct DomainWallTable {
 }
 
 impl DomainWallTable {
-    fn get(&mut self, params: &SphParams) -> &WallTables {
+    /// The tables for `params`, built on first use and whenever the parameters change.
+    pub fn get(&mut self, params: &SphParams) -> &WallTables {
         if !self.table.as_ref().is_some_and(|t| t.matches(params)) {
             self.table = Some(WallTables::build(params, DOMAIN_TABLE_SAMPLES));
         }

@@ -61,7 +61,7 @@ pub use grid::NeighbourGrid;
 pub use health::{SimError, SimHealth};
 pub use kernels::Kernels;
 pub use params::{EquationOfState, ParamError, SphParams, TimeStepMode};
-pub use plugin::{SphPlugin, run_sim_step, step};
+pub use plugin::{ImplicitPressureSolver, SphPlugin, explicit_pressure, run_sim_step, step};
 pub use schedule::{DensitySet, ForceSet, GridSet, IntegrateSet, SimSet, SimStep};
 pub use timing::{StageSeconds, StageTimings};
 

@@ -111,12 +111,20 @@ pub fn add_core_systems(schedule: &mut Schedule) {
         gather_and_sort.in_set(GridSet::Sort),
         compute_fluid_density.in_set(DensitySet::Fluid),
         add_domain_wall_density.in_set(DensitySet::Boundary),
-        apply_equation_of_state.in_set(DensitySet::EquationOfState),
-        apply_pressure_force.in_set(ForceSet::Pressure),
+        apply_equation_of_state
+            .in_set(DensitySet::EquationOfState)
+            .run_if(explicit_pressure),
+        apply_pressure_force
+            .in_set(ForceSet::Pressure)
+            .run_if(explicit_pressure),
         apply_viscosity_force.in_set(ForceSet::Viscosity),
-        apply_domain_wall_force.in_set(ForceSet::Boundary),
+        apply_domain_wall_force
+            .in_set(ForceSet::Boundary)
+            .run_if(explicit_pressure),
         apply_gravity.in_set(ForceSet::External),
-        choose_time_step.in_set(IntegrateSet::TimeStep),
+        choose_time_step
+            .in_set(IntegrateSet::TimeStep)
+            .run_if(explicit_pressure),
         advance_particles.in_set(IntegrateSet::Advance),
         constrain_to_domain.in_set(IntegrateSet::Constrain),
         check_particles_finite.in_set(IntegrateSet::Check),
@@ -126,6 +134,19 @@ pub fn add_core_systems(schedule: &mut Schedule) {
             .in_set(IntegrateSet::Remove),
         advance_clock.in_set(SimSet::Clock),
     ));
+}
+
+/// Marks an app whose pressure comes from an implicit solver plugin (such as
+/// `rainstain_pressure_dfsph`): insert it and the core's equation of state, pressure force,
+/// domain-wall force and sound-speed time step stand aside, so that the plugin can set ρ-derived
+/// pressures, the domain walls' pressure and dt itself. Without it (the default) the core runs
+/// exactly as before.
+#[derive(Resource, Debug, Default, Clone, Copy)]
+pub struct ImplicitPressureSolver;
+
+/// Run condition: true unless an [`ImplicitPressureSolver`] is present.
+pub fn explicit_pressure(solver: Option<Res<ImplicitPressureSolver>>) -> bool {
+    solver.is_none()
 }
 
 /// The timers between the chained stages (see [`crate::timing`]). The emit stage's commands are
