@@ -11,6 +11,7 @@ use std::time::Instant;
 use bevy_app::App;
 use glam::Vec3;
 use rainstain_emit::BlockEmitter;
+use rainstain_pressure_dfsph::DfsphStats;
 use rainstain_sph::prelude::*;
 use rainstain_sph::stats::density_error;
 use rainstain_sph::{SimError, StageSeconds, StageTimings};
@@ -27,6 +28,8 @@ pub struct DamBreakConfig {
     pub warmup_steps: u32,
     /// The fluid parameters (the time step among them).
     pub params: SphParams,
+    /// `Some`: the DFSPH pressure solver with these settings instead of the core's WCSPH.
+    pub dfsph: Option<rainstain_pressure_dfsph::DfsphParams>,
 }
 
 impl Default for DamBreakConfig {
@@ -46,6 +49,7 @@ impl Default for DamBreakConfig {
                 },
                 ..Default::default()
             },
+            dfsph: None,
         }
     }
 }
@@ -81,6 +85,20 @@ pub struct DamBreakReport {
     pub arrays_and_grid_bytes_per_particle: f64,
     /// Of `wall_s`, per stage, seconds (the same breakdown as `bench --scene`).
     pub stage_wall_s: StageSeconds,
+    /// With DFSPH: its figures over the timed steps (absent for WCSPH).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dfsph: Option<DfsphFigures>,
+}
+
+/// The DFSPH solver's figures over a run's timed steps.
+#[derive(Clone, Debug, Serialize)]
+pub struct DfsphFigures {
+    /// Mean constant-density iterations per step.
+    pub mean_density_iterations: f64,
+    /// Mean divergence iterations per step.
+    pub mean_divergence_iterations: f64,
+    /// Steps whose density solve stopped at its iteration limit above a tolerance.
+    pub unconverged_steps: u64,
 }
 
 /// Builds the dam-break app: the column, the tank (floor and side walls, open top).
@@ -101,6 +119,10 @@ pub fn dam_break_app(config: &DamBreakConfig) -> App {
         Vec3::new(4.0 * side, 3.0 * side, side),
     ));
     app.add_plugins((rainstain_sph::SphPlugin, rainstain_emit::EmitterPlugins));
+    if let Some(d) = &config.dfsph {
+        app.insert_resource(d.clone());
+        app.add_plugins(rainstain_pressure_dfsph::DfsphPlugin);
+    }
     app.finish();
     app.cleanup();
     app.world_mut()
@@ -119,6 +141,7 @@ pub fn run_dam_break(config: &DamBreakConfig) -> Result<DamBreakReport, SimError
     let t0 = world.resource::<SimClock>().time_s;
     let mut max_err = 0.0f32;
     let timings_before = world.resource::<StageTimings>().seconds;
+    let dfsph_before = world.get_resource::<DfsphStats>().copied();
     let start = Instant::now();
     for _ in 0..config.steps {
         rainstain_sph::step(world)?;
@@ -131,6 +154,14 @@ pub fn run_dam_break(config: &DamBreakConfig) -> Result<DamBreakReport, SimError
         .resource::<StageTimings>()
         .seconds
         .since(&timings_before);
+    let dfsph = dfsph_before.map(|before| {
+        let after = *world.resource::<DfsphStats>();
+        DfsphFigures {
+            mean_density_iterations: after.mean_density_iterations_since(&before),
+            mean_divergence_iterations: after.mean_divergence_iterations_since(&before),
+            unconverged_steps: after.unconverged_steps - before.unconverged_steps,
+        }
+    });
     let rss_after = crate::memory::resident_bytes();
     let sim_time_s = world.resource::<SimClock>().time_s - t0;
     let particles = world.resource::<FluidArrays>().len();
@@ -140,6 +171,7 @@ pub fn run_dam_break(config: &DamBreakConfig) -> Result<DamBreakReport, SimError
     Ok(DamBreakReport {
         arrays_and_grid_bytes_per_particle: own_bytes as f64 / particles.max(1) as f64,
         stage_wall_s,
+        dfsph,
         particles,
         steps: config.steps,
         sim_time_s,

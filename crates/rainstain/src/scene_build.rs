@@ -10,7 +10,7 @@ use rainstain_mesh::{
     BoxSdf, FacadeParams, LoadSettings, MeshTransform, TriMesh, box_mesh, facade, ground_slab,
     incline, load_obj, uv_sphere,
 };
-use rainstain_scene::{BoundaryMethod, Eos, Scene, Shape, TimeStep};
+use rainstain_scene::{BoundaryMethod, DfsphSection, Eos, PressureSolver, Scene, Shape, TimeStep};
 use rainstain_sph::{
     DomainBox, EquationOfState, ParticleLimit, SphParams, SphPlugin, TimeStepMode,
 };
@@ -44,6 +44,21 @@ pub fn sph_params(scene: &Scene) -> SphParams {
             TimeStep::Fixed { dt_s } => TimeStepMode::Fixed { dt_s },
         },
         ..Default::default()
+    }
+}
+
+/// The DFSPH solver's settings from `sph.pressure_solver: Dfsph(...)`.
+pub fn dfsph_params(d: &DfsphSection) -> rainstain_pressure_dfsph::DfsphParams {
+    rainstain_pressure_dfsph::DfsphParams {
+        density_tolerance: d.density_tolerance,
+        max_density_tolerance: d.max_density_tolerance,
+        divergence_tolerance: d.divergence_tolerance,
+        min_iterations: d.min_iterations,
+        max_iterations: d.max_iterations,
+        max_divergence_iterations: d.max_divergence_iterations,
+        relaxation: d.relaxation,
+        cfl: d.cfl,
+        max_dt_s: d.max_dt_s,
     }
 }
 
@@ -247,6 +262,11 @@ fn add_plugins(app: &mut App, scene: &Scene, registry: &Registry) -> Result<(), 
     }
     if let rainstain_scene::SurfaceTension::Akinci { .. } = scene.sph.surface_tension {
         app.add_plugins(rainstain_surface_tension::SurfaceTensionPlugin);
+    }
+    // Last, so that the default (WCSPH) schedule is the same as without the choice.
+    if let PressureSolver::Dfsph(d) = &scene.sph.pressure_solver {
+        app.insert_resource(dfsph_params(d));
+        app.add_plugins(rainstain_pressure_dfsph::DfsphPlugin);
     }
     Ok(())
 }

@@ -29,6 +29,19 @@ pub struct BenchArgs {
     /// larger density error.
     #[arg(long, default_value_t = 1000.0)]
     pub stiffness: f32,
+    /// The dam break's pressure solver: the core's WCSPH (default) or DFSPH
+    /// (`rainstain_pressure_dfsph`, its velocity CFL step instead of --fixed-dt/--stiffness).
+    #[arg(long, value_enum, default_value_t = Solver::Wcsph)]
+    pub solver: Solver,
+    /// With --solver dfsph: the mean density error the solve stops at (a fraction of rho_0).
+    #[arg(long, default_value_t = 0.001)]
+    pub density_tolerance: f32,
+    /// With --solver dfsph: the largest predicted density error the solve stops at.
+    #[arg(long, default_value_t = 0.005)]
+    pub max_density_tolerance: f32,
+    /// With --solver dfsph: the largest step, seconds.
+    #[arg(long, default_value_t = 0.004)]
+    pub max_dt: f32,
     /// Which benchmark: the dam break, the SDF build of a mesh, the two boundary methods, or all.
     #[arg(long, value_enum, default_value_t = Which::DamBreak)]
     pub which: Which,
@@ -49,6 +62,15 @@ pub struct BenchArgs {
     /// --steps.
     #[arg(long, value_name = "SECONDS", requires = "scene")]
     pub sim_time: Option<f64>,
+}
+
+/// The dam break's pressure solver.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Solver {
+    /// Weakly compressible SPH: the core's equation of state.
+    Wcsph,
+    /// Divergence-free SPH (Bender & Koschier), the implicit plugin.
+    Dfsph,
 }
 
 /// The benchmarks of `rainstain bench`.
@@ -181,6 +203,17 @@ fn bench_dam_break(args: &BenchArgs) -> Result<(), String> {
         .params
         .validate()
         .map_err(|e| format!("bench: {e}"))?;
+    if args.solver == Solver::Dfsph {
+        let d = rainstain_pressure_dfsph::DfsphParams {
+            density_tolerance: args.density_tolerance,
+            max_density_tolerance: args.max_density_tolerance,
+            max_dt_s: args.max_dt,
+            ..Default::default()
+        };
+        d.validate()
+            .map_err(|e| format!("bench: --solver dfsph: {e}"))?;
+        config.dfsph = Some(d);
+    }
     let mut reports: Vec<DamBreakReport> = Vec::new();
     for _ in 0..args.repeat.max(1) {
         let r = run_dam_break(&config).map_err(|e| format!("bench: {e}"))?;
@@ -207,6 +240,15 @@ fn bench_dam_break(args: &BenchArgs) -> Result<(), String> {
         "max_density_error": median(&|r| r.max_density_error as f64),
         "bytes_per_particle": median(&|r| r.bytes_per_particle.unwrap_or(f64::NAN)),
     });
+    let mut summary = summary;
+    if reports[0].dfsph.is_some() {
+        let fig = |r: &DamBreakReport| r.dfsph.clone().expect("every run has the solver");
+        summary["solver"] = "dfsph".into();
+        summary["mean_density_iterations"] = median(&|r| fig(r).mean_density_iterations).into();
+        summary["mean_divergence_iterations"] =
+            median(&|r| fig(r).mean_divergence_iterations).into();
+        summary["unconverged_steps"] = median(&|r| fig(r).unconverged_steps as f64).into();
+    }
     print_line(&format!("{summary}"))?;
     Ok(())
 }

@@ -195,6 +195,9 @@ impl Scene {
         if let crate::SurfaceTension::Akinci { gamma } = s.surface_tension {
             c.non_negative("sph.surface_tension.gamma", gamma);
         }
+        if let crate::PressureSolver::Dfsph(d) = &s.pressure_solver {
+            check_dfsph(c, d);
+        }
         if let Some(m) = s.particle_mass_kg {
             c.positive("sph.particle_mass_kg", m);
         }
@@ -501,5 +504,49 @@ impl Scene {
         if let Some(t) = o.checkpoint_every_s {
             c.positive("outputs.checkpoint_every_s", t);
         }
+    }
+}
+
+/// `sph.pressure_solver: Dfsph(...)`.
+fn check_dfsph(c: &mut Checker, d: &crate::DfsphSection) {
+    let field = |name: &str| format!("sph.pressure_solver.{name}");
+    for (name, v) in [
+        ("density_tolerance", d.density_tolerance),
+        ("max_density_tolerance", d.max_density_tolerance),
+        ("divergence_tolerance", d.divergence_tolerance),
+    ] {
+        if !(v > 0.0 && v < 1.0) {
+            c.fail(
+                field(name),
+                format!("must be a fraction in (0, 1), e.g. 0.001 for 0.1 %, got {v}"),
+            );
+        }
+    }
+    if d.max_iterations == 0 {
+        c.fail(field("max_iterations"), "must be >= 1, got 0");
+    }
+    if d.min_iterations > d.max_iterations {
+        c.fail(
+            field("min_iterations"),
+            format!(
+                "must be <= max_iterations = {}, got {}",
+                d.max_iterations, d.min_iterations
+            ),
+        );
+    }
+    if !(d.relaxation > 0.0 && d.relaxation <= 1.0) {
+        c.fail(
+            field("relaxation"),
+            format!("must be in (0, 1], got {}", d.relaxation),
+        );
+    }
+    if !(d.cfl > 0.0 && d.cfl <= 1.0) {
+        c.fail(field("cfl"), format!("must be in (0, 1], got {}", d.cfl));
+    }
+    if !(d.max_dt_s.is_finite() && d.max_dt_s > 0.0) {
+        c.fail(
+            field("max_dt_s"),
+            format!("must be a finite number > 0, got {}", d.max_dt_s),
+        );
     }
 }

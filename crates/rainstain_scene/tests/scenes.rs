@@ -117,7 +117,12 @@ fn reference_scene_documents_every_field() {
     everything
         .apply_override("emitters=[Rain(), DripLine(), Point(), Block()]")
         .unwrap();
+    everything
+        .apply_override("sph.pressure_solver=Dfsph()")
+        .unwrap();
     let mut variants = vec![
+        "Wcsph",
+        "Dfsph",
         "Linear",
         "Tait",
         "Adaptive",

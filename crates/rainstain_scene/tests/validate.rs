@@ -500,3 +500,52 @@ fn cameras_and_outputs() {
         "> 0",
     );
 }
+
+#[test]
+fn the_pressure_solver_parses_and_its_settings_name_their_field() {
+    accepts(&["sph.pressure_solver=Dfsph()"]);
+    accepts(&["sph.pressure_solver=Dfsph(density_tolerance: 0.0005, max_dt_s: 0.002)"]);
+    accepts(&[
+        "sph.pressure_solver=Dfsph()",
+        "sph.pressure_solver.max_iterations=20",
+    ]);
+    rejects(
+        &["sph.pressure_solver=Dfsph(density_tolerance: 1.5)"],
+        "sph.pressure_solver.density_tolerance",
+        "must be a fraction in (0, 1)",
+    );
+    rejects(
+        &["sph.pressure_solver=Dfsph(min_iterations: 5, max_iterations: 3)"],
+        "sph.pressure_solver.min_iterations",
+        "must be <= max_iterations = 3",
+    );
+    rejects(
+        &["sph.pressure_solver=Dfsph(relaxation: 0)"],
+        "sph.pressure_solver.relaxation",
+        "must be in (0, 1]",
+    );
+    rejects(
+        &["sph.pressure_solver=Dfsph(max_dt_s: -1)"],
+        "sph.pressure_solver.max_dt_s",
+        "must be a finite number > 0",
+    );
+    // A misspelt field or solver is a parse error that names it.
+    let mut scene = Scene::default_scene();
+    let e = scene
+        .apply_override("sph.pressure_solver=Dfsph(tolerance: 0.001)")
+        .unwrap_err();
+    assert!(e.to_string().contains("tolerance"), "{e}");
+    let e = scene
+        .apply_override("sph.pressure_solver=Iisph()")
+        .unwrap_err();
+    assert!(e.to_string().contains("Dfsph"), "{e}");
+    // The default stays the core's solver.
+    assert_eq!(
+        Scene::default_scene().sph.pressure_solver,
+        rainstain_scene::PressureSolver::default()
+    );
+    assert!(matches!(
+        Scene::default_scene().sph.pressure_solver,
+        rainstain_scene::PressureSolver::Wcsph(_)
+    ));
+}

@@ -8,7 +8,7 @@ use rainstain_sph::{DomainBox, FluidArrays, NeighbourGrid, SphParams};
 use rainstain_wall::WallCornerTable;
 use rayon::prelude::*;
 
-use crate::passes::WALL_MIRROR;
+use crate::passes::{WALL_MIRROR, grad_factor};
 use crate::state::DfsphState;
 use crate::walls::domain_wall_terms;
 
@@ -18,10 +18,11 @@ use crate::walls::domain_wall_terms;
 /// [`DfsphState::inv_denominator`]).
 ///
 /// D_i is the change of ρ_i per unit k_i = κ_i/ρ_i, over dt², when only particle i's own κ
-/// acts: its own velocity change along −(Σ_j m∇W_ij − 2 Σ_faces Z_press n) (the walls mirror
-/// κ_i, [`WALL_MIRROR`]), seen by the rate along Σ_j m∇W_ij − Σ_faces Z_press n, and each
-/// neighbour j's along m∇W_ij, so D_i = (Σ m∇W − Z n)·(Σ m∇W − 2 Z n) + Σ_j |m∇W_ij|²
-/// (∇W_spiky throughout; the paper's |Σ m∇W|² + Σ |m∇W|² away from walls).
+/// acts: its own velocity change along −(Σ_j m∇W_ij + w G_i) (G_i the walls' density
+/// gradient; the walls mirror κ_i with weight w = [`WALL_MIRROR`]), seen by the rate along
+/// Σ_j m∇W_ij + G_i, and each neighbour j's along m∇W_ij, so
+/// D_i = (Σ m∇W + G)·(Σ m∇W + w G) + Σ_j |m∇W_ij|² (∇W_spiky; the paper's
+/// |Σ m∇W|² + Σ |m∇W|² with w = 1).
 pub fn compute_alpha_factors(
     params: Res<SphParams>,
     grid: Res<NeighbourGrid>,
@@ -43,40 +44,39 @@ pub fn compute_alpha_factors(
         v.clear();
         v.resize(n, 0.0);
     }
-    s.wall_push.clear();
-    s.wall_push.resize(n, Vec3A::ZERO);
+    s.wall_gradient.clear();
+    s.wall_gradient.resize(n, Vec3A::ZERO);
     a.inv_density.resize(n, 0.0);
     let pos = &a.position;
     a.inv_density
         .par_iter_mut()
         .zip(a.density.par_iter_mut())
-        .zip(s.inv_denominator.par_iter_mut().zip(s.wall_push.par_iter_mut()))
+        .zip(
+            s.inv_denominator
+                .par_iter_mut()
+                .zip(s.wall_gradient.par_iter_mut()),
+        )
         .enumerate()
         .with_min_len(1024)
-        .for_each(|(i, ((inv_rho, rho), (inv_d, push)))| {
+        .for_each(|(i, ((inv_rho, rho), (inv_d, wall_g)))| {
             let xi = pos[i];
             if let Some(walls) = &domain {
                 let w = domain_wall_terms(walls, xi, &kernels, mass, table, &corner);
                 *rho += w.density_correction;
-                *push = w.push;
+                *wall_g = w.gradient;
             }
             *inv_rho = 1.0 / *rho;
             let (mut grad, mut diag) = (Vec3A::ZERO, 0.0f32);
             grid.for_each_neighbour(i, |j| {
                 let d = xi - pos[j];
                 let r2 = d.length_squared();
-                if r2 <= 1e-24 {
-                    return;
-                }
-                let r = r2.sqrt();
-                let g = kernels.spiky_grad(r);
-                // ∇_i W(x_ij) = −spiky_grad(r)·x_ij/r.
-                grad -= d * (g / r);
-                diag += g * g;
+                let g = grad_factor(&kernels, r2);
+                grad -= d * g;
+                diag += g * g * r2;
             });
             // The rate sees the walls as they are; the push mirrors κ_i ([`WALL_MIRROR`]).
-            let rate_dir = grad * mass - *push;
-            let push_dir = grad * mass - *push * WALL_MIRROR;
+            let rate_dir = grad * mass + *wall_g;
+            let push_dir = grad * mass + *wall_g * WALL_MIRROR;
             let denom = rate_dir.dot(push_dir) + mass * mass * diag;
             *inv_d = if denom > 0.0 && denom.is_finite() {
                 1.0 / denom

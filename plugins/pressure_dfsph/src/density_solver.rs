@@ -49,7 +49,7 @@ pub fn solve_density(
     let frame = Frame {
         grid: &grid,
         position: &a.position,
-        wall_push: &s.wall_push,
+        wall_gradient: &s.wall_gradient,
         kernels: params.kernels(),
         mass: params.particle_mass_kg(),
     };
@@ -65,13 +65,17 @@ pub fn solve_density(
             let excess = density[i] + dt * rate - rho0;
             // Projected Jacobi: the increment may lower the pressure, never below zero.
             let dk = (omega * excess * inv_d[i] * inv_dt2).max(-k_sum[i]);
-            (dk, excess.max(0.0) / rho0)
+            // The complementarity residual: a particle under pressure must sit at ρ0 (an
+            // expansion there means too much pressure, which the one-sided error of the paper
+            // misses after a warm start: measured, a column at rest bounced off its floor).
+            let e = if k_sum[i] > 0.0 {
+                excess.abs()
+            } else {
+                excess.max(0.0)
+            };
+            (dk, e / rho0)
         });
         let err = sum / n as f64;
-        if std::env::var("DFSPH_TRACE").is_ok() {
-            let maxp = (0..n).map(|i| density[i] - rho0).fold(0.0f32, f32::max);
-            eprintln!("    it {iterations} err {err:.3e} (max measured excess {maxp:.3})");
-        }
         let done = err <= f64::from(dfsph.density_tolerance)
             && max_err <= dfsph.max_density_tolerance
             && iterations >= dfsph.min_iterations;

@@ -45,7 +45,7 @@ pub fn solve_divergence(
     let frame = Frame {
         grid: &grid,
         position: &a.position,
-        wall_push: &s.wall_push,
+        wall_gradient: &s.wall_gradient,
         kernels: params.kernels(),
         mass: params.particle_mass_kg(),
     };
@@ -63,11 +63,16 @@ pub fn solve_divergence(
             }
             // Projected Jacobi: the increment may lower the pressure, never below zero.
             let dk = (omega * rate * inv_d[i] / dt).max(-kv_sum[i]);
-            (dk, rate.max(0.0) * dt / rho0)
+            // The complementarity residual, as in the density solve.
+            let e = if kv_sum[i] > 0.0 {
+                rate.abs()
+            } else {
+                rate.max(0.0)
+            };
+            (dk, e * dt / rho0)
         });
         let err = sum / n as f64;
-        if (err <= f64::from(dfsph.divergence_tolerance) && iterations >= 1) || iterations >= max
-        {
+        if (err <= f64::from(dfsph.divergence_tolerance) && iterations >= 1) || iterations >= max {
             break err;
         }
         frame.push(&s.k, dt, &mut a.velocity);

@@ -2,9 +2,10 @@
 //! solve: the density change rate of a velocity field, and the velocity change of a κ field.
 //!
 //! Both use ∇W_spiky, the core's pressure gradient, so the fluid part of the push is the
-//! transpose of the rate: every velocity the solves add is one the rate sees. (With ∇W_poly6 in the rate, the exact
-//! derivative of the core's density sum, the solves left part of their own push unseen and a
-//! column at rest gained speed every step: tried and measured.) The predicted rate then differs
+//! transpose of the rate: every velocity the solves add is one the rate sees. (Tried and
+//! measured: ∇W_poly6, the exact derivative of the core's density sum, in the rate with
+//! ∇W_spiky in the push left part of the push unseen, and a column at rest gained speed every
+//! step; ∇W_poly6 in both blew up at dt = 4 ms.) The predicted rate then differs
 //! from the measured density's change by the two kernels' mismatch (see the crate's
 //! consistency test); the next step starts again from the measured ρ. Every per-particle sum runs over the neighbours in the grid's fixed order, and
 //! the error sums are per fixed chunk, added in order: the result does not depend on the number
@@ -14,12 +15,16 @@ use glam::Vec3A;
 use rainstain_sph::{Kernels, NeighbourGrid};
 use rayon::prelude::*;
 
-/// How a wall face mirrors a particle's κ in the push: as a fluid neighbour with the particle's
-/// own pressure would in the symmetric form (k_i + k_b = 2 k_i). With 1 (Akinci's and
-/// SPlisHSPlasH's factor) a particle's own pressure pushes it into the wall as hard as the wall
-/// pushes it out, so the bottom layer of a column at rest sank freely while the layer above
-/// held (measured: the layer averages of a 20-layer column after one converged step).
-pub const WALL_MIRROR: f32 = 2.0;
+/// How a wall face mirrors a particle's κ in the push, as a multiple of the walls' density
+/// gradient G_i (the rate counts G_i once). 1 makes the wall term of the push the transpose of
+/// its term in the rate, like the fluid pairs': measured on 1000 particles shaken in a closed
+/// box without gravity, the kinetic energy fell by 40 % in 0.4 s at 1, fell by 80 % at 1.5,
+/// and more than doubled at 2 (the factor the symmetric form gives a wall at the particle's
+/// own pressure, which holds a column's bottom layer with a smooth hydrostatic pressure but
+/// feeds the wall's contacts energy). At 1 the bottom layer's pressure is about twice the
+/// hydrostatic one: its own pressure pushes it into the floor about as hard as the floor pushes
+/// back, so it holds the layer above.
+pub const WALL_MIRROR: f32 = 1.0;
 
 /// Slots per chunk of the fixed-order error sums.
 pub const CHUNK: usize = 2048;
@@ -31,31 +36,36 @@ pub struct Frame<'a> {
     pub grid: &'a NeighbourGrid,
     /// Positions, metres.
     pub position: &'a [Vec3A],
-    /// See [`DfsphState::wall_push`](crate::DfsphState).
-    pub wall_push: &'a [Vec3A],
+    /// See [`DfsphState::wall_gradient`](crate::DfsphState).
+    pub wall_gradient: &'a [Vec3A],
     /// The core's kernels.
     pub kernels: Kernels,
     /// Particle mass, kg.
     pub mass: f32,
 }
 
+/// The solves' kernel gradient: g such that ∇_i W_spiky(x_ij) = −g·x_ij, 1/m⁵.
+#[inline]
+pub fn grad_factor(kernels: &Kernels, r2: f32) -> f32 {
+    if r2 <= 1e-24 {
+        return 0.0;
+    }
+    let r = r2.sqrt();
+    kernels.spiky_grad(r) / r
+}
+
 impl Frame<'_> {
-    /// Dρ_i/Dt = Σ_j m (v_i − v_j)·∇W_ij − v_i·Σ_faces Z_press n, kg/(m³·s).
+    /// Dρ_i/Dt = Σ_j m (v_i − v_j)·∇W_ij + v_i·G_i (G the walls' density gradient),
+    /// kg/(m³·s).
     #[inline]
     pub fn density_rate(&self, i: usize, vel: &[Vec3A]) -> f32 {
         let (xi, vi) = (self.position[i], vel[i]);
         let mut sum = 0.0f32;
         self.grid.for_each_neighbour(i, |j| {
             let d = xi - self.position[j];
-            let r2 = d.length_squared();
-            if r2 <= 1e-24 {
-                return;
-            }
-            let inv_r = r2.sqrt().recip();
-            // ∇_i W_spiky(x_ij) = −spiky_grad(r)·x_ij/r.
-            sum -= (vi - vel[j]).dot(d) * (self.kernels.spiky_grad(r2 * inv_r) * inv_r);
+            sum -= (vi - vel[j]).dot(d) * grad_factor(&self.kernels, d.length_squared());
         });
-        self.mass * sum - vi.dot(self.wall_push[i])
+        self.mass * sum + vi.dot(self.wall_gradient[i])
     }
 
     /// For every slot, `k[i] = f(i, Dρ_i/Dt)` (the new k and this slot's error term); returns the
@@ -87,8 +97,7 @@ impl Frame<'_> {
     }
 
     /// v_i += dt·a_i with the pressure acceleration
-    /// a_i = −Σ_j m (k_i + k_j) ∇W_spiky(x_ij) + [`WALL_MIRROR`]·k_i Σ_faces Z_press n
-    /// (k = κ/ρ = p/ρ²).
+    /// a_i = −Σ_j m (k_i + k_j) ∇W_spiky(x_ij) − [`WALL_MIRROR`]·k_i G_i (k = κ/ρ = p/ρ²).
     pub fn push(&self, k: &[f32], dt: f32, vel: &mut [Vec3A]) {
         vel.par_iter_mut()
             .enumerate()
@@ -102,15 +111,9 @@ impl Frame<'_> {
                         return;
                     }
                     let d = xi - self.position[j];
-                    let r2 = d.length_squared();
-                    if r2 <= 1e-24 {
-                        return;
-                    }
-                    let inv_r = r2.sqrt().recip();
-                    // −∇_i W_spiky(x_ij) = spiky_grad(r)·x_ij/r.
-                    sum += d * (kij * self.kernels.spiky_grad(r2 * inv_r) * inv_r);
+                    sum += d * (kij * grad_factor(&self.kernels, d.length_squared()));
                 });
-                *v += (sum * self.mass + self.wall_push[i] * (WALL_MIRROR * ki)) * dt;
+                *v += (sum * self.mass - self.wall_gradient[i] * (WALL_MIRROR * ki)) * dt;
             });
     }
 }

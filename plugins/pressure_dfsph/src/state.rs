@@ -1,8 +1,8 @@
 //! The solver's per-particle arrays (in the core's slot order, rebuilt every step) and its
 //! figures.
 
-use bevy_ecs::resource::Resource;
 use bevy_ecs::entity::Entity;
+use bevy_ecs::resource::Resource;
 use glam::Vec3A;
 
 /// Per-slot solver data for the current step (slots as in `FluidArrays`).
@@ -11,9 +11,9 @@ pub struct DfsphState {
     /// 1/D_i (see [`compute_alpha_factors`](crate::compute_alpha_factors)), m⁸/kg²; Bender & Koschier's factor is α_i = ρ_i/D_i. Zero for a
     /// particle with no neighbour and no wall (nothing a pressure could do).
     pub inv_denominator: Vec<f32>,
-    /// Σ Z_press(d)·n over the domain's wall faces, n the face's inward normal, kg/m⁴: the
-    /// direction and weight of the walls' pressure push (the wall mirrors the particle's κ).
-    pub wall_push: Vec<Vec3A>,
+    /// G_i, the gradient of the domain walls' density at the particle (see
+    /// [`WallTerms::gradient`](crate::walls::WallTerms)), kg/m⁴: the walls' Σ m∇W.
+    pub wall_gradient: Vec<Vec3A>,
     /// k_i = κ_i/ρ_i of the current iteration, m⁵/(kg·s²) (a pressure over ρ², Pa·m⁶/kg²).
     pub k: Vec<f32>,
     /// Σ k of this step's constant-density solve (warm start included): the pressure is
@@ -41,7 +41,7 @@ impl DfsphState {
             + self.previous_rank.capacity()
             + 2 * self.previous_k.capacity())
             + std::mem::size_of::<Entity>() * self.previous_entity.capacity()
-            + 16 * (self.wall_push.capacity() + self.v_star.capacity())
+            + 16 * (self.wall_gradient.capacity() + self.v_star.capacity())
     }
 }
 

@@ -1,7 +1,6 @@
 //! The domain box's wall faces as DFSPH sees them: Harada's tables per face (the core's), less
 //! the wedge two perpendicular faces both count (`rainstain_wall`'s corner table, as the object
-//! walls already subtract) and plus the octant three faces all count, with the push the solves
-//! need.
+//! walls already subtract) and plus the octant three faces all count, with its gradient.
 //!
 //! Why the corner term matters here and not for the core: the per-face sum over-counts ρ by
 //! about 3 % of ρ0 along each edge of the tank and 9 % in its corners, for water at rest. The
@@ -10,9 +9,9 @@
 //! a column at rest never loses.
 
 use glam::Vec3A;
-use rainstain_sph::{DomainBox, Kernels};
 use rainstain_sph::domain::for_each_near_face;
 use rainstain_sph::wall_table::WallTables;
+use rainstain_sph::{DomainBox, Kernels};
 use rainstain_wall::WallCornerTable;
 
 /// One particle's wall terms.
@@ -21,15 +20,51 @@ pub struct WallTerms {
     /// What to add to the core's ρ (the core added Σ Z_rho): the wedges two faces both count
     /// taken off, the octant three faces all count put back, kg/m³ (≤ 0).
     pub density_correction: f32,
-    /// Σ Z_press(d)·n over the faces, n the inward normal, kg/m⁴: the walls' −Σ m∇W_spiky.
-    pub push: Vec3A,
+    /// ∇ of the walls' density Σ Z_rho − Σ wedges + octant at the particle, kg/m⁴ (it points
+    /// into the walls): what the solves use as the walls' Σ m∇W, for the rate and, mirrored,
+    /// for the push. Taking it from the density itself keeps the corners consistent: the
+    /// faces' Z_press tables know nothing of the wedges, and with them the predicted rate of a
+    /// corner particle was twice its measured change (the crate's consistency test).
+    pub gradient: Vec3A,
 }
 
 /// Most faces within h of a particle (a box has six).
 const MAX_FACES: usize = 6;
 
-/// The wall terms of a particle at `x` in `domain` (support radius `h`, particle mass
-/// `mass_kg`, the core's kernels `kernels`).
+/// The walls' density at distances `faces` (axis, distance in metres), kg/m³.
+fn walls_density(
+    faces: &[(usize, f32)],
+    kernels: &Kernels,
+    mass_kg: f32,
+    table: &WallTables,
+    corner: &WallCornerTable,
+) -> f32 {
+    let mut sum = 0.0f32;
+    for (a, &(axis_a, da)) in faces.iter().enumerate() {
+        sum += table.z_rho(da);
+        for &(axis_b, db) in &faces[a + 1..] {
+            if axis_a != axis_b {
+                // Opposite faces (the same axis) share no wedge.
+                sum -= corner.overlap(da, db, 0.0);
+            }
+        }
+    }
+    // Three perpendicular faces (a corner of the box): inclusion–exclusion adds back the
+    // octant of wall particles all three counted. Its lattice is fixed by the three distances,
+    // and within h it holds a handful of points, so it is summed directly. (It is 1.9 % of ρ0
+    // for a particle at rest in the corner, where the pairs alone would leave it under-dense.)
+    let mut d3 = [f32::INFINITY; 3];
+    for &(axis, d) in faces {
+        d3[axis] = d3[axis].min(d);
+    }
+    if d3.iter().all(|d| d.is_finite()) {
+        sum += mass_kg * octant_sum(kernels, table.spacing_m, d3);
+    }
+    sum
+}
+
+/// The wall terms of a particle at `x` in `domain` (the core's kernels `kernels`, particle
+/// mass `mass_kg`).
 pub fn domain_wall_terms(
     domain: &DomainBox,
     x: Vec3A,
@@ -39,44 +74,43 @@ pub fn domain_wall_terms(
     corner: &WallCornerTable,
 ) -> WallTerms {
     let h = kernels.h;
-    let mut out = WallTerms::default();
-    let mut faces = [(0usize, 0.0f32); MAX_FACES];
+    let mut faces = [(0usize, 0.0f32, 0.0f32); MAX_FACES];
     let mut n = 0;
-    let (mut sum, mut largest) = (0.0f32, 0.0f32);
     for_each_near_face(domain, x, h, |axis, d, sign| {
-        out.push[axis] += sign * table.z_press(d);
-        let z = table.z_rho(d);
-        sum += z;
-        largest = largest.max(z);
-        faces[n] = (axis, d);
+        faces[n] = (axis, d, sign);
         n += 1;
     });
-    if n < 2 {
+    let mut out = WallTerms::default();
+    if n == 0 {
         return out;
     }
-    let mut overlap = 0.0f32;
-    for a in 0..n {
-        for b in a + 1..n {
-            let ((axis_a, da), (axis_b, db)) = (faces[a], faces[b]);
-            if axis_a != axis_b {
-                // Opposite faces (the same axis) share no wedge.
-                overlap += corner.overlap(da, db, 0.0);
-            }
-        }
+    let mut at = [(0usize, 0.0f32); MAX_FACES];
+    for (k, &(axis, d, _)) in faces[..n].iter().enumerate() {
+        at[k] = (axis, d);
     }
-    // Three perpendicular faces (a corner of the box): inclusion–exclusion adds back the
-    // octant of wall particles all three counted. Its lattice is fixed by the three distances,
-    // and within h it holds a handful of points, so it is summed directly. (It is 1.9 % of ρ0
-    // for a particle at rest in the corner, where the pairs alone would leave it under-dense.)
-    let mut d3 = [f32::INFINITY; 3];
-    for &(axis, d) in &faces[..n] {
-        d3[axis] = d3[axis].min(d);
-    }
-    if d3.iter().all(|d| d.is_finite()) {
-        overlap -= mass_kg * octant_sum(kernels, table.spacing_m, d3);
-    }
+    let rho = |at: &[(usize, f32)]| walls_density(at, kernels, mass_kg, table, corner);
+    let full = rho(&at[..n]);
+    let per_face: f32 = at[..n].iter().map(|&(_, d)| table.z_rho(d)).sum();
+    let largest = at[..n]
+        .iter()
+        .map(|&(_, d)| table.z_rho(d))
+        .fold(0.0f32, f32::max);
     // As the object walls do: never below the nearest face's own share.
-    out.density_correction = -overlap.min(sum - largest).max(0.0);
+    out.density_correction = full.max(largest) - per_face;
+    // Centred differences along each face's normal (a quarter of a table cell), one face's
+    // distance at a time; at d < ε one-sided (the tables are flat inside the wall).
+    let eps = h / 256.0;
+    for k in 0..n {
+        let (lo, hi) = ((at[k].1 - eps).max(0.0), at[k].1 + eps);
+        let mut probe = at;
+        probe[k].1 = hi;
+        let up = rho(&probe[..n]);
+        probe[k].1 = lo;
+        let down = rho(&probe[..n]);
+        let (axis, _, sign) = faces[k];
+        // d grows along the inward normal n = sign·e_axis.
+        out.gradient[axis] += sign * (up - down) / (hi - lo);
+    }
     out
 }
 
@@ -114,9 +148,21 @@ mod tests {
         let domain = DomainBox::tank(Vec3::ZERO, Vec3::splat(1.0));
         // On one face only: no correction.
         let (k, m) = (params.kernels(), params.particle_mass_kg());
-        let face = domain_wall_terms(&domain, Vec3A::new(0.5, 0.5 * s, 0.5), &k, m, &table, &corner);
+        let face = domain_wall_terms(
+            &domain,
+            Vec3A::new(0.5, 0.5 * s, 0.5),
+            &k,
+            m,
+            &table,
+            &corner,
+        );
         assert_eq!(face.density_correction, 0.0);
-        assert!(face.push.y > 0.0 && face.push.x == 0.0);
+        let slope = (table.z_rho(0.6 * s) - table.z_rho(0.4 * s)) / (0.2 * s);
+        assert!(face.gradient.x == 0.0 && face.gradient.z == 0.0);
+        assert!(
+            (face.gradient.y - slope).abs() < 0.05 * slope.abs(),
+            "{face:?} {slope}"
+        );
         // On the floor's edge with the x = 0 face: the wedge, about 3 % of ρ0, comes off.
         let edge = domain_wall_terms(
             &domain,
@@ -128,10 +174,14 @@ mod tests {
         );
         let share = -edge.density_correction / params.rest_density_kg_m3;
         assert!(share > 0.01 && share < 0.06, "{share}");
+        // Leaving the edge along x (away from the x = 0 face) lowers the walls' density.
+        assert!(edge.gradient.x < 0.0 && edge.gradient.y < 0.0);
         // In the corner the octant goes back: less comes off than three edges' worth.
         let c = domain_wall_terms(&domain, Vec3A::splat(0.5 * s), &k, m, &table, &corner);
         let corner_share = -c.density_correction / params.rest_density_kg_m3;
-        assert!(corner_share < 3.0 * share - 0.01, "{corner_share} vs {share}");
+        assert!(
+            corner_share < 3.0 * share - 0.01,
+            "{corner_share} vs {share}"
+        );
     }
 }
-

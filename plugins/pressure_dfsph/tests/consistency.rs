@@ -47,11 +47,15 @@ fn predicted_density_rate_matches_finite_differences_near_walls() {
     let a = world.resource::<FluidArrays>();
     let grid = world.resource::<NeighbourGrid>();
     let state = world.resource::<DfsphState>();
-    let v_sorted: Vec<Vec3A> = a.position.iter().map(|p| vel(Vec3::from(*p)).into()).collect();
+    let v_sorted: Vec<Vec3A> = a
+        .position
+        .iter()
+        .map(|p| vel(Vec3::from(*p)).into())
+        .collect();
     let frame = Frame {
         grid,
         position: &a.position,
-        wall_push: &state.wall_push,
+        wall_gradient: &state.wall_gradient,
         kernels: params.kernels(),
         mass: params.particle_mass_kg(),
     };
@@ -68,7 +72,9 @@ fn predicted_density_rate_matches_finite_differences_near_walls() {
     for i in 0..pts.len() {
         let fd = (rho1[i] - rho0[i]) / dt;
         worst = worst.max((fd - predicted[i]).abs());
-        if i % 37 == 0 { eprintln!("{:?}: fd {fd} predicted {}", pts[i] / s, predicted[i]); }
+        if i % 37 == 0 {
+            eprintln!("{:?}: fd {fd} predicted {}", pts[i] / s, predicted[i]);
+        }
     }
     assert!(scale > 100.0, "the field compresses: {scale}");
     assert!(worst < 0.05 * scale, "worst {worst} of {scale} kg/m³/s");
@@ -87,7 +93,7 @@ fn the_factor_is_the_density_change_of_a_particles_own_kappa() {
     let frame = Frame {
         grid,
         position: &a.position,
-        wall_push: &state.wall_push,
+        wall_gradient: &state.wall_gradient,
         kernels: params.kernels(),
         mass: params.particle_mass_kg(),
     };
@@ -95,7 +101,12 @@ fn the_factor_is_the_density_change_of_a_particles_own_kappa() {
     let dt = 1e-3f32;
     let mut checked = 0;
     // Interior, floor, edge and corner particles.
-    for probe in [Vec3::new(2.5, 2.5, 2.5), Vec3::new(2.5, 0.5, 2.5), Vec3::new(0.5, 0.5, 2.5), Vec3::splat(0.5)] {
+    for probe in [
+        Vec3::new(2.5, 2.5, 2.5),
+        Vec3::new(2.5, 0.5, 2.5),
+        Vec3::new(0.5, 0.5, 2.5),
+        Vec3::splat(0.5),
+    ] {
         let target = probe * s;
         let i = (0..n)
             .min_by(|&x, &y| {
@@ -111,7 +122,10 @@ fn the_factor_is_the_density_change_of_a_particles_own_kappa() {
         let d_rho = dt * frame.density_rate(i, &v);
         let expected = -dt * dt * k[i] / state.inv_denominator[i];
         eprintln!("probe {probe}: Δρ {d_rho:e} expected {expected:e}");
-        assert!((d_rho - expected).abs() < 1e-3 * expected.abs(), "{probe}: {d_rho} vs {expected}");
+        assert!(
+            (d_rho - expected).abs() < 1e-3 * expected.abs(),
+            "{probe}: {d_rho} vs {expected}"
+        );
         checked += 1;
     }
     assert_eq!(checked, 4);

@@ -9,6 +9,7 @@ mod emitter;
 mod object;
 mod output;
 mod plugin;
+mod pressure_solver;
 mod sph;
 mod surface_tension;
 mod wall;
@@ -24,6 +25,7 @@ pub use object::{
 };
 pub use output::{Camera, Outputs};
 pub use plugin::{KindParams, KindSection, PluginSection};
+pub use pressure_solver::{DfsphSection, PressureSolver, WcsphSection};
 pub use sph::{Eos, Sph, TimeStep};
 pub use surface_tension::SurfaceTension;
 pub use wall::{BoundaryMethod, WallSection};

@@ -42,6 +42,9 @@ pub struct Sph {
     pub max_particles: usize,
     /// Cohesion and surface tension: `Off` (default) or `Akinci(gamma: 0.1)`.
     pub surface_tension: super::SurfaceTension,
+    /// Pressure solver: `Wcsph()` (default: the equation of state) or `Dfsph(...)` (implicit,
+    /// divergence-free SPH; see `PressureSolver`).
+    pub pressure_solver: super::PressureSolver,
 }
 
 impl Default for Sph {
@@ -58,6 +61,7 @@ impl Default for Sph {
             time_step: TimeStep::default(),
             max_particles: 200_000,
             surface_tension: super::SurfaceTension::Off,
+            pressure_solver: super::PressureSolver::default(),
         }
     }
 }
