@@ -51,8 +51,9 @@ fn walls_density(
     }
     // Three perpendicular faces (a corner of the box): inclusion–exclusion adds back the
     // octant of wall particles all three counted. Its lattice is fixed by the three distances,
-    // and within h it holds a handful of points, so it is summed directly. (It is 1.9 % of ρ0
-    // for a particle at rest in the corner, where the pairs alone would leave it under-dense.)
+    // and within h it holds a handful of points, so it is summed directly. (About 0.3 % of ρ0
+    // for a particle at rest in the corner, which still reads 1.9 % under-dense: the pair table
+    // averages the wedge along its edge, which a corner particle is not.)
     let mut d3 = [f32::INFINITY; 3];
     for &(axis, d) in faces {
         d3[axis] = d3[axis].min(d);
@@ -180,7 +181,7 @@ mod tests {
         let c = domain_wall_terms(&domain, Vec3A::splat(0.5 * s), &k, m, &table, &corner);
         let corner_share = -c.density_correction / params.rest_density_kg_m3;
         assert!(
-            corner_share < 3.0 * share - 0.01,
+            corner_share < 3.0 * share && corner_share > 2.5 * share,
             "{corner_share} vs {share}"
         );
     }
