@@ -236,6 +236,30 @@ fn bad_input_gives_a_clear_message_and_exit_code_2() {
         &["spacing_m"],
     );
     fails_with(&["run", "--out", out, "--set", "no.such.field=1"], &["no"]);
+    // The pressure solver: a bad setting names its field, a misspelt one its line.
+    fails_with(
+        &[
+            "run",
+            "--out",
+            out,
+            "--set",
+            "sph.pressure_solver=Dfsph(relaxation: 1.5)",
+        ],
+        &["sph.pressure_solver.relaxation", "(0, 1]"],
+    );
+    let solver = write(
+        d,
+        "solver.ron",
+        "(\n  sph: (\n    pressure_solver: Dfsph(\n      tolerance: 0.001,\n    ),\n  ),\n)\n",
+    );
+    fails_with(
+        &["run", &solver, "--out", out],
+        &["solver.ron:4:", "tolerance"],
+    );
+    fails_with(
+        &["bench", "--side", "4", "--solver", "dfsph", "--max-dt", "0"],
+        &["max_dt_s"],
+    );
 
     // An out dir that cannot be made (a file is in the way): nothing is written.
     let file = write(d, "a_file", "x");

@@ -14,10 +14,20 @@
 //!
 //! Both solves are Jacobi iterations of two passes over the neighbours ([`passes`]); the
 //! stopping test is a fixed-order sum, so results are the same for any number of threads.
-//! The domain box's wall faces act like Bender & Koschier's static boundary (Harada's wall
-//! weights: Z_rho in ρ, its slope in Dρ/Dt, Z_press as the mirrored pressure). Object walls
-//! (`rainstain_wall`) add their density in the density stage, but their gradient terms are not
-//! in the solves: with DFSPH, objects hold the fluid by their collision projection.
+//! The domain box's wall faces act like Bender & Koschier's static boundary: Harada's wall
+//! weights give their density (less the wedges two faces both count, [`walls`]) and its
+//! gradient stands for the walls' Σ m∇W in the rate and, mirroring κ_i, in the push. Object
+//! walls (`rainstain_wall`) add their density in the density stage, but their gradient terms
+//! are not in the solves: with DFSPH, objects hold the fluid by their collision projection
+//! alone (and their wall-pressure force reads a pressure of zero: the solve writes it after).
+//!
+//! **Status: experimental.** The dam break runs (the bench's `--solver dfsph`) and every solve
+//! converges, but the issue's target is not met: a water column at rest does not come to rest
+//! (its lattice breaks up in the first steps and a jitter of about 0.2 m/s stays; see the
+//! ignored test `a_column_at_rest_stays_at_rest`), and the dam break's largest measured
+//! density error is several per cent, above the 1 % asked, although the solves' predicted
+//! error is within their tolerance. What was measured on the way is in the README ("Speed and
+//! memory", DFSPH) and in the docs of [`passes`] and [`passes::WALL_MIRROR`].
 //!
 //! ```
 //! use bevy_app::App;

@@ -89,7 +89,11 @@ fn the_dam_break_solves_converge_at_the_cfl_step() {
     let mut app = tank_app(
         params,
         Some(DfsphParams::default()),
-        Vec3::new(4.0 * side as f32 * s, 3.0 * side as f32 * s, side as f32 * s),
+        Vec3::new(
+            4.0 * side as f32 * s,
+            3.0 * side as f32 * s,
+            side as f32 * s,
+        ),
         (side, side, side),
     );
     run_for(&mut app, 0.4);
@@ -105,9 +109,8 @@ fn the_dam_break_solves_converge_at_the_cfl_step() {
 
 /// The target for a water column at rest: max density error ≤ 1 % and p ≈ ρ0 g depth.
 /// NOT MET: run with `--ignored --nocapture`. Measured on this 8 × 20 × 8 column (defaults,
-/// dt 4 ms): the lattice breaks up in the first steps and the column never comes to rest (mean
-/// speed about 0.2 m/s after 3 s, max density error 2-5 %); the layer-averaged pressure is
-/// near ρ0 g depth in the bulk, about twice it in the bottom layer.
+/// dt 4 ms): the lattice breaks up in the first steps and the column never comes to rest
+/// (1.0-1.5 s: max density error 5.9 %, mean speed 0.22 m/s; bulk pressure 0.32 × ρ0 g depth).
 #[test]
 #[ignore = "not met yet: the column does not come to rest (see the doc comment)"]
 fn a_column_at_rest_stays_at_rest() {
@@ -144,5 +147,9 @@ fn a_column_at_rest_stays_at_rest() {
     );
     assert!(max_err <= 0.01, "max density error {max_err}");
     assert!(mean_speed < 0.01, "mean speed {mean_speed}");
-    assert!((num / den - 1.0).abs() < 0.15, "p / (ρ0 g depth) {}", num / den);
+    assert!(
+        (num / den - 1.0).abs() < 0.15,
+        "p / (ρ0 g depth) {}",
+        num / den
+    );
 }

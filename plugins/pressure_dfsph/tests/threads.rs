@@ -24,7 +24,11 @@ fn run_on(threads: usize) -> (Vec<(u64, [u32; 6])>, DfsphStats) {
         let mut app = tank_app(
             params,
             Some(DfsphParams::default()),
-            Vec3::new(4.0 * side as f32 * s, 3.0 * side as f32 * s, side as f32 * s),
+            Vec3::new(
+                4.0 * side as f32 * s,
+                3.0 * side as f32 * s,
+                side as f32 * s,
+            ),
             (side, side, side),
         );
         run_for(&mut app, 0.1);
