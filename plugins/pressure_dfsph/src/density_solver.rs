@@ -46,13 +46,7 @@ pub fn solve_density(
             .zip(&a.acceleration)
             .map(|(v, acc)| *v + *acc * dt),
     );
-    let frame = Frame {
-        grid: &grid,
-        position: &a.position,
-        wall_gradient: &s.wall_gradient,
-        kernels: params.kernels(),
-        mass: params.particle_mass_kg(),
-    };
+    let frame = Frame::new(&params, &grid, &a.position, &s.wall_gradient);
     let (density, inv_d) = (&a.density, &s.inv_denominator);
     let inv_dt2 = 1.0 / (dt * dt);
     // Warm start: the last step's pressure first.

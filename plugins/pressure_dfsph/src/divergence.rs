@@ -42,13 +42,7 @@ pub fn solve_divergence(
     let min_rho = DIVERGENCE_MIN_DENSITY_RATIO * rho0;
     let a = &mut *arrays;
     let s = &mut *state;
-    let frame = Frame {
-        grid: &grid,
-        position: &a.position,
-        wall_gradient: &s.wall_gradient,
-        kernels: params.kernels(),
-        mass: params.particle_mass_kg(),
-    };
+    let frame = Frame::new(&params, &grid, &a.position, &s.wall_gradient);
     let (density, inv_d) = (&a.density, &s.inv_denominator);
     // Warm start: the last step's divergence pressure first.
     frame.push(&s.kv_sum, dt, &mut a.velocity);

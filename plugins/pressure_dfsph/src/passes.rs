@@ -12,7 +12,7 @@
 //! of threads.
 
 use glam::Vec3A;
-use rainstain_sph::{Kernels, NeighbourGrid};
+use rainstain_sph::{Kernels, NeighbourGrid, SphParams};
 use rayon::prelude::*;
 
 /// How a wall face mirrors a particle's κ in the push, as a multiple of the walls' density
@@ -54,7 +54,23 @@ pub fn grad_factor(kernels: &Kernels, r2: f32) -> f32 {
     kernels.spiky_grad(r) / r
 }
 
-impl Frame<'_> {
+impl<'a> Frame<'a> {
+    /// The frame of this step: the grid, the sorted positions and the walls' gradients.
+    pub fn new(
+        params: &SphParams,
+        grid: &'a NeighbourGrid,
+        position: &'a [Vec3A],
+        wall_gradient: &'a [Vec3A],
+    ) -> Self {
+        Self {
+            grid,
+            position,
+            wall_gradient,
+            kernels: params.kernels(),
+            mass: params.particle_mass_kg(),
+        }
+    }
+
     /// Dρ_i/Dt = Σ_j m (v_i − v_j)·∇W_ij + v_i·G_i (G the walls' density gradient),
     /// kg/(m³·s).
     #[inline]

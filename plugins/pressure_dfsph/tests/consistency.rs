@@ -53,13 +53,7 @@ fn predicted_density_rate_matches_finite_differences_near_walls() {
         .iter()
         .map(|p| vel(Vec3::from(*p)).into())
         .collect();
-    let frame = Frame {
-        grid,
-        position: &a.position,
-        wall_gradient: &state.wall_gradient,
-        kernels: params.kernels(),
-        mass: params.particle_mass_kg(),
-    };
+    let frame = Frame::new(&params, grid, &a.position, &state.wall_gradient);
     let predicted: Vec<f32> = grid
         .rank
         .iter()
@@ -104,13 +98,7 @@ fn the_factor_is_the_density_change_of_a_particles_own_kappa() {
     let a = world.resource::<FluidArrays>();
     let grid = world.resource::<NeighbourGrid>();
     let state = world.resource::<DfsphState>();
-    let frame = Frame {
-        grid,
-        position: &a.position,
-        wall_gradient: &state.wall_gradient,
-        kernels: params.kernels(),
-        mass: params.particle_mass_kg(),
-    };
+    let frame = Frame::new(&params, grid, &a.position, &state.wall_gradient);
     let n = a.len();
     let dt = 1e-3f32;
     let mut checked = 0;

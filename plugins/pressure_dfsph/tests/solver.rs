@@ -80,22 +80,7 @@ fn a_shaken_closed_box_loses_energy() {
 /// the sound-speed step the core would take (0.49 ms).
 #[test]
 fn the_dam_break_solves_converge_at_the_cfl_step() {
-    let params = SphParams {
-        viscosity_mu: 0.1,
-        ..Default::default()
-    };
-    let s = params.spacing_m;
-    let side = 8;
-    let mut app = tank_app(
-        params,
-        Some(DfsphParams::default()),
-        Vec3::new(
-            4.0 * side as f32 * s,
-            3.0 * side as f32 * s,
-            side as f32 * s,
-        ),
-        (side, side, side),
-    );
+    let mut app = dam_break(8);
     run_for(&mut app, 0.4);
     let w = app.world();
     let stats = *w.resource::<DfsphStats>();

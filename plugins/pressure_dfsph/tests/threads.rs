@@ -4,9 +4,7 @@
 mod common;
 
 use common::*;
-use glam::Vec3;
-use rainstain_pressure_dfsph::{DfsphParams, DfsphStats};
-use rainstain_sph::prelude::*;
+use rainstain_pressure_dfsph::DfsphStats;
 
 fn run_on(threads: usize) -> (Vec<(u64, [u32; 6])>, DfsphStats) {
     let pool = rayon::ThreadPoolBuilder::new()
@@ -14,23 +12,8 @@ fn run_on(threads: usize) -> (Vec<(u64, [u32; 6])>, DfsphStats) {
         .build()
         .unwrap();
     pool.install(|| {
-        let params = SphParams {
-            viscosity_mu: 0.1,
-            ..Default::default()
-        };
-        let s = params.spacing_m;
         // 16³ = 4096 particles: two of the error sums' 2048-slot chunks, and rayon splits.
-        let side = 16;
-        let mut app = tank_app(
-            params,
-            Some(DfsphParams::default()),
-            Vec3::new(
-                4.0 * side as f32 * s,
-                3.0 * side as f32 * s,
-                side as f32 * s,
-            ),
-            (side, side, side),
-        );
+        let mut app = dam_break(16);
         run_for(&mut app, 0.1);
         let stats = *app.world().resource::<DfsphStats>();
         (state_bits(&mut app), stats)

@@ -40,6 +40,22 @@ pub fn tank_app(
     app
 }
 
+/// The bench's dam break at `side`³ particles (viscosity 0.1, a tank four columns long,
+/// three high, one deep) with DFSPH's defaults.
+pub fn dam_break(side: u32) -> App {
+    let params = SphParams {
+        viscosity_mu: 0.1,
+        ..Default::default()
+    };
+    let w = side as f32 * params.spacing_m;
+    tank_app(
+        params,
+        Some(DfsphParams::default()),
+        Vec3::new(4.0 * w, 3.0 * w, w),
+        (side, side, side),
+    )
+}
+
 /// Steps until `seconds` of simulated time; returns the largest density error seen.
 pub fn run_for(app: &mut App, seconds: f64) -> f32 {
     let world = app.world_mut();
