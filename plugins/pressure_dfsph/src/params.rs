@@ -27,8 +27,8 @@ pub struct DfsphParams {
     pub max_divergence_iterations: u32,
     /// Jacobi relaxation ω in (0, 1]: each iteration applies ω times the κ that would remove a
     /// particle's own predicted error were its neighbours still. 1 is Bender & Koschier's; the
-    /// mixed kernels here (∇W_poly6 in the density rate, ∇W_spiky in the push) make the
-    /// iteration overshoot at 1 (measured: see the crate's tests).
+    /// solves' ∇W_spiky is not the gradient of the core's poly6 density (see `passes.rs`), and
+    /// the iteration overshoots at 1 (measured: see the crate's tests).
     pub relaxation: f32,
     /// Courant number of the velocity CFL step dt = cfl · spacing / v_max, in (0, 1].
     pub cfl: f32,
