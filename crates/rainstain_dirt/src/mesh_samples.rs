@@ -124,7 +124,7 @@ impl ExposedSurface {
             .for_each(|(g, flag)| {
                 let s = &splits[splits.partition_point(|s| s.first_flag <= g) - 1];
                 let local = (g - s.first_flag) as u32;
-                let (cell, up) = (local / 2, local % 2 == 0);
+                let (cell, up) = (local / 2, local.is_multiple_of(2));
                 let (ci, cj) = (cell / s.mc, cell % s.mc);
                 let needed = if up {
                     ci + cj < s.mc
