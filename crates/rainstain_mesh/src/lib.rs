@@ -34,9 +34,9 @@ pub use error::MeshError;
 pub use facade::{FacadeParams, facade, facade_layout};
 pub use loader::{LoadReport, LoadSettings, load_obj, load_obj_bytes};
 pub use sdf::{
-    BoxInterior, BoxSdf, MAX_AXIS_NODES, MAX_TOTAL_NODES, Plane, SdfError, SdfGrid, SdfSettings,
-    SdfUnion, SignedDistance, SparseSdf, ThinPart, WindingTree, point_segment_dist2,
-    point_triangle_dist2, ray_triangle, thinnest_part,
+    BoxInterior, BoxSdf, MAX_AXIS_NODES, MAX_SPARSE_AXIS_NODES, MAX_SPARSE_BUILD_BYTES,
+    MAX_TOTAL_NODES, Plane, SdfError, SdfGrid, SdfSettings, SdfUnion, SignedDistance, SparseSdf,
+    ThinPart, WindingTree, point_segment_dist2, point_triangle_dist2, ray_triangle, thinnest_part,
 };
 pub use shapes::{box_mesh, ground_slab, incline, uv_sphere};
 pub use transform::MeshTransform;

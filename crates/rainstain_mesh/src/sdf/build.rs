@@ -86,6 +86,14 @@ pub enum SdfError {
         /// What was wrong.
         detail: String,
     },
+    /// The sparse field would need more memory than [`MAX_SPARSE_BUILD_BYTES`](super::MAX_SPARSE_BUILD_BYTES).
+    #[error("mesh `{name}`: SDF too large: {detail}")]
+    TooLarge {
+        /// The mesh name.
+        name: String,
+        /// What it would need.
+        detail: String,
+    },
 }
 
 impl SdfGrid {
@@ -95,12 +103,8 @@ impl SdfGrid {
         if tris.is_empty() {
             return Err(SdfError::Empty(mesh.name.clone()));
         }
-        let (lo, hi) = tris.iter().flatten().fold(
-            (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
-            |(a, b), p| (a.min(*p), b.max(*p)),
-        );
-        let m = Vec3::splat(settings.margin_m.abs());
-        Self::build_tris(&mesh.name, tris, lo - m, hi + m, settings)
+        let (lo, hi) = padded_bounds(&tris, settings.margin_m);
+        Self::build_tris(&mesh.name, tris, lo, hi, settings)
     }
 
     /// Builds the SDF of `mesh` over the given box `(min, max)` (metres), e.g. the whole
@@ -125,59 +129,20 @@ impl SdfGrid {
         hi: Vec3,
         s: &SdfSettings,
     ) -> Result<SdfGrid, SdfError> {
-        let bad = |detail: String| SdfError::BadGrid {
-            name: name.to_string(),
-            detail,
-        };
-        let ext = hi - lo;
-        if !lo.is_finite() || !hi.is_finite() || !ext.is_finite() || ext.max_element() <= 0.0 {
-            return Err(bad(format!("box {lo}..{hi}")));
-        }
-        let (cell, n) = match s.cell_m {
-            Some(cell) => {
-                let need = (ext.max_element() / cell).ceil() + 1.0;
-                if !(cell > 0.0 && cell.is_finite()) {
-                    return Err(bad(format!("node spacing {cell} m")));
-                }
-                if !(need <= MAX_AXIS_NODES as f32) {
-                    return Err(bad(format!(
-                        "a node spacing of {cell} m needs {need} nodes along the box's longest \
-                         side ({} m), more than {MAX_AXIS_NODES}",
-                        ext.max_element()
-                    )));
-                }
-                let total = ((ext / cell).ceil() + 1.0).as_dvec3();
-                let total = total.x * total.y * total.z;
-                if !(total <= MAX_TOTAL_NODES as f64) {
-                    return Err(bad(format!(
-                        "a node spacing of {cell} m needs {total:.3e} nodes over the box {ext} m, \
-                         more than {MAX_TOTAL_NODES}"
-                    )));
-                }
-                (cell, need as u32)
-            }
-            None => {
-                let n = s.max_nodes.clamp(4, 1024);
-                (ext.max_element() / (n - 1) as f32, n)
-            }
-        };
-        if !(cell > 0.0 && cell.is_finite()) {
-            return Err(bad(format!("cell size {cell}")));
-        }
-        let counts = (ext / cell).ceil().min(Vec3::splat((n - 1) as f32));
-        let dims = counts.as_uvec3() + UVec3::ONE;
-        let dims = dims.max(UVec3::splat(2));
-        // Centre the (slightly larger) node box on the requested box.
-        let origin = lo - ((dims - UVec3::ONE).as_vec3() * cell - ext) * 0.5;
-        let inv = 1.0 / cell;
-        let gtris: Vec<[Vec3; 3]> = tris
-            .iter()
-            .map(|t| t.map(|p| (p - origin) * inv))
-            .filter(|t| t.iter().all(|p| p.is_finite()))
-            .collect();
-        if gtris.is_empty() {
-            return Err(bad("triangles not finite in grid units".into()));
-        }
+        let Lattice {
+            origin,
+            cell_m: cell,
+            dims,
+            gtris,
+        } = Lattice::lay_out(
+            name,
+            &tris,
+            lo,
+            hi,
+            s,
+            MAX_AXIS_NODES,
+            Some(MAX_TOTAL_NODES),
+        )?;
         let band = s.band_cells.clamp(1.0, 64.0);
         let mut u = narrow_band(&gtris, dims, band);
         sweep(&mut u, dims, band);
@@ -204,6 +169,106 @@ pub(super) fn valid_triangles(mesh: &TriMesh) -> Vec<[Vec3; 3]> {
         .map(|t| t.map(|i| mesh.positions[i as usize]))
         .filter(|t| t.iter().all(|p| p.is_finite()))
         .collect()
+}
+
+/// The node lattice an SDF is sampled on, and the triangles in its grid units (cell = 1,
+/// origin = node 0). Shared by the dense build and [`SparseSdf::build`](super::SparseSdf::build),
+/// so both sample the same nodes.
+pub(super) struct Lattice {
+    /// Position of node (0, 0, 0), metres.
+    pub(super) origin: Vec3,
+    /// Node spacing, metres.
+    pub(super) cell_m: f32,
+    /// Nodes along each axis (each ≥ 2).
+    pub(super) dims: UVec3,
+    /// The finite triangles, in grid units.
+    pub(super) gtris: Vec<[Vec3; 3]>,
+}
+
+impl Lattice {
+    /// The nodes over the box `lo..hi` (metres) at `s.cell_m` (at most `max_axis` along an
+    /// axis, and `max_total` in all when given) or `s.max_nodes` along the longest side.
+    pub(super) fn lay_out(
+        name: &str,
+        tris: &[[Vec3; 3]],
+        lo: Vec3,
+        hi: Vec3,
+        s: &SdfSettings,
+        max_axis: u32,
+        max_total: Option<u64>,
+    ) -> Result<Lattice, SdfError> {
+        let bad = |detail: String| SdfError::BadGrid {
+            name: name.to_string(),
+            detail,
+        };
+        let ext = hi - lo;
+        if !lo.is_finite() || !hi.is_finite() || !ext.is_finite() || ext.max_element() <= 0.0 {
+            return Err(bad(format!("box {lo}..{hi}")));
+        }
+        let (cell, n) = match s.cell_m {
+            Some(cell) => {
+                let need = (ext.max_element() / cell).ceil() + 1.0;
+                if !(cell > 0.0 && cell.is_finite()) {
+                    return Err(bad(format!("node spacing {cell} m")));
+                }
+                if !(need <= max_axis as f32) {
+                    return Err(bad(format!(
+                        "a node spacing of {cell} m needs {need} nodes along the box's longest \
+                         side ({} m), more than {max_axis}",
+                        ext.max_element()
+                    )));
+                }
+                if let Some(max_total) = max_total {
+                    let total = ((ext / cell).ceil() + 1.0).as_dvec3();
+                    let total = total.x * total.y * total.z;
+                    if !(total <= max_total as f64) {
+                        return Err(bad(format!(
+                            "a node spacing of {cell} m needs {total:.3e} nodes over the box \
+                             {ext} m, more than {max_total}"
+                        )));
+                    }
+                }
+                (cell, need as u32)
+            }
+            None => {
+                let n = s.max_nodes.clamp(4, 1024);
+                (ext.max_element() / (n - 1) as f32, n)
+            }
+        };
+        if !(cell > 0.0 && cell.is_finite()) {
+            return Err(bad(format!("cell size {cell}")));
+        }
+        let counts = (ext / cell).ceil().min(Vec3::splat((n - 1) as f32));
+        let dims = counts.as_uvec3() + UVec3::ONE;
+        let dims = dims.max(UVec3::splat(2));
+        // Centre the (slightly larger) node box on the requested box.
+        let origin = lo - ((dims - UVec3::ONE).as_vec3() * cell - ext) * 0.5;
+        let inv = 1.0 / cell;
+        let gtris: Vec<[Vec3; 3]> = tris
+            .iter()
+            .map(|t| t.map(|p| (p - origin) * inv))
+            .filter(|t| t.iter().all(|p| p.is_finite()))
+            .collect();
+        if gtris.is_empty() {
+            return Err(bad("triangles not finite in grid units".into()));
+        }
+        Ok(Lattice {
+            origin,
+            cell_m: cell,
+            dims,
+            gtris,
+        })
+    }
+}
+
+/// The bounds of `tris` grown by `margin_m` on every side, metres.
+pub(super) fn padded_bounds(tris: &[[Vec3; 3]], margin_m: f32) -> (Vec3, Vec3) {
+    let (lo, hi) = tris.iter().flatten().fold(
+        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+        |(a, b), p| (a.min(*p), b.max(*p)),
+    );
+    let m = Vec3::splat(margin_m.abs());
+    (lo - m, hi + m)
 }
 
 #[inline]

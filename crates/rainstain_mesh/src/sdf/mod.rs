@@ -1,5 +1,6 @@
-//! Signed distances: the sampled [`SdfGrid`] built from meshes and its narrow-band
-//! [`SparseSdf`], analytic walls ([`BoxSdf`], [`Plane`], [`BoxInterior`]), unions.
+//! Signed distances: the sampled [`SdfGrid`] built from meshes, the narrow-band [`SparseSdf`]
+//! (packed from a grid, or built straight from a mesh with memory that follows its surface),
+//! analytic walls ([`BoxSdf`], [`Plane`], [`BoxInterior`]), unions.
 //!
 //! Convention everywhere: distance is positive in the fluid (outside solids, inside the
 //! domain box), negative in solids, metres; the normal is the unit gradient, pointing into
@@ -10,6 +11,7 @@ mod build;
 mod geom;
 mod grid;
 mod sparse;
+mod sparse_build;
 mod thickness;
 mod thin;
 mod winding;
@@ -21,6 +23,7 @@ pub use build::{MAX_AXIS_NODES, MAX_TOTAL_NODES, SdfError, SdfSettings};
 pub use geom::{point_segment_dist2, point_triangle_dist2, ray_triangle};
 pub use grid::SdfGrid;
 pub use sparse::SparseSdf;
+pub use sparse_build::{MAX_SPARSE_AXIS_NODES, MAX_SPARSE_BUILD_BYTES};
 pub use thin::{ThinPart, thinnest_part};
 pub use winding::WindingTree;
 

@@ -30,13 +30,13 @@ use super::SignedDistance;
 use super::grid::{SdfGrid, extend_outside, locate, trilinear};
 
 /// Cells per brick along each axis.
-const SIDE: u32 = 8;
+pub(super) const SIDE: u32 = 8;
 /// Stored nodes per brick along each axis (the cells' corners).
-const NODES: u32 = SIDE + 1;
+pub(super) const NODES: u32 = SIDE + 1;
 /// Stored nodes per brick.
-const BRICK: usize = (NODES * NODES * NODES) as usize;
+pub(super) const BRICK: usize = (NODES * NODES * NODES) as usize;
 /// Table entry of a brick outside the band.
-const FAR: u32 = u32::MAX;
+pub(super) const FAR: u32 = u32::MAX;
 
 /// A narrow-band sparse SDF: the same node lattice as the [`SdfGrid`] it was made from
 /// (`origin`, `cell_m`, `dims`), exact within `band_m` of the surface. Metres, positive in
@@ -52,18 +52,18 @@ pub struct SparseSdf {
     /// Width of the stored band, metres: answers with `|d| < band_m` are exact.
     pub band_m: f32,
     /// Bricks along each axis.
-    bricks_dims: UVec3,
+    pub(super) bricks_dims: UVec3,
     /// The smallest value a lookup can give on the node box's faces (their nodes, and the
     /// fill of a left-out brick there): outside the box every answer is the interpolant on a
     /// face plus the distance to it (`extend_outside`), so at least this plus the distance to
     /// the box.
-    boundary_min: f32,
+    pub(super) boundary_min: f32,
     /// Per brick (x fastest): its slot in `bricks`, or [`FAR`].
-    table: Vec<u32>,
+    pub(super) table: Vec<u32>,
     /// Per brick: the clamped distance a left-out brick answers with, metres.
-    fill: Vec<f32>,
+    pub(super) fill: Vec<f32>,
     /// The stored bricks, [`BRICK`] nodes each, x fastest.
-    bricks: Vec<f32>,
+    pub(super) bricks: Vec<f32>,
 }
 
 impl SparseSdf {
@@ -172,6 +172,17 @@ impl SparseSdf {
     /// `(stored bricks, all bricks)`.
     pub fn brick_counts(&self) -> (usize, usize) {
         (self.bricks.len() / BRICK, self.table.len())
+    }
+
+    /// Whether the brick holding `p` (clamped into the node box) is stored; a left-out one
+    /// answers its fill.
+    pub fn brick_stored_at(&self, p: Vec3) -> bool {
+        if self.dims.min_element() < 2 {
+            return false;
+        }
+        let (_, _, cell, _) = locate(self.origin, self.cell_m, self.dims, p);
+        let bi = self.brick_index(cell.as_uvec3() / SIDE);
+        self.table.get(bi).is_some_and(|&s| s != FAR)
     }
 
     /// The box covered by the nodes, `(min, max)` in metres.
