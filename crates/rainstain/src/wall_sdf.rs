@@ -1,13 +1,18 @@
 //! Each wall's SDF at the scene's resolution: the node spacing from the particle spacing (or
-//! the explicit `resolution.sdf_nodes`), refined where a part is thinner than two nodes,
-//! stored as a narrow-band [`SparseSdf`]. (A mesh that is a box takes the box's exact field,
-//! [`BoxSdf`](rainstain_mesh::BoxSdf), instead: see `scene_build`.)
+//! the explicit `resolution.sdf_nodes`), refined where a part is thinner than two nodes, built
+//! straight into a narrow-band [`SparseSdf`] ([`SparseSdf::build`]: only the bricks near the
+//! surface are computed, so time and memory follow the object's surface area, not its box).
+//! (A mesh that is a box takes the box's exact field, [`BoxSdf`](rainstain_mesh::BoxSdf),
+//! instead: see `scene_build`.)
 //!
 //! Thin parts: with the spacing from `sdf_spacing_fraction` (the default), an object whose
 //! thinnest part spans fewer than two nodes gets nodes half that part's thickness apart (the
 //! whole object, which sparse storage makes affordable), and is refused, naming the object and
-//! the thickness, only when that needs more than [`MAX_AXIS_NODES`](rainstain_mesh::MAX_AXIS_NODES) nodes along its
-//! box or [`MAX_TOTAL_NODES`](rainstain_mesh::MAX_TOTAL_NODES) in all (the build is dense).
+//! the thickness, only when that needs more than
+//! [`MAX_SPARSE_BUILD_BYTES`](rainstain_mesh::MAX_SPARSE_BUILD_BYTES) to build (or more than
+//! [`MAX_SPARSE_AXIS_NODES`](rainstain_mesh::MAX_SPARSE_AXIS_NODES) nodes along its box). The
+//! same cap refuses, naming the object, a large object at the default spacing: the memory is
+//! about 4 MB per m² of surface at 5 mm nodes and a 3 cm band.
 //! Refining rather than refusing: the default is meant to run any scene without leaks and without
 //! tuning. Thin means thin over the patch within two nodes of a point ([`thinnest_part`]): an
 //! edge blunter than about 45° is not a thin part (the field rounds its tip off, as any
@@ -27,7 +32,7 @@
 //! assert!(built.refined_from_m.is_some());
 //! ```
 
-use rainstain_mesh::{SdfGrid, SdfSettings, SparseSdf, ThinPart, TriMesh, thinnest_part};
+use rainstain_mesh::{SdfSettings, SparseSdf, ThinPart, TriMesh, thinnest_part};
 use rainstain_scene::Scene;
 
 use crate::build_error::{BuildError, field_err};
@@ -45,22 +50,21 @@ pub struct WallSdf {
 
 /// The SDF of `mesh` (the wall at scene field `field`, e.g. `objects.0`) for support radius
 /// `h`: margin `2h`, band `h` + two nodes (every wall term and contact reads within `h`, so
-/// they see exactly the dense grid's values).
+/// they see exact distances).
 pub fn wall_sdf(scene: &Scene, mesh: &TriMesh, field: &str, h: f32) -> Result<WallSdf, BuildError> {
-    let build = |settings: SdfSettings| {
-        SdfGrid::build(mesh, &settings).map_err(|e| field_err(field, e.to_string()))
-    };
+    let build = |settings: SdfSettings| SparseSdf::build(mesh, &settings, h, 2.0);
     let settings = SdfSettings {
         margin_m: 2.0 * h,
         ..Default::default()
     };
-    let (grid, refined_from_m, thin) = match scene.resolution.sdf_nodes {
+    let (sdf, refined_from_m, thin) = match scene.resolution.sdf_nodes {
         Some(n) => {
-            let grid = build(SdfSettings {
+            let sdf = build(SdfSettings {
                 max_nodes: n,
                 ..settings
-            })?;
-            let thin = thinnest_part(mesh, 2.0 * grid.cell_m);
+            })
+            .map_err(|e| field_err(field, e.to_string()))?;
+            let thin = thinnest_part(mesh, 2.0 * sdf.cell_m);
             if let Some(t) = thin {
                 eprintln!(
                     "warning: {field}: object `{}` has a part {:.1} mm thick (at {:.3?} m), \
@@ -69,17 +73,17 @@ pub fn wall_sdf(scene: &Scene, mesh: &TriMesh, field: &str, h: f32) -> Result<Wa
                     mesh.name,
                     1e3 * t.thickness_m,
                     t.at.to_array(),
-                    1e3 * grid.cell_m,
-                    sdf_nodes_hint(&grid, t.thickness_m)
+                    1e3 * sdf.cell_m,
+                    sdf_nodes_hint(&sdf, t.thickness_m)
                 );
             }
-            (grid, None, thin)
+            (sdf, None, thin)
         }
         None => {
             let asked = scene.resolution.sdf_spacing_fraction * scene.sph.spacing_m;
             let thin = thinnest_part(mesh, 2.0 * asked);
             let cell = thin.map_or(asked, |t| 0.5 * t.thickness_m);
-            let grid = build(SdfSettings {
+            let sdf = build(SdfSettings {
                 cell_m: Some(cell),
                 ..settings
             })
@@ -88,11 +92,11 @@ pub fn wall_sdf(scene: &Scene, mesh: &TriMesh, field: &str, h: f32) -> Result<Wa
                     field,
                     format!(
                         "object `{}` has a part {:.2} mm thick (at {:.3?} m): two SDF nodes across \
-                         it need a spacing of {:.2} mm, too many nodes for the object's box ({e}); \
+                         it need a spacing of {:.2} mm, too fine for the object's size ({e}); \
                          thicken that part to at least {:.1} mm (two nodes at the spacing asked, \
                          resolution.sdf_spacing_fraction × sph.spacing_m), or make it an object \
-                         of its own (the grid is refined per object, and a smaller box needs \
-                         fewer nodes)",
+                         of its own (the grid is refined per object, and a smaller object needs \
+                         less memory)",
                         mesh.name,
                         1e3 * t.thickness_m,
                         t.at.to_array(),
@@ -100,12 +104,17 @@ pub fn wall_sdf(scene: &Scene, mesh: &TriMesh, field: &str, h: f32) -> Result<Wa
                         2e3 * asked
                     ),
                 ),
-                None => e,
+                None => field_err(
+                    field,
+                    format!(
+                        "{e}; raise resolution.sdf_spacing_fraction or sph.spacing_m (coarser \
+                         SDF nodes), or split the object into smaller ones"
+                    ),
+                ),
             })?;
-            (grid, thin.map(|_| asked), thin)
+            (sdf, thin.map(|_| asked), thin)
         }
     };
-    let sdf = SparseSdf::from_grid(&grid, h + 2.0 * grid.cell_m);
     Ok(WallSdf {
         sdf,
         refined_from_m,
@@ -114,10 +123,10 @@ pub fn wall_sdf(scene: &Scene, mesh: &TriMesh, field: &str, h: f32) -> Result<Wa
 }
 
 /// What a scene with an explicit `sdf_nodes` can do about a part `thickness_m` thick on
-/// `grid`: the `sdf_nodes` that puts two nodes across it, where that is allowed.
-fn sdf_nodes_hint(grid: &SdfGrid, thickness_m: f32) -> String {
+/// `sdf`: the `sdf_nodes` that puts two nodes across it, where that is allowed.
+fn sdf_nodes_hint(sdf: &SparseSdf, thickness_m: f32) -> String {
     // `sdf_nodes` counts nodes along the box's longest side; it is clamped to 4..=1024.
-    let side_m = (grid.dims.max_element() - 1) as f32 * grid.cell_m;
+    let side_m = (sdf.dims.max_element() - 1) as f32 * sdf.cell_m;
     let need = (side_m / (0.5 * thickness_m)).ceil() as u64 + 1;
     if need <= 1024 {
         format!(

@@ -156,12 +156,12 @@ fn the_direct_build_matches_the_dense_grid_on_the_facade() {
     };
     let band = 0.02 + 2.0 * 0.008;
     let dense = dense_exact(&mesh, &settings, band);
-    let sparse = SparseSdf::build(&mesh, &settings, band).unwrap();
+    let sparse = SparseSdf::build(&mesh, &settings, band, 0.0).unwrap();
     // A closed mesh: no sign may differ.
     compare(&mesh, &dense, &sparse, 20_000, |_| false, "facade");
     // The same bricks whatever the thread count.
-    let one = on_threads(1, || SparseSdf::build(&mesh, &settings, band).unwrap());
-    let two = on_threads(2, || SparseSdf::build(&mesh, &settings, band).unwrap());
+    let one = on_threads(1, || SparseSdf::build(&mesh, &settings, band, 0.0).unwrap());
+    let two = on_threads(2, || SparseSdf::build(&mesh, &settings, band, 0.0).unwrap());
     assert!(
         one == sparse && two == sparse,
         "thread count changed the field"
@@ -196,7 +196,7 @@ fn the_direct_build_matches_the_dense_grid_on_the_open_bunny() {
     };
     let band = 0.02 + 2.0 * 0.005;
     let dense = dense_exact(&mesh, &settings, band);
-    let sparse = SparseSdf::build(&mesh, &settings, band).unwrap();
+    let sparse = SparseSdf::build(&mesh, &settings, band, 0.0).unwrap();
     // Signs may differ only where the winding number is near ½ (across the holes: the octree
     // blocks of the two builds differ), never in the solid or out in the open.
     let tree = rainstain_mesh::WindingTree::new(
@@ -240,7 +240,7 @@ fn walls_too_large_for_the_dense_build_build_in_memory_that_follows_their_area()
     assert!(e.contains("more than 2048"), "{e}");
     let band = h + 2.0 * cell;
     let t = Instant::now();
-    let sdf = SparseSdf::build(&mesh, &settings, band).unwrap();
+    let sdf = SparseSdf::build(&mesh, &settings, band, 0.0).unwrap();
     let took = t.elapsed().as_secs_f64();
     let (kept, all) = sdf.brick_counts();
     // Memory from the area: a stored brick has a node within the band plus half a cell
@@ -293,7 +293,7 @@ fn a_field_too_large_is_refused_naming_the_mesh() {
         margin_m: 0.04,
         ..Default::default()
     };
-    let e = SparseSdf::build(&foil, &settings, 0.02)
+    let e = SparseSdf::build(&foil, &settings, 0.02, 0.0)
         .unwrap_err()
         .to_string();
     assert!(e.starts_with("mesh `foil`: SDF too large"), "{e}");

@@ -75,13 +75,16 @@ const MAX_BRICK_DISTANCE: u8 = 255;
 impl SparseSdf {
     /// Builds the narrow-band SDF of `mesh` directly (see the module docs), on the lattice
     /// [`SdfGrid::build`](crate::SdfGrid::build) would use with `settings` (`band_cells` is
-    /// not used: every node within `band_m` is exact). `band_m` is raised to two cells if
-    /// smaller. No node cap along the box (up to [`MAX_SPARSE_AXIS_NODES`]); refused instead
-    /// when it would need more than [`MAX_SPARSE_BUILD_BYTES`].
+    /// not used: every node within the band is exact). The band is `band_m` plus
+    /// `band_nodes` node spacings (the spacing is known only once the lattice is laid out,
+    /// e.g. from `max_nodes`), at least two spacings. No node cap along the box beyond
+    /// [`MAX_SPARSE_AXIS_NODES`]; refused instead when it would need more than
+    /// [`MAX_SPARSE_BUILD_BYTES`].
     pub fn build(
         mesh: &TriMesh,
         settings: &SdfSettings,
         band_m: f32,
+        band_nodes: f32,
     ) -> Result<SparseSdf, SdfError> {
         let tris = valid_triangles(mesh);
         if tris.is_empty() {
@@ -97,6 +100,7 @@ impl SparseSdf {
             MAX_SPARSE_AXIS_NODES,
             None,
         )?;
+        let band_m = band_m + band_nodes * lattice.cell_m;
         build_sparse(&mesh.name, lattice, settings.winding_beta, band_m)
     }
 }
