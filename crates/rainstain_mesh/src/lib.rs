@@ -19,6 +19,9 @@
 //! OBJ files: [`load_obj`] with [`LoadSettings`] (merge objects, [`MeshTransform`],
 //! fit into a box). Shapes: [`box_mesh`], [`uv_sphere`], [`ground_slab`], [`incline`],
 //! [`facade`] (one solid from boxes, [`BoxSolid`]). Walls: [`Plane`], [`BoxInterior`], [`BoxSdf`], [`SdfUnion`], all [`SignedDistance`].
+//! Sampled fields: the dense [`SdfGrid`], and the narrow-band [`SparseSdf`], built straight
+//! from a mesh ([`SparseSdf::build`]: time and memory follow the surface, not the box) or
+//! packed from a grid.
 
 mod box_solid;
 mod error;

@@ -1,4 +1,7 @@
-//! Building an [`SdfGrid`] from a triangle mesh.
+//! Building an [`SdfGrid`] from a triangle mesh: the dense grid, time and memory following the
+//! bounding box (`--which sdf` bench, [`SdfGrid`] users). The walls' narrow-band fields are
+//! built straight from the mesh instead, in time and memory that follow its surface
+//! (`sparse_build.rs`); both sample the same [`Lattice`].
 //!
 //! 1. Exact unsigned distance in a narrow band: every triangle visits the nodes of its
 //!    bounding box grown by `band_cells` and lowers them to the exact point-triangle
@@ -66,10 +69,12 @@ impl Default for SdfSettings {
     }
 }
 
-/// The most nodes along one axis when the node spacing is given ([`SdfSettings::cell_m`]).
+/// The most nodes along one axis of a dense grid when the node spacing is given
+/// ([`SdfSettings::cell_m`]). The walls' sparse fields are built without it
+/// ([`SparseSdf::build`](super::SparseSdf::build)).
 pub const MAX_AXIS_NODES: u32 = 2048;
-/// The most nodes in all when the node spacing is given: the build is dense, ~10 bytes per
-/// node while it runs (1.3 GB here), however sparse the field it leaves.
+/// The most nodes in all of a dense grid when the node spacing is given: the dense build takes
+/// ~10 bytes per node while it runs (1.3 GB here), however sparse the field packed from it.
 pub const MAX_TOTAL_NODES: u64 = 1 << 27;
 
 /// Why an SDF could not be built.

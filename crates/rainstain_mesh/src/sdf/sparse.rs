@@ -1,5 +1,11 @@
 //! Narrow-band sparse storage of a sampled SDF: memory follows the surface, not the box.
 //!
+//! Made two ways: packed from a dense [`SdfGrid`] ([`SparseSdf::from_grid`], what follows
+//! describes), or built straight from a mesh ([`SparseSdf::build`], `sparse_build.rs`: only the
+//! bricks near the surface are ever computed, so the build's time and peak memory follow the
+//! surface too; its guarantees are the same, with exact distances throughout the band and
+//! fills that are lower bounds of the true distance).
+//!
 //! The lattice's cells are cut into bricks of 8 × 8 × 8. A brick is stored, with all 9³ nodes
 //! of its cells' corners (the far faces are repeated in the next brick, so that a lookup reads
 //! one brick), when any of those nodes is closer to the surface than the band; every other
