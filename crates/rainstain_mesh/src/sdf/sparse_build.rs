@@ -496,7 +496,26 @@ fn distances<'a>(
         let c = n.dot(t[0]);
         for k in a.z..=b.z {
             for j in a.y..=b.y {
-                let (mut x0, mut x1) = (a.x, b.x);
+                // The row's nodes within `reach` of the triangle's box (a rounded box, not
+                // the grown box's corners).
+                let dyz = Vec3::new(
+                    0.0,
+                    (tlo.y - j as f32).max(j as f32 - thi.y).max(0.0),
+                    (tlo.z - k as f32).max(k as f32 - thi.z).max(0.0),
+                );
+                let left = reach * reach - dyz.length_squared();
+                if left < 0.0 {
+                    continue;
+                }
+                let w = left.sqrt();
+                let (r0, r1) = ((tlo.x - w).ceil(), (thi.x + w).floor());
+                if r1 < a.x as f32 || r0 > b.x as f32 {
+                    continue;
+                }
+                let (mut x0, mut x1) = (a.x.max(r0.max(0.0) as u32), b.x.min(r1.max(0.0) as u32));
+                if x0 > x1 {
+                    continue;
+                }
                 if n.x.abs() > 0.1 {
                     let rest = c - n.y * j as f32 - n.z * k as f32;
                     let (p, q) = ((rest - reach) / n.x, (rest + reach) / n.x);
