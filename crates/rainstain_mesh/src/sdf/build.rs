@@ -431,45 +431,59 @@ fn sign_block(
     hi: UVec3,
     out: &mut Vec<usize>,
 ) {
-    let rep = (lo + hi - UVec3::ONE) / 2;
-    let d = u[index(dims, rep.x, rep.y, rep.z)];
     // Exact within the band; outside, allow for the sweep's overestimate.
-    let safe = if d <= band { d } else { 0.9 * d - 0.5 };
+    let safe = |n: UVec3| {
+        let d = u[index(dims, n.x, n.y, n.z)];
+        if d <= band { d } else { 0.9 * d - 0.5 }
+    };
+    sign_octree(tree, lo, hi, &safe, &mut |n| {
+        out.push(index(dims, n.x, n.y, n.z))
+    });
+}
+
+/// Signs nodes `lo..hi` (grid units, exclusive) by the winding number, calling `inside` with
+/// each inside one: a block whose representative node is farther from the surface (`safe`, a
+/// lower bound of its distance) than the block's farthest node takes its sign (the sign
+/// cannot change in a ball free of surface); otherwise each axis with more than one node is
+/// halved, down to single nodes. Shared by the dense and the sparse build.
+pub(super) fn sign_octree(
+    tree: &WindingTree,
+    lo: UVec3,
+    hi: UVec3,
+    safe: &impl Fn(UVec3) -> f32,
+    inside: &mut impl FnMut(UVec3),
+) {
+    let rep = (lo + hi - UVec3::ONE) / 2;
     let reach = (rep - lo).max(hi - UVec3::ONE - rep).as_vec3().length();
     let single = hi - lo == UVec3::ONE;
-    if single || safe > reach {
+    if single || safe(rep) > reach {
         if tree.winding(rep.as_vec3()) > 0.5 {
             for k in lo.z..hi.z {
                 for j in lo.y..hi.y {
                     for i in lo.x..hi.x {
-                        out.push(index(dims, i, j, k));
+                        inside(UVec3::new(i, j, k));
                     }
                 }
             }
         }
         return;
     }
-    // Split each axis that has more than one node.
+    // Split each axis that has more than one node (an empty second half otherwise).
     let mid = (lo + hi + UVec3::ONE) / 2;
-    let halves = |a: usize| -> Vec<(u32, u32)> {
+    let halves = |a: usize| -> [(u32, u32); 2] {
         if hi[a] - lo[a] > 1 {
-            vec![(lo[a], mid[a]), (mid[a], hi[a])]
+            [(lo[a], mid[a]), (mid[a], hi[a])]
         } else {
-            vec![(lo[a], hi[a])]
+            [(lo[a], hi[a]), (hi[a], hi[a])]
         }
     };
-    for &(z0, z1) in &halves(2) {
-        for &(y0, y1) in &halves(1) {
-            for &(x0, x1) in &halves(0) {
-                sign_block(
-                    u,
-                    dims,
-                    band,
-                    tree,
-                    UVec3::new(x0, y0, z0),
-                    UVec3::new(x1, y1, z1),
-                    out,
-                );
+    for (z0, z1) in halves(2) {
+        for (y0, y1) in halves(1) {
+            for (x0, x1) in halves(0) {
+                if x0 < x1 && y0 < y1 && z0 < z1 {
+                    let (l, h) = (UVec3::new(x0, y0, z0), UVec3::new(x1, y1, z1));
+                    sign_octree(tree, l, h, safe, inside);
+                }
             }
         }
     }

@@ -43,7 +43,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use glam::{UVec3, Vec3};
 use rayon::prelude::*;
 
-use super::build::{Lattice, SdfError, SdfSettings, padded_bounds, valid_triangles};
+use super::build::{Lattice, SdfError, SdfSettings, padded_bounds, sign_octree, valid_triangles};
 use super::geom::point_triangle_dist2;
 use super::sparse::{BRICK, FAR, NODES, SIDE, SparseSdf};
 use super::winding::WindingTree;
@@ -314,9 +314,16 @@ fn build_sparse(
                 .iter()
                 .map(|&p| &gtris[(p & u32::MAX as u64) as usize]);
             distances(u, b * SIDE, top, bricks.reach, tris);
+            // Signs in octree blocks over the owned nodes; a clamped node's distance is at
+            // least `keep`.
             let (lo, hi) = bricks.owned(b);
-            let keep_lb = keep - REACH_SLACK;
-            sign_block(u, b * SIDE, keep_lb, &tree, lo, hi, inside);
+            let base = b * SIDE;
+            let u: &[f32] = u;
+            let safe = |n: UVec3| u[local(n - base)].min(keep - REACH_SLACK);
+            sign_octree(&tree, lo, hi, &safe, &mut |n| {
+                let l = local(n - base);
+                inside[l / 64] |= 1 << (l % 64);
+            });
         });
     drop(bins);
 
@@ -540,55 +547,6 @@ fn distances<'a>(
     }
     for v in u.iter_mut() {
         *v = v.sqrt();
-    }
-}
-
-/// Signs nodes `lo..hi` (global, exclusive) of the brick whose first node is `base`, setting
-/// the inside ones' bits: a block takes its representative's sign when that node's distance
-/// (`u`, local, grid units; a lower bound `keep_lb` where clamped) covers the block,
-/// otherwise it is split (as the dense build's `sign_block`).
-fn sign_block(
-    u: &[f32],
-    base: UVec3,
-    keep_lb: f32,
-    tree: &WindingTree,
-    lo: UVec3,
-    hi: UVec3,
-    inside: &mut [u64; SIGN_WORDS],
-) {
-    let rep = (lo + hi - UVec3::ONE) / 2;
-    let safe = u[local(rep - base)].min(keep_lb);
-    let radius = (rep - lo).max(hi - UVec3::ONE - rep).as_vec3().length();
-    if hi - lo == UVec3::ONE || safe > radius {
-        if tree.winding(rep.as_vec3()) > 0.5 {
-            for k in lo.z..hi.z {
-                for j in lo.y..hi.y {
-                    for i in lo.x..hi.x {
-                        let l = local(UVec3::new(i, j, k) - base);
-                        inside[l / 64] |= 1 << (l % 64);
-                    }
-                }
-            }
-        }
-        return;
-    }
-    let mid = (lo + hi + UVec3::ONE) / 2;
-    let halves = |a: usize| -> [(u32, u32); 2] {
-        if hi[a] - lo[a] > 1 {
-            [(lo[a], mid[a]), (mid[a], hi[a])]
-        } else {
-            [(lo[a], hi[a]), (hi[a], hi[a])]
-        }
-    };
-    for (z0, z1) in halves(2) {
-        for (y0, y1) in halves(1) {
-            for (x0, x1) in halves(0) {
-                if x0 < x1 && y0 < y1 && z0 < z1 {
-                    let (l, h) = (UVec3::new(x0, y0, z0), UVec3::new(x1, y1, z1));
-                    sign_block(u, base, keep_lb, tree, l, h, inside);
-                }
-            }
-        }
     }
 }
 
