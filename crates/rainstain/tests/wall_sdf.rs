@@ -70,6 +70,19 @@ fn a_part_too_thin_to_refine_is_refused_naming_the_object_and_its_thickness() {
     );
 }
 
+#[test]
+fn an_object_too_large_for_the_sparse_cap_is_refused_naming_it() {
+    let scene = Scene::default();
+    // 60 m × 60 m at 5 mm nodes: some 7 million bricks near its two faces, ~20 GB.
+    let slab = box_mesh(Vec3::ZERO, Vec3::new(60.0, 0.3, 60.0));
+    let e = wall_sdf(&scene, &slab, "objects.5", H)
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("objects.5"), "{e}");
+    assert!(e.contains("SDF too large") && e.contains("MB"), "{e}");
+    assert!(e.contains("split the object"), "{e}");
+}
+
 /// A triangular prism `length_m` long (along z) whose cross-section is an isosceles triangle
 /// with its apex angle `apex_deg` at height `depth_m` above a base on y = 0: a wedge.
 fn prism(apex_deg: f32, depth_m: f32, length_m: f32) -> TriMesh {
