@@ -302,17 +302,9 @@ fn narrow_band(tris: &[[Vec3; 3]], dims: UVec3, band: f32) -> Vec<f32> {
         let c = n.dot(t[0]);
         for k in lo.z..=hi.z {
             for j in lo.y..=hi.y {
-                let (mut x0, mut x1) = (lo.x, hi.x);
-                if n.x.abs() > 0.1 {
-                    let rest = c - n.y * j as f32 - n.z * k as f32;
-                    let (a, b) = ((rest - band) / n.x, (rest + band) / n.x);
-                    let (a, b) = (a.min(b).floor() - 1.0, a.max(b).ceil() + 1.0);
-                    if b < lo.x as f32 || a > hi.x as f32 {
-                        continue;
-                    }
-                    x0 = x0.max(a.max(0.0) as u32);
-                    x1 = x1.min(b.max(0.0) as u32);
-                }
+                let Some((x0, x1)) = slab_row(n, c, j, k, band, lo.x, hi.x) else {
+                    continue;
+                };
                 for i in x0..=x1 {
                     let p = Vec3::new(i as f32, j as f32, k as f32);
                     let d = point_triangle_dist2(p, t[0], t[1], t[2]).sqrt();
@@ -328,6 +320,30 @@ fn narrow_band(tris: &[[Vec3; 3]], dims: UVec3, band: f32) -> Vec<f32> {
     grid.into_iter()
         .map(|a| f32::from_bits(a.into_inner()))
         .collect()
+}
+
+/// The nodes `x0..=x1` of row `(j, k)` (grid units) within `band` of the plane `n · p = c`
+/// (`n` unit), a node of slack each way; `None` when there are none. A plane within 84° of
+/// the row's direction (|n.x| ≤ 0.1) leaves the row as it is. Shared with the sparse build.
+pub(super) fn slab_row(
+    n: Vec3,
+    c: f32,
+    j: u32,
+    k: u32,
+    band: f32,
+    x0: u32,
+    x1: u32,
+) -> Option<(u32, u32)> {
+    if n.x.abs() <= 0.1 {
+        return Some((x0, x1));
+    }
+    let rest = c - n.y * j as f32 - n.z * k as f32;
+    let (a, b) = ((rest - band) / n.x, (rest + band) / n.x);
+    let (a, b) = (a.min(b).floor() - 1.0, a.max(b).ceil() + 1.0);
+    if b < x0 as f32 || a > x1 as f32 {
+        return None;
+    }
+    Some((x0.max(a.max(0.0) as u32), x1.min(b.max(0.0) as u32)))
 }
 
 /// Step 2: fast sweeping (Zhao 2005) of |∇u| = 1 from the band outwards, grid units.

@@ -43,7 +43,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use glam::{UVec3, Vec3};
 use rayon::prelude::*;
 
-use super::build::{Lattice, SdfError, SdfSettings, padded_bounds, sign_octree, valid_triangles};
+use super::build::{
+    Lattice, SdfError, SdfSettings, padded_bounds, sign_octree, slab_row, valid_triangles,
+};
 use super::geom::point_triangle_dist2;
 use super::sparse::{BRICK, FAR, NODES, SIDE, SparseSdf};
 use super::winding::WindingTree;
@@ -519,20 +521,13 @@ fn distances<'a>(
                 if r1 < a.x as f32 || r0 > b.x as f32 {
                     continue;
                 }
-                let (mut x0, mut x1) = (a.x.max(r0.max(0.0) as u32), b.x.min(r1.max(0.0) as u32));
+                let (x0, x1) = (a.x.max(r0.max(0.0) as u32), b.x.min(r1.max(0.0) as u32));
                 if x0 > x1 {
                     continue;
                 }
-                if n.x.abs() > 0.1 {
-                    let rest = c - n.y * j as f32 - n.z * k as f32;
-                    let (p, q) = ((rest - reach) / n.x, (rest + reach) / n.x);
-                    let (p, q) = (p.min(q).floor() - 1.0, p.max(q).ceil() + 1.0);
-                    if q < a.x as f32 || p > b.x as f32 {
-                        continue;
-                    }
-                    x0 = x0.max(p.max(0.0) as u32);
-                    x1 = x1.min(q.max(0.0) as u32);
-                }
+                let Some((x0, x1)) = slab_row(n, c, j, k, reach, x0, x1) else {
+                    continue;
+                };
                 for i in x0..=x1 {
                     let p = Vec3::new(i as f32, j as f32, k as f32);
                     let at = &mut u[local(UVec3::new(i, j, k) - lo)];
