@@ -1,4 +1,7 @@
-//! Building an [`SdfGrid`] from a triangle mesh.
+//! Building an [`SdfGrid`] from a triangle mesh: the dense grid, time and memory following the
+//! bounding box (`--which sdf` bench, [`SdfGrid`] users). The walls' narrow-band fields are
+//! built straight from the mesh instead, in time and memory that follow its surface
+//! (`sparse_build.rs`); both sample the same [`Lattice`].
 //!
 //! 1. Exact unsigned distance in a narrow band: every triangle visits the nodes of its
 //!    bounding box grown by `band_cells` and lowers them to the exact point-triangle
@@ -66,10 +69,12 @@ impl Default for SdfSettings {
     }
 }
 
-/// The most nodes along one axis when the node spacing is given ([`SdfSettings::cell_m`]).
+/// The most nodes along one axis of a dense grid when the node spacing is given
+/// ([`SdfSettings::cell_m`]). The walls' sparse fields are built without it
+/// ([`SparseSdf::build`](super::SparseSdf::build)).
 pub const MAX_AXIS_NODES: u32 = 2048;
-/// The most nodes in all when the node spacing is given: the build is dense, ~10 bytes per
-/// node while it runs (1.3 GB here), however sparse the field it leaves.
+/// The most nodes in all of a dense grid when the node spacing is given: the dense build takes
+/// ~10 bytes per node while it runs (1.3 GB here), however sparse the field packed from it.
 pub const MAX_TOTAL_NODES: u64 = 1 << 27;
 
 /// Why an SDF could not be built.
@@ -86,6 +91,14 @@ pub enum SdfError {
         /// What was wrong.
         detail: String,
     },
+    /// The sparse field would need more memory than [`MAX_SPARSE_BUILD_BYTES`](super::MAX_SPARSE_BUILD_BYTES).
+    #[error("mesh `{name}`: SDF too large: {detail}")]
+    TooLarge {
+        /// The mesh name.
+        name: String,
+        /// What it would need.
+        detail: String,
+    },
 }
 
 impl SdfGrid {
@@ -95,12 +108,8 @@ impl SdfGrid {
         if tris.is_empty() {
             return Err(SdfError::Empty(mesh.name.clone()));
         }
-        let (lo, hi) = tris.iter().flatten().fold(
-            (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
-            |(a, b), p| (a.min(*p), b.max(*p)),
-        );
-        let m = Vec3::splat(settings.margin_m.abs());
-        Self::build_tris(&mesh.name, tris, lo - m, hi + m, settings)
+        let (lo, hi) = padded_bounds(&tris, settings.margin_m);
+        Self::build_tris(&mesh.name, tris, lo, hi, settings)
     }
 
     /// Builds the SDF of `mesh` over the given box `(min, max)` (metres), e.g. the whole
@@ -125,59 +134,20 @@ impl SdfGrid {
         hi: Vec3,
         s: &SdfSettings,
     ) -> Result<SdfGrid, SdfError> {
-        let bad = |detail: String| SdfError::BadGrid {
-            name: name.to_string(),
-            detail,
-        };
-        let ext = hi - lo;
-        if !lo.is_finite() || !hi.is_finite() || !ext.is_finite() || ext.max_element() <= 0.0 {
-            return Err(bad(format!("box {lo}..{hi}")));
-        }
-        let (cell, n) = match s.cell_m {
-            Some(cell) => {
-                let need = (ext.max_element() / cell).ceil() + 1.0;
-                if !(cell > 0.0 && cell.is_finite()) {
-                    return Err(bad(format!("node spacing {cell} m")));
-                }
-                if !(need <= MAX_AXIS_NODES as f32) {
-                    return Err(bad(format!(
-                        "a node spacing of {cell} m needs {need} nodes along the box's longest \
-                         side ({} m), more than {MAX_AXIS_NODES}",
-                        ext.max_element()
-                    )));
-                }
-                let total = ((ext / cell).ceil() + 1.0).as_dvec3();
-                let total = total.x * total.y * total.z;
-                if !(total <= MAX_TOTAL_NODES as f64) {
-                    return Err(bad(format!(
-                        "a node spacing of {cell} m needs {total:.3e} nodes over the box {ext} m, \
-                         more than {MAX_TOTAL_NODES}"
-                    )));
-                }
-                (cell, need as u32)
-            }
-            None => {
-                let n = s.max_nodes.clamp(4, 1024);
-                (ext.max_element() / (n - 1) as f32, n)
-            }
-        };
-        if !(cell > 0.0 && cell.is_finite()) {
-            return Err(bad(format!("cell size {cell}")));
-        }
-        let counts = (ext / cell).ceil().min(Vec3::splat((n - 1) as f32));
-        let dims = counts.as_uvec3() + UVec3::ONE;
-        let dims = dims.max(UVec3::splat(2));
-        // Centre the (slightly larger) node box on the requested box.
-        let origin = lo - ((dims - UVec3::ONE).as_vec3() * cell - ext) * 0.5;
-        let inv = 1.0 / cell;
-        let gtris: Vec<[Vec3; 3]> = tris
-            .iter()
-            .map(|t| t.map(|p| (p - origin) * inv))
-            .filter(|t| t.iter().all(|p| p.is_finite()))
-            .collect();
-        if gtris.is_empty() {
-            return Err(bad("triangles not finite in grid units".into()));
-        }
+        let Lattice {
+            origin,
+            cell_m: cell,
+            dims,
+            gtris,
+        } = Lattice::lay_out(
+            name,
+            &tris,
+            lo,
+            hi,
+            s,
+            MAX_AXIS_NODES,
+            Some(MAX_TOTAL_NODES),
+        )?;
         let band = s.band_cells.clamp(1.0, 64.0);
         let mut u = narrow_band(&gtris, dims, band);
         sweep(&mut u, dims, band);
@@ -206,6 +176,106 @@ pub(super) fn valid_triangles(mesh: &TriMesh) -> Vec<[Vec3; 3]> {
         .collect()
 }
 
+/// The node lattice an SDF is sampled on, and the triangles in its grid units (cell = 1,
+/// origin = node 0). Shared by the dense build and [`SparseSdf::build`](super::SparseSdf::build),
+/// so both sample the same nodes.
+pub(super) struct Lattice {
+    /// Position of node (0, 0, 0), metres.
+    pub(super) origin: Vec3,
+    /// Node spacing, metres.
+    pub(super) cell_m: f32,
+    /// Nodes along each axis (each ≥ 2).
+    pub(super) dims: UVec3,
+    /// The finite triangles, in grid units.
+    pub(super) gtris: Vec<[Vec3; 3]>,
+}
+
+impl Lattice {
+    /// The nodes over the box `lo..hi` (metres) at `s.cell_m` (at most `max_axis` along an
+    /// axis, and `max_total` in all when given) or `s.max_nodes` along the longest side.
+    pub(super) fn lay_out(
+        name: &str,
+        tris: &[[Vec3; 3]],
+        lo: Vec3,
+        hi: Vec3,
+        s: &SdfSettings,
+        max_axis: u32,
+        max_total: Option<u64>,
+    ) -> Result<Lattice, SdfError> {
+        let bad = |detail: String| SdfError::BadGrid {
+            name: name.to_string(),
+            detail,
+        };
+        let ext = hi - lo;
+        if !lo.is_finite() || !hi.is_finite() || !ext.is_finite() || ext.max_element() <= 0.0 {
+            return Err(bad(format!("box {lo}..{hi}")));
+        }
+        let (cell, n) = match s.cell_m {
+            Some(cell) => {
+                let need = (ext.max_element() / cell).ceil() + 1.0;
+                if !(cell > 0.0 && cell.is_finite()) {
+                    return Err(bad(format!("node spacing {cell} m")));
+                }
+                if !(need <= max_axis as f32) {
+                    return Err(bad(format!(
+                        "a node spacing of {cell} m needs {need} nodes along the box's longest \
+                         side ({} m), more than {max_axis}",
+                        ext.max_element()
+                    )));
+                }
+                if let Some(max_total) = max_total {
+                    let total = ((ext / cell).ceil() + 1.0).as_dvec3();
+                    let total = total.x * total.y * total.z;
+                    if !(total <= max_total as f64) {
+                        return Err(bad(format!(
+                            "a node spacing of {cell} m needs {total:.3e} nodes over the box \
+                             {ext} m, more than {max_total}"
+                        )));
+                    }
+                }
+                (cell, need as u32)
+            }
+            None => {
+                let n = s.max_nodes.clamp(4, 1024);
+                (ext.max_element() / (n - 1) as f32, n)
+            }
+        };
+        if !(cell > 0.0 && cell.is_finite()) {
+            return Err(bad(format!("cell size {cell}")));
+        }
+        let counts = (ext / cell).ceil().min(Vec3::splat((n - 1) as f32));
+        let dims = counts.as_uvec3() + UVec3::ONE;
+        let dims = dims.max(UVec3::splat(2));
+        // Centre the (slightly larger) node box on the requested box.
+        let origin = lo - ((dims - UVec3::ONE).as_vec3() * cell - ext) * 0.5;
+        let inv = 1.0 / cell;
+        let gtris: Vec<[Vec3; 3]> = tris
+            .iter()
+            .map(|t| t.map(|p| (p - origin) * inv))
+            .filter(|t| t.iter().all(|p| p.is_finite()))
+            .collect();
+        if gtris.is_empty() {
+            return Err(bad("triangles not finite in grid units".into()));
+        }
+        Ok(Lattice {
+            origin,
+            cell_m: cell,
+            dims,
+            gtris,
+        })
+    }
+}
+
+/// The bounds of `tris` grown by `margin_m` on every side, metres.
+pub(super) fn padded_bounds(tris: &[[Vec3; 3]], margin_m: f32) -> (Vec3, Vec3) {
+    let (lo, hi) = tris.iter().flatten().fold(
+        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+        |(a, b), p| (a.min(*p), b.max(*p)),
+    );
+    let m = Vec3::splat(margin_m.abs());
+    (lo - m, hi + m)
+}
+
 #[inline]
 fn index(dims: UVec3, i: u32, j: u32, k: u32) -> usize {
     i as usize + dims.x as usize * (j as usize + dims.y as usize * k as usize)
@@ -232,17 +302,9 @@ fn narrow_band(tris: &[[Vec3; 3]], dims: UVec3, band: f32) -> Vec<f32> {
         let c = n.dot(t[0]);
         for k in lo.z..=hi.z {
             for j in lo.y..=hi.y {
-                let (mut x0, mut x1) = (lo.x, hi.x);
-                if n.x.abs() > 0.1 {
-                    let rest = c - n.y * j as f32 - n.z * k as f32;
-                    let (a, b) = ((rest - band) / n.x, (rest + band) / n.x);
-                    let (a, b) = (a.min(b).floor() - 1.0, a.max(b).ceil() + 1.0);
-                    if b < lo.x as f32 || a > hi.x as f32 {
-                        continue;
-                    }
-                    x0 = x0.max(a.max(0.0) as u32);
-                    x1 = x1.min(b.max(0.0) as u32);
-                }
+                let Some((x0, x1)) = slab_row(n, c, j, k, band, lo.x, hi.x) else {
+                    continue;
+                };
                 for i in x0..=x1 {
                     let p = Vec3::new(i as f32, j as f32, k as f32);
                     let d = point_triangle_dist2(p, t[0], t[1], t[2]).sqrt();
@@ -258,6 +320,30 @@ fn narrow_band(tris: &[[Vec3; 3]], dims: UVec3, band: f32) -> Vec<f32> {
     grid.into_iter()
         .map(|a| f32::from_bits(a.into_inner()))
         .collect()
+}
+
+/// The nodes `x0..=x1` of row `(j, k)` (grid units) within `band` of the plane `n · p = c`
+/// (`n` unit), a node of slack each way; `None` when there are none. A plane within 84° of
+/// the row's direction (|n.x| ≤ 0.1) leaves the row as it is. Shared with the sparse build.
+pub(super) fn slab_row(
+    n: Vec3,
+    c: f32,
+    j: u32,
+    k: u32,
+    band: f32,
+    x0: u32,
+    x1: u32,
+) -> Option<(u32, u32)> {
+    if n.x.abs() <= 0.1 {
+        return Some((x0, x1));
+    }
+    let rest = c - n.y * j as f32 - n.z * k as f32;
+    let (a, b) = ((rest - band) / n.x, (rest + band) / n.x);
+    let (a, b) = (a.min(b).floor() - 1.0, a.max(b).ceil() + 1.0);
+    if b < x0 as f32 || a > x1 as f32 {
+        return None;
+    }
+    Some((x0.max(a.max(0.0) as u32), x1.min(b.max(0.0) as u32)))
 }
 
 /// Step 2: fast sweeping (Zhao 2005) of |∇u| = 1 from the band outwards, grid units.
@@ -361,45 +447,59 @@ fn sign_block(
     hi: UVec3,
     out: &mut Vec<usize>,
 ) {
-    let rep = (lo + hi - UVec3::ONE) / 2;
-    let d = u[index(dims, rep.x, rep.y, rep.z)];
     // Exact within the band; outside, allow for the sweep's overestimate.
-    let safe = if d <= band { d } else { 0.9 * d - 0.5 };
+    let safe = |n: UVec3| {
+        let d = u[index(dims, n.x, n.y, n.z)];
+        if d <= band { d } else { 0.9 * d - 0.5 }
+    };
+    sign_octree(tree, lo, hi, &safe, &mut |n| {
+        out.push(index(dims, n.x, n.y, n.z))
+    });
+}
+
+/// Signs nodes `lo..hi` (grid units, exclusive) by the winding number, calling `inside` with
+/// each inside one: a block whose representative node is farther from the surface (`safe`, a
+/// lower bound of its distance) than the block's farthest node takes its sign (the sign
+/// cannot change in a ball free of surface); otherwise each axis with more than one node is
+/// halved, down to single nodes. Shared by the dense and the sparse build.
+pub(super) fn sign_octree(
+    tree: &WindingTree,
+    lo: UVec3,
+    hi: UVec3,
+    safe: &impl Fn(UVec3) -> f32,
+    inside: &mut impl FnMut(UVec3),
+) {
+    let rep = (lo + hi - UVec3::ONE) / 2;
     let reach = (rep - lo).max(hi - UVec3::ONE - rep).as_vec3().length();
     let single = hi - lo == UVec3::ONE;
-    if single || safe > reach {
+    if single || safe(rep) > reach {
         if tree.winding(rep.as_vec3()) > 0.5 {
             for k in lo.z..hi.z {
                 for j in lo.y..hi.y {
                     for i in lo.x..hi.x {
-                        out.push(index(dims, i, j, k));
+                        inside(UVec3::new(i, j, k));
                     }
                 }
             }
         }
         return;
     }
-    // Split each axis that has more than one node.
+    // Split each axis that has more than one node (an empty second half otherwise).
     let mid = (lo + hi + UVec3::ONE) / 2;
-    let halves = |a: usize| -> Vec<(u32, u32)> {
+    let halves = |a: usize| -> [(u32, u32); 2] {
         if hi[a] - lo[a] > 1 {
-            vec![(lo[a], mid[a]), (mid[a], hi[a])]
+            [(lo[a], mid[a]), (mid[a], hi[a])]
         } else {
-            vec![(lo[a], hi[a])]
+            [(lo[a], hi[a]), (hi[a], hi[a])]
         }
     };
-    for &(z0, z1) in &halves(2) {
-        for &(y0, y1) in &halves(1) {
-            for &(x0, x1) in &halves(0) {
-                sign_block(
-                    u,
-                    dims,
-                    band,
-                    tree,
-                    UVec3::new(x0, y0, z0),
-                    UVec3::new(x1, y1, z1),
-                    out,
-                );
+    for (z0, z1) in halves(2) {
+        for (y0, y1) in halves(1) {
+            for (x0, x1) in halves(0) {
+                if x0 < x1 && y0 < y1 && z0 < z1 {
+                    let (l, h) = (UVec3::new(x0, y0, z0), UVec3::new(x1, y1, z1));
+                    sign_octree(tree, l, h, safe, inside);
+                }
             }
         }
     }
