@@ -1,30 +1,11 @@
 //! The narrow-band [`SparseSdf`] against the dense [`SdfGrid`] it is made from, on the default
 //! facade and the Stanford bunny (skipped without the shared models), and the thin-part probe.
 
-use std::path::PathBuf;
-
 use glam::Vec3;
 mod shipped;
 use shipped::shipped_sloped;
 
-use rainstain_mesh::{
-    LoadSettings, SdfGrid, SdfSettings, SparseSdf, TriMesh, box_mesh, facade, load_obj,
-    thinnest_part,
-};
-
-/// Deterministic points in `(lo, hi)` (a small LCG: no test-only dependency).
-fn points(lo: Vec3, hi: Vec3, n: usize) -> Vec<Vec3> {
-    let mut s: u64 = 0x9E37_79B9_7F4A_7C15;
-    let mut r = move || {
-        s = s
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (s >> 40) as f32 / (1u64 << 24) as f32
-    };
-    (0..n)
-        .map(|_| lo + (hi - lo) * Vec3::new(r(), r(), r()))
-        .collect()
-}
+use rainstain_mesh::{SdfGrid, SdfSettings, SparseSdf, TriMesh, box_mesh, facade, thinnest_part};
 
 /// Inside the band the two agree bit for bit; outside, the sign agrees and |d| ≥ band.
 /// Returns how many points fell in the band.
@@ -33,7 +14,7 @@ fn agree(dense: &SdfGrid, sparse: &SparseSdf, what: &str) -> usize {
     // A little outside the node box too, where both extend the field the same way.
     let pad = Vec3::splat(4.0 * dense.cell_m);
     let mut in_band = 0;
-    for p in points(lo - pad, hi + pad, 200_000) {
+    for p in shipped::points(lo - pad, hi + pad, 200_000, 0) {
         let (d, n) = dense.distance_and_normal(p);
         let (s, m) = sparse.distance_and_normal(p);
         let bound = sparse.distance_lower_bound(p);
@@ -114,7 +95,7 @@ fn the_lower_bound_is_below_the_distance_and_close_to_it_far_out() {
     let (lo, hi) = sparse.bounds();
     let far = Vec3::splat(1.0);
     let mut outside = 0;
-    for p in points(lo - far, hi + far, 100_000) {
+    for p in shipped::points(lo - far, hi + far, 100_000, 0) {
         let (d, _) = sparse.distance_and_normal(p);
         let bound = sparse.distance_lower_bound(p);
         assert!(
@@ -138,25 +119,11 @@ fn the_lower_bound_is_below_the_distance_and_close_to_it_far_out() {
     assert!(outside > 10_000, "{outside} points far out");
 }
 
-fn bunny() -> Option<TriMesh> {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/models/stanford-bunny-closed.obj");
-    if !path.is_file() {
-        eprintln!("skipping: ../shared/models not found");
-        return None;
-    }
-    let settings = LoadSettings {
-        merge: true,
-        // As scenes/bunny.ron places it: 0.6 m high on the ground.
-        fit_into: Some((Vec3::new(-0.35, 0.0, -0.3), Vec3::new(0.35, 0.6, 0.3))),
-        ..Default::default()
-    };
-    Some(load_obj(&path, &settings).unwrap().0.remove(0))
-}
-
 #[test]
 fn sparse_matches_dense_on_the_bunny() {
-    let Some(mesh) = bunny() else { return };
+    let Some(mesh) = shipped::bunny("stanford-bunny-closed.obj") else {
+        return;
+    };
     let settings = SdfSettings {
         cell_m: Some(0.005),
         margin_m: 0.04,

@@ -4,7 +4,6 @@
 //! on 1 and 2 threads; and a 12 m wall the dense build refuses, with memory that follows its
 //! area.
 
-use std::path::PathBuf;
 use std::time::Instant;
 
 use glam::{UVec3, Vec3};
@@ -13,23 +12,8 @@ mod shipped;
 use shipped::shipped_sloped;
 
 use rainstain_mesh::{
-    LoadSettings, SdfGrid, SdfSettings, SparseSdf, TriMesh, box_mesh, facade, load_obj,
-    point_triangle_dist2,
+    SdfGrid, SdfSettings, SparseSdf, TriMesh, box_mesh, facade, point_triangle_dist2,
 };
-
-/// Deterministic points in `(lo, hi)` (a small LCG: no test-only dependency).
-fn points(lo: Vec3, hi: Vec3, n: usize, seed: u64) -> Vec<Vec3> {
-    let mut s: u64 = 0x9E37_79B9_7F4A_7C15 ^ seed;
-    let mut r = move || {
-        s = s
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (s >> 40) as f32 / (1u64 << 24) as f32
-    };
-    (0..n)
-        .map(|_| lo + (hi - lo) * Vec3::new(r(), r(), r()))
-        .collect()
-}
 
 /// The true unsigned distance from `p` to the mesh, by brute force (metres).
 fn true_distance(mesh: &TriMesh, p: Vec3) -> f32 {
@@ -76,7 +60,7 @@ fn compare(
     );
     let (lo, hi) = dense.bounds();
     let pad = Vec3::splat(4.0 * dense.cell_m);
-    let pts = points(lo - pad, hi + pad, n, 1);
+    let pts = shipped::points(lo - pad, hi + pad, n, 1);
     let band = sparse.band_m;
     let results: Vec<(bool, bool)> = pts
         .par_iter()
@@ -171,24 +155,11 @@ fn the_direct_build_matches_the_dense_grid_on_the_facade() {
     assert!(packed.brick_counts().0 <= sparse.brick_counts().0);
 }
 
-fn open_bunny() -> Option<TriMesh> {
-    let path =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/models/stanford-bunny.obj");
-    if !path.is_file() {
-        eprintln!("skipping: ../shared/models not found");
-        return None;
-    }
-    let settings = LoadSettings {
-        merge: true,
-        fit_into: Some((Vec3::new(-0.35, 0.0, -0.3), Vec3::new(0.35, 0.6, 0.3))),
-        ..Default::default()
-    };
-    Some(load_obj(&path, &settings).unwrap().0.remove(0))
-}
-
 #[test]
 fn the_direct_build_matches_the_dense_grid_on_the_open_bunny() {
-    let Some(mesh) = open_bunny() else { return };
+    let Some(mesh) = shipped::bunny("stanford-bunny.obj") else {
+        return;
+    };
     let settings = SdfSettings {
         cell_m: Some(0.005),
         margin_m: 0.04,
