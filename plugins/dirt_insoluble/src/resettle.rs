@@ -6,7 +6,7 @@ use rainstain_dirt::{DirtKinds, DirtLedger, DirtVolume, ExposedSurfaces, INSOLUB
 use rainstain_wall::Wall;
 
 use crate::params::InsolubleParams;
-use crate::seed::{InsolubleSeeded, seed_from_mesh, seed_from_sdf, seed_from_surface};
+use crate::seed::{InsolubleSeeded, seed_wall};
 
 /// Settles `fraction` of the initial dust layer again on every seeded volume (walls in entity
 /// order, so the float sums are the same in every run), on top of what lies there, and books
@@ -41,14 +41,7 @@ pub fn resettle_dust(world: &mut World, fraction: f64) -> f64 {
         let Some(channel) = volume.channel_index(INSOLUBLE) else {
             continue;
         };
-        total += match (&wall.mesh, exposed.as_mut()) {
-            (Some(mesh), Some(cache)) => {
-                let surface = cache.get_or_make(e, mesh, volume.voxel_size_m);
-                seed_from_surface(&mut volume, channel, &surface, &params)
-            }
-            (Some(mesh), None) => seed_from_mesh(&mut volume, channel, mesh, &params),
-            (None, _) => seed_from_sdf(&mut volume, channel, &*wall.sdf, &params),
-        };
+        total += seed_wall(&mut volume, channel, (e, wall), exposed.as_mut(), &params);
     }
     if let Some(cache) = exposed {
         world.insert_resource(cache);

@@ -71,6 +71,26 @@ pub fn seed_from_sdf(
     total
 }
 
+/// Seeds `channel` of `wall`'s volume (entity `entity`) with `params`' layer: from the
+/// mesh's exposed surface (taken from `cache`, made there on first use, where there is one),
+/// or from the SDF for a wall without a mesh. Returns the kg added.
+pub fn seed_wall(
+    volume: &mut DirtVolume,
+    channel: usize,
+    (entity, wall): (Entity, &Wall),
+    cache: Option<&mut ExposedSurfaces>,
+    params: &InsolubleParams,
+) -> f64 {
+    match (&wall.mesh, cache) {
+        (Some(mesh), Some(cache)) => {
+            let surface = cache.get_or_make(entity, mesh, volume.voxel_size_m);
+            seed_from_surface(volume, channel, &surface, params)
+        }
+        (Some(mesh), None) => seed_from_mesh(volume, channel, mesh, params),
+        (None, _) => seed_from_sdf(volume, channel, &*wall.sdf, params),
+    }
+}
+
 /// Dirt stage, prepare: seeds every not yet seeded volume and books the dust as initial.
 pub fn seed_insoluble(
     mut commands: Commands,
@@ -87,16 +107,13 @@ pub fn seed_insoluble(
     list.sort_by_key(|(e, _, _)| *e);
     for (e, wall, mut volume) in list {
         let channel = volume.ensure_channel(INSOLUBLE);
-        let kg = match &wall.mesh {
-            Some(mesh) => match exposed.as_deref_mut() {
-                Some(cache) => {
-                    let surface = cache.get_or_make(e, mesh, volume.voxel_size_m);
-                    seed_from_surface(&mut volume, channel, &surface, &params)
-                }
-                None => seed_from_mesh(&mut volume, channel, mesh, &params),
-            },
-            None => seed_from_sdf(&mut volume, channel, &*wall.sdf, &params),
-        };
+        let kg = seed_wall(
+            &mut volume,
+            channel,
+            (e, wall),
+            exposed.as_deref_mut(),
+            &params,
+        );
         ledger.add_initial(kind, kg);
         commands.entity(e).insert(InsolubleSeeded);
     }
