@@ -1,6 +1,8 @@
 //! Each brick's sum per channel, kept between steps: the ledger recounts the store every step,
 //! and only the bricks written since need their sums again.
 
+use rayon::prelude::*;
+
 use crate::bricks::BRICK_VOXELS;
 
 /// The sum of up to a brick's values: eight interleaved lanes (one running sum is
@@ -23,6 +25,9 @@ pub fn block_sum(v: &[f64]) -> f64 {
 /// sums, so a step that wrote a few bricks re-adds a few groups, not every brick.
 const GROUP: usize = 256;
 
+/// Written bricks from which their sums are taken in parallel.
+const PARALLEL_BRICKS: usize = 512;
+
 /// One channel's sums: per brick and per group of [`GROUP`] bricks, valid for the bricks
 /// (groups) not marked written since.
 #[derive(Clone, Debug, Default)]
@@ -37,6 +42,8 @@ struct ChannelSums {
     written: Vec<u32>,
     /// Per group: one of its bricks was written since its sum was taken.
     group_dirty: Vec<bool>,
+    /// The written bricks' new sums, kept to reuse its storage.
+    scratch: Vec<f64>,
 }
 
 impl ChannelSums {
@@ -74,11 +81,29 @@ impl ChannelSums {
     }
 
     fn refresh(&mut self, data: &[f64]) {
-        for &b in &self.written {
+        // A step writes thousands of scattered bricks (5,300 of the facade's 110,000 at each
+        // exchange): summing them is memory-bound, so the sums are taken in parallel (each
+        // brick's sum alone, the same bits whatever the threads) and stored after.
+        let brick_sum = |&b: &u32| {
             let b = b as usize;
-            self.bricks[b] = block_sum(&data[b * BRICK_VOXELS..(b + 1) * BRICK_VOXELS]);
-            self.dirty[b] = false;
+            block_sum(&data[b * BRICK_VOXELS..(b + 1) * BRICK_VOXELS])
+        };
+        let mut sums = std::mem::take(&mut self.scratch);
+        sums.clear();
+        if self.written.len() >= PARALLEL_BRICKS {
+            self.written
+                .par_iter()
+                .with_min_len(PARALLEL_BRICKS / 2)
+                .map(brick_sum)
+                .collect_into_vec(&mut sums);
+        } else {
+            sums.extend(self.written.iter().map(brick_sum));
         }
+        for (&b, &sum) in self.written.iter().zip(&sums) {
+            self.bricks[b as usize] = sum;
+            self.dirty[b as usize] = false;
+        }
+        self.scratch = sums;
         for &b in &self.written {
             let g = b as usize / GROUP;
             if self.group_dirty[g] {

@@ -67,6 +67,28 @@ pub struct VoxelFootprint {
     pub(crate) total_weight: f64,
     /// The largest weight (the footprint's centre line).
     pub(crate) peak: f64,
+    /// The surface area under the listed voxels, read once when the footprint is resolved
+    /// (the area channel does not change during the exchange, and every model reads it).
+    pub(crate) area: Option<FootprintArea>,
+}
+
+/// The surface area a [`VoxelFootprint`] covers, per listed voxel and in all.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(crate) struct FootprintArea {
+    /// Per listed voxel (same order), its weight times its surface area, m².
+    weighted_m2: Vec<f64>,
+    /// Their sum, in list order, m².
+    sum_m2: f64,
+    /// The listed voxel with the largest weighted area (the first of equals).
+    largest: usize,
+}
+
+/// Index of the largest of `values` (the first of equals; 0 when empty).
+fn index_of_largest(values: impl Iterator<Item = f64>) -> usize {
+    values
+        .enumerate()
+        .fold((0, f64::MIN), |b, (j, q)| if q > b.1 { (j, q) } else { b })
+        .0
 }
 
 impl VoxelFootprint {
@@ -94,6 +116,26 @@ impl VoxelFootprint {
         self.voxels.clear();
         self.total_weight = 0.0;
         self.peak = 0.0;
+        if let Some(a) = &mut self.area {
+            a.weighted_m2.clear();
+            a.sum_m2 = 0.0;
+            a.largest = 0;
+        }
+    }
+
+    /// Reads the surface area under the listed voxels (`area`: the store's area channel).
+    fn read_area(&mut self, area: Option<&[f64]>) {
+        let Some(area) = area else {
+            self.area = None;
+            return;
+        };
+        let mut a = self.area.take().unwrap_or_default();
+        a.weighted_m2.clear();
+        a.weighted_m2
+            .extend(self.voxels.iter().map(|&(s, w)| w * area[s]));
+        a.sum_m2 = a.weighted_m2.iter().sum();
+        a.largest = index_of_largest(a.weighted_m2.iter().copied());
+        self.area = Some(a);
     }
 
     fn push(&mut self, slot: Option<usize>, w: f64) {
@@ -288,6 +330,13 @@ impl DirtVolume {
         for_each_weight(&profile, self.origin, self.dims, |v, w| {
             out.push(self.stored_slot(v), w)
         });
+        out.read_area(self.area_kg());
+    }
+
+    /// The area channel's values, m² per stored voxel, if the store has one.
+    fn area_kg(&self) -> Option<&[f64]> {
+        let a = self.channel_index(crate::AREA_CHANNEL)?;
+        Some(&self.channels[a].amount_kg)
     }
 
     /// As [`DirtVolume::resolve_footprint`], allocating the bricks of every voxel under the
@@ -306,6 +355,17 @@ impl DirtVolume {
             let slot = self.allocated_slot(v);
             out.push(slot, w)
         });
+        out.read_area(self.area_kg());
+    }
+
+    /// The weighted surface area under `fp`, m² (`None` without an area channel): read when
+    /// it was resolved, or now for a footprint resolved on a store that had none then.
+    fn footprint_area_sum(&self, fp: &VoxelFootprint) -> Option<f64> {
+        let area = self.area_kg()?;
+        Some(match &fp.area {
+            Some(a) => a.sum_m2,
+            None => fp.voxels.iter().map(|&(s, w)| w * area[s]).sum(),
+        })
     }
 
     /// The surface area under each listed voxel, m² (`None` without an area channel).
@@ -328,9 +388,8 @@ impl DirtVolume {
         let dirt = &self.channels[channel].amount_kg;
         let m: f64 = fp.voxels.iter().map(|&(s, w)| w * dirt[s]).sum();
         let face = f64::from(self.voxel_size_m).powi(2);
-        match self.footprint_areas(fp) {
-            Some(areas) => {
-                let a: f64 = fp.voxels.iter().zip(areas).map(|(v, a)| v.1 * a).sum();
+        match self.footprint_area_sum(fp) {
+            Some(a) => {
                 if a > 0.01 * face * fp.total_weight {
                     m / a
                 } else {
@@ -388,44 +447,38 @@ impl DirtVolume {
         let area_ch = self
             .channel_index(crate::AREA_CHANNEL)
             .filter(|&a| a != channel);
-        let area = area_ch.map(|a| &self.channels[a].amount_kg);
-        let sum_area: f64 = area.map_or(0.0, |a| fp.voxels.iter().map(|&(s, w)| w * a[s]).sum());
-        let use_area = sum_area > 0.0;
-        let sum = if use_area {
-            sum_area
-        } else {
-            fp.voxels.iter().map(|v| v.1).sum()
+        // Each voxel's share, weight times area (as read when the footprint was resolved, or
+        // now), or by the weights alone where the listed voxels see no area.
+        let read_now;
+        let by_area = match (area_ch, &fp.area) {
+            (None, _) => None,
+            (Some(_), Some(a)) => Some(a),
+            (Some(a), None) => {
+                let mut f = fp.clone();
+                f.read_area(Some(&self.channels[a].amount_kg));
+                read_now = f.area;
+                read_now.as_ref()
+            }
+        }
+        .filter(|a| a.sum_m2 > 0.0);
+        let (sum, big) = match by_area {
+            Some(a) => (a.sum_m2, a.largest),
+            None => (
+                fp.voxels.iter().map(|v| v.1).sum(),
+                index_of_largest(fp.voxels.iter().map(|v| v.1)),
+            ),
         };
         if !(sum > 0.0 && sum.is_finite()) {
             return 0.0;
         }
-        // The area and the dirt are two channels: borrow them apart.
-        let (data, area) = match area_ch.filter(|_| use_area) {
-            Some(a) if a < channel => {
-                let (lo, hi) = self.channels.split_at_mut(channel);
-                (&mut hi[0].amount_kg, Some(&lo[a].amount_kg))
-            }
-            Some(a) => {
-                let (lo, hi) = self.channels.split_at_mut(a);
-                (&mut lo[channel].amount_kg, Some(&hi[0].amount_kg))
-            }
-            None => (&mut self.channels[channel].amount_kg, None),
-        };
-        let q = |s: usize, w: f64| area.map_or(w, |a| w * a[s]);
+        let share = |j: usize| by_area.map_or(fp.voxels[j].1, |a| a.weighted_m2[j]);
+        let data = &mut self.channels[channel].amount_kg;
         // The largest part is what is left, so the parts add up to `kg` (to one rounding)
         // and none is negative.
-        let (big, _) = fp
-            .voxels
-            .iter()
-            .enumerate()
-            .fold(
-                (0, f64::MIN),
-                |b, (j, &(s, w))| if q(s, w) > b.1 { (j, q(s, w)) } else { b },
-            );
         let mut put = 0.0;
-        for (j, &(s, w)) in fp.voxels.iter().enumerate() {
+        for (j, &(s, _)) in fp.voxels.iter().enumerate() {
             if j != big {
-                let part = kg * q(s, w) / sum;
+                let part = kg * share(j) / sum;
                 data[s] += part;
                 put += part;
                 self.sums.mark(channel, s);
@@ -596,6 +649,41 @@ mod tests {
         let all = v.take_over(dust, &path, 1.0);
         assert!(all > 0.0 && all < 8e-7 + 1e-20);
         assert!(v.channels()[dust].stored_kg().iter().all(|&m| m >= 0.0));
+    }
+
+    #[test]
+    fn the_area_read_at_resolution_gives_the_same_bits_as_reading_it_now() {
+        let mut v = floor();
+        let dust = v.ensure_channel("dust");
+        // Uneven area: one voxel of the strip sees three times the others'.
+        let mut fp = VoxelFootprint::default();
+        let f = Footprint::swept(Vec3::ZERO, Vec3::new(0.013, 0.0, 0.004), Vec3::Y, 0.01);
+        v.resolve_footprint(&f, &mut fp);
+        let a = v.channel_index(crate::AREA_CHANNEL).unwrap();
+        let s = fp.voxels[fp.len() / 2].0;
+        v.channels[a].amount_kg[s] *= 3.0;
+        v.resolve_footprint(&f, &mut fp);
+        assert!(fp.area.as_ref().is_some_and(|a| a.sum_m2 > 0.0));
+        let mut unread = fp.clone();
+        unread.area = None;
+        let (mut x, mut y) = (v.clone(), v.clone());
+        let (px, py) = (
+            x.deposit_over_voxels(dust, &fp, 1e-6),
+            y.deposit_over_voxels(dust, &unread, 1e-6),
+        );
+        assert_eq!(px.to_bits(), py.to_bits());
+        assert_eq!(x.channels[dust], y.channels[dust]);
+        assert_eq!(
+            x.density_over_voxels(dust, &fp).to_bits(),
+            y.density_over_voxels(dust, &unread).to_bits()
+        );
+        // Every voxel got its weight times its area's share (the tripled one included).
+        let area = &v.channels[a].amount_kg;
+        let sum: f64 = fp.voxels.iter().map(|&(s, w)| w * area[s]).sum();
+        for &(s, w) in &fp.voxels {
+            let want = 1e-6 * w * area[s] / sum;
+            assert!((x.channels[dust].amount_kg[s] - want).abs() <= 1e-12 * 1e-6);
+        }
     }
 
     #[test]
