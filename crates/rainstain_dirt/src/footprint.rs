@@ -20,6 +20,7 @@
 
 use glam::{UVec3, Vec3};
 
+use crate::cells::ChannelCells;
 use crate::volume::DirtVolume;
 
 /// Longest path one footprint covers, in dirt cells (a particle that jumped farther in one
@@ -70,21 +71,24 @@ pub struct VoxelFootprint {
     /// The surface area under the listed voxels, read once when the footprint is resolved
     /// (the area channel does not change during the exchange, and every model reads it).
     pub(crate) area: Option<FootprintArea>,
+    /// The voxel index box `[lo, hi]` the profile was evaluated over (every listed voxel lies
+    /// in it); `None` when nothing was.
+    pub(crate) range: Option<(UVec3, UVec3)>,
 }
 
 /// The surface area a [`VoxelFootprint`] covers, per listed voxel and in all.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub(crate) struct FootprintArea {
     /// Per listed voxel (same order), its weight times its surface area, m².
-    weighted_m2: Vec<f64>,
+    pub(crate) weighted_m2: Vec<f64>,
     /// Their sum, in list order, m².
-    sum_m2: f64,
+    pub(crate) sum_m2: f64,
     /// The listed voxel with the largest weighted area (the first of equals).
-    largest: usize,
+    pub(crate) largest: usize,
 }
 
 /// Index of the largest of `values` (the first of equals; 0 when empty).
-fn index_of_largest(values: impl Iterator<Item = f64>) -> usize {
+pub(crate) fn index_of_largest(values: impl Iterator<Item = f64>) -> usize {
     values
         .enumerate()
         .fold((0, f64::MIN), |b, (j, q)| if q > b.1 { (j, q) } else { b })
@@ -116,6 +120,7 @@ impl VoxelFootprint {
         self.voxels.clear();
         self.total_weight = 0.0;
         self.peak = 0.0;
+        self.range = None;
         if let Some(a) = &mut self.area {
             a.weighted_m2.clear();
             a.sum_m2 = 0.0;
@@ -250,10 +255,9 @@ fn for_each_weight(
     origin: Vec3,
     dims: UVec3,
     mut visit: impl FnMut(UVec3, f64),
-) {
-    let Some((lo, hi)) = profile.voxel_range(origin, dims) else {
-        return;
-    };
+) -> Option<(UVec3, UVec3)> {
+    let range = profile.voxel_range(origin, dims)?;
+    let (lo, hi) = range;
     let c = profile.cell;
     let n = profile.normal;
     let abs = n.abs();
@@ -302,6 +306,7 @@ fn for_each_weight(
             }
         }
     }
+    Some(range)
 }
 
 /// `x.floor()` for |x| < 2³¹ without a libm call (the baseline x86-64 has no rounding
@@ -327,7 +332,7 @@ impl DirtVolume {
         let Some(profile) = Profile::new(footprint, self.voxel_size_m) else {
             return;
         };
-        for_each_weight(&profile, self.origin, self.dims, |v, w| {
+        out.range = for_each_weight(&profile, self.origin, self.dims, |v, w| {
             out.push(self.stored_slot(v), w)
         });
         out.read_area(self.area_kg());
@@ -351,21 +356,11 @@ impl DirtVolume {
             return;
         };
         let (origin, dims) = (self.origin, self.dims);
-        for_each_weight(&profile, origin, dims, |v, w| {
+        out.range = for_each_weight(&profile, origin, dims, |v, w| {
             let slot = self.allocated_slot(v);
             out.push(slot, w)
         });
         out.read_area(self.area_kg());
-    }
-
-    /// The weighted surface area under `fp`, m² (`None` without an area channel): read when
-    /// it was resolved, or now for a footprint resolved on a store that had none then.
-    fn footprint_area_sum(&self, fp: &VoxelFootprint) -> Option<f64> {
-        let area = self.area_kg()?;
-        Some(match &fp.area {
-            Some(a) => a.sum_m2,
-            None => fp.voxels.iter().map(|&(s, w)| w * area[s]).sum(),
-        })
     }
 
     /// The surface area under each listed voxel, m² (`None` without an area channel).
@@ -378,17 +373,53 @@ impl DirtVolume {
         Some(fp.voxels.iter().map(move |&(s, _)| area[s]))
     }
 
-    /// Surface density of `channel` under `fp`, kg/m²: its weighted dirt over its weighted
-    /// surface area ([`crate::AREA_CHANNEL`]); without an area channel, over voxel faces. 0
-    /// where the footprint sees less than a hundredth of a voxel face on average (no surface).
+    /// The cells of `channel` for an exchange over resolved footprints (`None` for a bad
+    /// channel). Written bricks are not marked for the ledger: see [`DirtVolume::mark_written`].
+    pub(crate) fn cells(&mut self, channel: usize) -> Option<ChannelCells<'_>> {
+        let has_area = self.channel_index(crate::AREA_CHANNEL).is_some();
+        let size = self.voxel_size_m;
+        let data = &mut self.channels.get_mut(channel)?.amount_kg;
+        Some(ChannelCells::new(data, size, has_area))
+    }
+
+    /// Marks the bricks of every voxel listed in `fp` as written in `channel`, for the ledger.
+    pub(crate) fn mark_written(&mut self, channel: usize, fp: &VoxelFootprint) {
+        for &(s, _) in &fp.voxels {
+            self.sums.mark(channel, s);
+        }
+    }
+
+    /// `fp` with its surface area read now if it was resolved without (on a store that had
+    /// no area channel then); `None` when it has its area or the store has none.
+    fn with_area_now(&self, fp: &VoxelFootprint) -> Option<VoxelFootprint> {
+        if fp.area.is_some() {
+            return None;
+        }
+        let area = self.area_kg()?;
+        let mut f = fp.clone();
+        f.read_area(Some(area));
+        Some(f)
+    }
+
+    /// Surface density of `channel` under `fp`, kg/m² ([`ChannelCells::density_kg_m2`]): its
+    /// weighted dirt over its weighted surface area ([`crate::AREA_CHANNEL`]); without an area
+    /// channel, over voxel faces. 0 where the footprint sees less than a hundredth of a voxel
+    /// face on average (no surface).
     pub fn density_over_voxels(&self, channel: usize, fp: &VoxelFootprint) -> f64 {
         if channel >= self.channels.len() || fp.total_weight <= 0.0 {
             return 0.0;
         }
-        let dirt = &self.channels[channel].amount_kg;
-        let m: f64 = fp.voxels.iter().map(|&(s, w)| w * dirt[s]).sum();
+        let read_now = self.with_area_now(fp);
+        let fp = read_now.as_ref().unwrap_or(fp);
+        let m: f64 = {
+            let dirt = &self.channels[channel].amount_kg;
+            fp.voxels.iter().map(|&(s, w)| w * dirt[s]).sum()
+        };
         let face = f64::from(self.voxel_size_m).powi(2);
-        match self.footprint_area_sum(fp) {
+        match self
+            .area_kg()
+            .map(|_| fp.area.as_ref().map_or(0.0, |a| a.sum_m2))
+        {
             Some(a) => {
                 if a > 0.01 * face * fp.total_weight {
                     m / a
@@ -400,95 +431,41 @@ impl DirtVolume {
         }
     }
 
-    /// Takes up to `want_kg` of `channel` from under `fp`: every voxel gives the same fraction
-    /// of its dust times its weight over the peak weight (so the dust goes evenly, never more
-    /// than a voxel holds, and at most what lies under the footprint's centre line is taken
-    /// in one step). Returns exactly what left the voxels, kg.
+    /// Takes up to `want_kg` of `channel` from under `fp` ([`ChannelCells::take`]): every
+    /// voxel gives the same fraction of its dust times its weight over the peak weight (so
+    /// the dust goes evenly, never more than a voxel holds, and at most what lies under the
+    /// footprint's centre line is taken in one step). Returns exactly what left the voxels, kg.
     pub fn take_over_voxels(&mut self, channel: usize, fp: &VoxelFootprint, want_kg: f64) -> f64 {
-        if !(want_kg.is_finite() && want_kg > 0.0)
-            || channel >= self.channels.len()
-            || fp.peak <= 0.0
-        {
+        let Some(mut cells) = self.cells(channel) else {
             return 0.0;
-        }
-        let data = &mut self.channels[channel].amount_kg;
-        let available: f64 = fp
-            .voxels
-            .iter()
-            .map(|&(s, w)| w / fp.peak * data[s].max(0.0))
-            .sum();
-        if !(available > 0.0 && available.is_finite()) {
-            return 0.0;
-        }
-        let f = (want_kg / available).min(1.0);
-        let mut taken = 0.0;
-        for &(s, w) in &fp.voxels {
-            let before = data[s];
-            if before <= 0.0 {
-                continue;
-            }
-            let part = (f * w / fp.peak * before).min(before);
-            data[s] = before - part;
-            // Count what actually left the voxel (after rounding), so the books balance.
-            taken += before - data[s];
-            self.sums.mark(channel, s);
+        };
+        let taken = cells.take(fp, want_kg);
+        if taken > 0.0 {
+            self.mark_written(channel, fp);
         }
         taken
     }
 
-    /// Deposits `kg` of `channel` under `fp`, each voxel in proportion to its weight times
-    /// its surface area (an even layer in kg/m², shaped by the profile); by the weights alone
-    /// where no listed voxel sees any area. Returns what was added, kg: 0 for a bad amount or
-    /// channel or when no voxel is listed (then see [`DirtVolume::deposit_over`]).
+    /// Deposits `kg` of `channel` under `fp` ([`ChannelCells::deposit`]), each voxel in
+    /// proportion to its weight times its surface area (an even layer in kg/m², shaped by the
+    /// profile); by the weights alone where no listed voxel sees any area. Returns what was
+    /// added, kg: 0 for a bad amount or channel or when no voxel is listed (then see
+    /// [`DirtVolume::deposit_over`]).
     pub fn deposit_over_voxels(&mut self, channel: usize, fp: &VoxelFootprint, kg: f64) -> f64 {
-        if !(kg.is_finite() && kg > 0.0) || channel >= self.channels.len() || fp.is_empty() {
-            return 0.0;
-        }
-        let area_ch = self
+        let read_now = self.with_area_now(fp);
+        let fp = read_now.as_ref().unwrap_or(fp);
+        // The area is the share's weight unless the deposit is into the area itself.
+        let area = self
             .channel_index(crate::AREA_CHANNEL)
-            .filter(|&a| a != channel);
-        // Each voxel's share, weight times area (as read when the footprint was resolved, or
-        // now), or by the weights alone where the listed voxels see no area.
-        let read_now;
-        let by_area = match (area_ch, &fp.area) {
-            (None, _) => None,
-            (Some(_), Some(a)) => Some(a),
-            (Some(a), None) => {
-                let mut f = fp.clone();
-                f.read_area(Some(&self.channels[a].amount_kg));
-                read_now = f.area;
-                read_now.as_ref()
-            }
-        }
-        .filter(|a| a.sum_m2 > 0.0);
-        let (sum, big) = match by_area {
-            Some(a) => (a.sum_m2, a.largest),
-            None => (
-                fp.voxels.iter().map(|v| v.1).sum(),
-                index_of_largest(fp.voxels.iter().map(|v| v.1)),
-            ),
-        };
-        if !(sum > 0.0 && sum.is_finite()) {
+            .filter(|&a| a != channel)
+            .and(fp.area.as_ref());
+        let Some(mut cells) = self.cells(channel) else {
             return 0.0;
+        };
+        let put = cells.deposit_shared(fp, area, kg);
+        if put > 0.0 {
+            self.mark_written(channel, fp);
         }
-        let share = |j: usize| by_area.map_or(fp.voxels[j].1, |a| a.weighted_m2[j]);
-        let data = &mut self.channels[channel].amount_kg;
-        // The largest part is what is left, so the parts add up to `kg` (to one rounding)
-        // and none is negative.
-        let mut put = 0.0;
-        for (j, &(s, _)) in fp.voxels.iter().enumerate() {
-            if j != big {
-                let part = kg * share(j) / sum;
-                data[s] += part;
-                put += part;
-                self.sums.mark(channel, s);
-            }
-        }
-        let (s, _) = fp.voxels[big];
-        let part = (kg - put).max(0.0);
-        data[s] += part;
-        put += part;
-        self.sums.mark(channel, s);
         put
     }
 

@@ -51,6 +51,7 @@
 mod brick_sums;
 mod bricks;
 mod carried;
+mod cells;
 mod contact;
 mod contact_footprints;
 mod evaporation;
@@ -65,6 +66,7 @@ mod surface;
 mod volume;
 
 pub use carried::CarriedDirt;
+pub use cells::ChannelCells;
 pub use contact::{
     Contact, ContactEvent, ContactParams, DirtContacts, SurfaceContact, dirt_exchange_due,
     update_contacts,
