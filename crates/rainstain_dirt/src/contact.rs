@@ -116,8 +116,9 @@ pub struct Contact {
     pub resting_time_s: f64,
 }
 
-/// This step's contacts, in `FluidArrays` slot order (a fixed order: models apply deposits in
-/// it, so results do not depend on the thread count). Rebuilt at the start of
+/// This step's contacts, in `FluidArrays` slot order (a fixed order: models exchange in tiles
+/// made from it, [`ContactTiles`](crate::ContactTiles), so results do not depend on the thread
+/// count). Rebuilt at the start of
 /// [`DirtSet::Contact`](crate::DirtSet::Contact).
 #[derive(Resource, Clone, Debug, Default)]
 pub struct DirtContacts {

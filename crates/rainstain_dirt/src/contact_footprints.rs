@@ -4,7 +4,8 @@
 //! swept ([`Footprint`]); resolving the strip on the voxels is the costly part and is the same
 //! for every model, so it is done here, once, for all contacts in parallel (the store is only
 //! read). Models read [`ContactFootprints`] by the contact's index. Weights only are kept, not
-//! amounts: models still apply their exchanges one contact after another, in slot order.
+//! amounts: models apply their exchanges in tiles ([`ContactTiles`](crate::ContactTiles)),
+//! each tile one contact after another in slot order.
 
 use bevy_ecs::prelude::*;
 use rayon::prelude::*;

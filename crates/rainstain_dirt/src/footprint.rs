@@ -21,7 +21,7 @@
 use glam::{UVec3, Vec3};
 
 use crate::cells::ChannelCells;
-use crate::volume::DirtVolume;
+use crate::volume::{BRICK_VOXELS, DirtVolume};
 
 /// Longest path one footprint covers, in dirt cells (a particle that jumped farther in one
 /// step exchanges over the last part of its path; it bounds the cost of one contact).
@@ -74,6 +74,9 @@ pub struct VoxelFootprint {
     /// The voxel index box `[lo, hi]` the profile was evaluated over (every listed voxel lies
     /// in it); `None` when nothing was.
     pub(crate) range: Option<(UVec3, UVec3)>,
+    /// The bricks of the listed voxels, each once (for the ledger's marks: a few per
+    /// footprint against its dozens of voxels).
+    pub(crate) bricks: Vec<u32>,
 }
 
 /// The surface area a [`VoxelFootprint`] covers, per listed voxel and in all.
@@ -121,6 +124,7 @@ impl VoxelFootprint {
         self.total_weight = 0.0;
         self.peak = 0.0;
         self.range = None;
+        self.bricks.clear();
         if let Some(a) = &mut self.area {
             a.weighted_m2.clear();
             a.sum_m2 = 0.0;
@@ -148,6 +152,10 @@ impl VoxelFootprint {
         if let Some(s) = slot {
             self.voxels.push((s, w));
             self.peak = self.peak.max(w);
+            let b = (s / BRICK_VOXELS) as u32;
+            if !self.bricks.contains(&b) {
+                self.bricks.push(b);
+            }
         }
     }
 }
@@ -384,8 +392,8 @@ impl DirtVolume {
 
     /// Marks the bricks of every voxel listed in `fp` as written in `channel`, for the ledger.
     pub(crate) fn mark_written(&mut self, channel: usize, fp: &VoxelFootprint) {
-        for &(s, _) in &fp.voxels {
-            self.sums.mark(channel, s);
+        for &b in &fp.bricks {
+            self.sums.mark(channel, b as usize * BRICK_VOXELS);
         }
     }
 

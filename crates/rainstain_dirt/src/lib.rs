@@ -9,7 +9,10 @@
 //!   fixed (slot) order, so deposits do not depend on the thread count. The exchange runs every
 //!   [`ContactParams::interval_steps`] steps ([`dirt_exchange_due`]).
 //! * [`Footprint`] and [`ContactFootprints`]: the strip a touching particle swept, evaluated
-//!   once per contact on its store's voxels ([`VoxelFootprint`]); models exchange over it with
+//!   once per contact on its store's voxels ([`VoxelFootprint`]); models exchange over it
+//!   through [`exchange_in_tiles`]: contacts in tiles of the store whose footprints cannot meet
+//!   ([`ContactTiles`]), tiles of one colour in parallel, each model's closure reading and
+//!   writing one channel's [`ChannelCells`] (density, take, deposit). On a volume directly:
 //!   [`DirtVolume::density_over_voxels`], [`DirtVolume::take_over_voxels`] and
 //!   [`DirtVolume::deposit_over_resolved`].
 //! * [`DirtLedger`]: initial = on surface + carried + left the domain (+ removed otherwise),
@@ -54,6 +57,7 @@ mod carried;
 mod cells;
 mod contact;
 mod contact_footprints;
+mod contact_tiles;
 mod evaporation;
 mod footprint;
 mod kinds;
@@ -72,6 +76,7 @@ pub use contact::{
     update_contacts,
 };
 pub use contact_footprints::{ContactFootprints, resolve_contact_footprints};
+pub use contact_tiles::{ContactTiles, TILE_VOXELS, exchange_in_tiles, group_contact_tiles};
 pub use evaporation::{DRYING_FOOTPRINT_SPACINGS, Evaporation, evaporate_resting};
 pub use footprint::{Footprint, VoxelFootprint};
 pub use kinds::{DirtKind, DirtKinds, INSOLUBLE, MAX_DIRT_KINDS, SOLUBLE};

@@ -13,6 +13,7 @@ use crate::contact::{
     ContactParams, DirtContacts, SurfaceContact, dirt_exchange_due, update_contacts,
 };
 use crate::contact_footprints::{ContactFootprints, resolve_contact_footprints};
+use crate::contact_tiles::{ContactTiles, group_contact_tiles};
 use crate::evaporation::{Evaporation, evaporate_resting};
 use crate::kinds::{DirtKind, DirtKinds};
 use crate::ledger::{DirtLedger, update_ledger};
@@ -29,7 +30,8 @@ pub enum DirtSet {
     Prepare,
     /// [`DirtContacts`] and [`SurfaceContact`] are updated.
     Contact,
-    /// Models wash, carry, stain and deposit, in contact (slot) order.
+    /// Models wash, carry, stain and deposit: through [`exchange_in_tiles`](crate::exchange_in_tiles),
+    /// tiles of disjoint footprints in parallel, each in contact (slot) order.
     Transfer,
     /// Resting particles evaporate.
     Evaporate,
@@ -61,6 +63,7 @@ impl Plugin for DirtPlugin {
             .init_resource::<DirtLedger>()
             .init_resource::<DirtContacts>()
             .init_resource::<ContactFootprints>()
+            .init_resource::<ContactTiles>()
             .init_resource::<ExposedSurfaces>()
             .init_resource::<ContactParams>()
             .init_resource::<Evaporation>()
@@ -108,7 +111,11 @@ impl Plugin for DirtPlugin {
                     .before(sync_channels)
                     .in_set(DirtSet::Prepare),
                 sync_channels.in_set(DirtSet::Prepare),
-                (update_contacts, resolve_contact_footprints)
+                (
+                    update_contacts,
+                    resolve_contact_footprints,
+                    group_contact_tiles,
+                )
                     .chain()
                     .in_set(DirtSet::Contact),
                 // Evaporated particles leave the way the core removes particles.

@@ -2,8 +2,8 @@
 
 use bevy_ecs::prelude::*;
 use rainstain_dirt::{
-    CarriedDirt, ContactEvent, ContactFootprints, DirtContacts, DirtKinds, DirtVolume, INSOLUBLE,
-    VoxelFootprint,
+    CarriedDirt, ContactFootprints, ContactTiles, DirtContacts, DirtKinds, DirtVolume, INSOLUBLE,
+    exchange_in_tiles,
 };
 
 use crate::params::InsolubleParams;
@@ -47,50 +47,47 @@ impl InsolubleParams {
     }
 }
 
-/// Dirt stage, transfer, in contact (slot) order: every touching particle picks up and
-/// deposits dust ([`InsolubleParams::exchange`]) over the strip it swept this step
-/// ([`ContactFootprints`], one spacing wide). A particle leaving the surface keeps its load:
-/// it settles wherever the particle touches next (a lower surface, the ground), dries with it
-/// or leaves the domain with it. Only the insoluble channel is touched.
+/// Dirt stage, transfer: every touching particle picks up and deposits dust
+/// ([`InsolubleParams::exchange`]) over the strip it swept this step ([`ContactFootprints`],
+/// one spacing wide), contacts in tiles that run in parallel ([`exchange_in_tiles`]). A
+/// particle leaving the surface keeps its load: it settles wherever the particle touches next
+/// (a lower surface, the ground), dries with it or leaves the domain with it. Only the
+/// insoluble channel is touched.
 pub fn wash_and_deposit(
     params: Res<InsolubleParams>,
     kinds: Res<DirtKinds>,
     contacts: Res<DirtContacts>,
     footprints: Res<ContactFootprints>,
+    tiles: Option<Res<ContactTiles>>,
     mut carried: Query<&mut CarriedDirt>,
     mut volumes: Query<&mut DirtVolume>,
-    mut scratch: Local<VoxelFootprint>,
 ) {
     let Some(kind) = kinds.get(INSOLUBLE) else {
         return;
     };
     let dt = contacts.dt_s;
     let width = contacts.footprint_width_m;
-    for (i, c) in contacts.contacts.iter().enumerate() {
-        if c.event != ContactEvent::Touching {
-            continue;
-        }
-        let (Ok(mut dirt), Ok(mut volume)) = (carried.get_mut(c.particle), volumes.get_mut(c.wall))
-        else {
-            continue;
-        };
-        let Some(channel) = volume.channel_index(INSOLUBLE) else {
-            continue;
-        };
-        let fp = footprints.get_or_resolve(i, c, width, &volume, &mut scratch);
-        let density = volume.density_over_voxels(channel, fp);
-        let x = params.exchange(dirt.get(kind), c.tangential_speed_m_s, density, width, dt);
-        let settling = dirt.take(kind, x.deposit_kg);
-        if x.pickup_kg > 0.0 {
-            let got = volume.take_over_voxels(channel, fp, x.pickup_kg);
-            dirt.add(kind, got);
-        }
-        if settling > 0.0 {
-            let put = volume.deposit_over_resolved(channel, fp, &c.footprint(width), settling);
-            // A deposit only falls short by rounding: keep the books honest.
-            dirt.add(kind, settling - put);
-        }
-    }
+    let params = &*params;
+    exchange_in_tiles(
+        tiles.as_deref(),
+        &contacts,
+        &footprints,
+        &mut volumes,
+        &mut carried,
+        kind,
+        INSOLUBLE,
+        |c, fp, cells, dirt| {
+            let density = cells.density_kg_m2(fp);
+            let x = params.exchange(dirt.get(kind), c.tangential_speed_m_s, density, width, dt);
+            let settling = dirt.take(kind, x.deposit_kg);
+            if x.pickup_kg > 0.0 {
+                let got = cells.take(fp, x.pickup_kg);
+                dirt.add(kind, got);
+            }
+            // What the footprint cannot hold is deposited after the tiles.
+            settling - cells.deposit(fp, settling)
+        },
+    );
 }
 
 #[cfg(test)]
@@ -98,7 +95,7 @@ mod tests {
     use super::*;
     use bevy_ecs::system::RunSystemOnce;
     use glam::Vec3;
-    use rainstain_dirt::{AREA_CHANNEL, Contact, DirtKind};
+    use rainstain_dirt::{AREA_CHANNEL, Contact, ContactEvent, DirtKind};
 
     /// A flat floor y = 0 in a volume of 2.5 mm voxels, evenly dusted (0.05 kg/m²), its area
     /// splatted; one particle sliding along it at 0.5 m/s.

@@ -2,8 +2,8 @@
 
 use bevy_ecs::prelude::*;
 use rainstain_dirt::{
-    CarriedDirt, ContactEvent, ContactFootprints, DirtContacts, DirtKinds, DirtLedger, DirtVolume,
-    SOLUBLE, VoxelFootprint,
+    CarriedDirt, ContactFootprints, ContactTiles, DirtContacts, DirtKinds, DirtLedger, DirtVolume,
+    SOLUBLE, exchange_in_tiles,
 };
 use rainstain_sph::{FluidParticle, SphParams};
 
@@ -34,16 +34,16 @@ pub fn give_newborn_particles(
 }
 
 /// Dirt stage, transfer: touching particles hand part of their dissolved dirt to the strip they
-/// swept this step ([`ContactFootprints`]), in contact (slot) order. Deposited stain is never
-/// taken again by anything here.
+/// swept this step ([`ContactFootprints`]), contacts in tiles that run in parallel
+/// ([`exchange_in_tiles`]). Deposited stain is never taken again by anything here.
 pub fn stain_on_contact(
     params: Res<SolubleParams>,
     kinds: Res<DirtKinds>,
     contacts: Res<DirtContacts>,
     footprints: Res<ContactFootprints>,
+    tiles: Option<Res<ContactTiles>>,
     mut carried: Query<&mut CarriedDirt>,
     mut volumes: Query<&mut DirtVolume>,
-    mut scratch: Local<VoxelFootprint>,
 ) {
     let Some(kind) = kinds.get(SOLUBLE) else {
         return;
@@ -52,25 +52,20 @@ pub fn stain_on_contact(
     if fraction.is_nan() || fraction <= 0.0 {
         return;
     }
-    let width = contacts.footprint_width_m;
-    for (i, c) in contacts.contacts.iter().enumerate() {
-        if c.event != ContactEvent::Touching {
-            continue;
-        }
-        let (Ok(mut dirt), Ok(mut volume)) = (carried.get_mut(c.particle), volumes.get_mut(c.wall))
-        else {
-            continue;
-        };
-        let Some(channel) = volume.channel_index(SOLUBLE) else {
-            continue;
-        };
-        let held = dirt.get(kind);
-        let give = dirt.take(kind, held * fraction);
-        let fp = footprints.get_or_resolve(i, c, width, &volume, &mut scratch);
-        let put = volume.deposit_over_resolved(channel, fp, &c.footprint(width), give);
-        // A deposit only falls short by rounding: keep the books honest.
-        dirt.add(kind, give - put);
-    }
+    exchange_in_tiles(
+        tiles.as_deref(),
+        &contacts,
+        &footprints,
+        &mut volumes,
+        &mut carried,
+        kind,
+        SOLUBLE,
+        |_, fp, cells, dirt| {
+            let give = dirt.take(kind, dirt.get(kind) * fraction);
+            // What the footprint cannot hold is deposited after the tiles.
+            give - cells.deposit(fp, give)
+        },
+    );
 }
 
 #[cfg(test)]
@@ -78,7 +73,7 @@ mod tests {
     use super::*;
     use bevy_ecs::system::RunSystemOnce;
     use glam::Vec3;
-    use rainstain_dirt::{Contact, DirtKind};
+    use rainstain_dirt::{Contact, ContactEvent, DirtKind};
 
     /// One particle carrying 1 µg of stain touching (or just leaving) a floor y = 0.
     fn world(event: ContactEvent) -> (World, Entity, Entity) {
