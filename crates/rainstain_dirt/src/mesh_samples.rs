@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use bevy_ecs::prelude::*;
 use glam::Vec3;
-use rainstain_mesh::{TriMesh, WindingTree};
+use rainstain_mesh::{SignedDistance, TriMesh, WindingTree};
 use rayon::prelude::*;
 
 /// Most sub-triangles per triangle edge, so a huge triangle cannot stall the start.
@@ -73,6 +73,19 @@ pub struct ExposedSurface {
 impl ExposedSurface {
     /// Splits every triangle of `mesh` and tests which coarse sub-triangles are buried.
     pub fn new(mesh: &TriMesh, max_edge_m: f32) -> Self {
+        Self::with_field(mesh, max_edge_m, None)
+    }
+
+    /// As [`ExposedSurface::new`], asking `field` (the wall's SDF of the same mesh) first:
+    /// where it proves a probe's side ([`SignedDistance::proven_inside`]: a node nearer the
+    /// probe than to the surface, or an exact field) no winding query is made. For a closed
+    /// mesh the answer is the same; at the default 2.5 mm store it spares most of the queries
+    /// (and their `atan2`s), which were most of a scene's start-up.
+    pub fn with_field(
+        mesh: &TriMesh,
+        max_edge_m: f32,
+        field: Option<&(dyn SignedDistance + Send + Sync)>,
+    ) -> Self {
         let valid = |t: usize| {
             mesh.triangles[t]
                 .iter()
@@ -132,7 +145,11 @@ impl ExposedSurface {
                     ci + cj + 1 < s.mc
                 };
                 if needed {
-                    *flag = winding.winding(s.probe(ci, cj, up, offset_m)) > 0.5;
+                    let probe = s.probe(ci, cj, up, offset_m);
+                    *flag = match field.and_then(|f| f.proven_inside(probe)) {
+                        Some(inside) => inside,
+                        None => winding.winding(probe) > 0.5,
+                    };
                 }
             });
         Self { splits, buried }
@@ -185,16 +202,18 @@ pub struct ExposedSurfaces {
 }
 
 impl ExposedSurfaces {
-    /// The exposed surface of `wall`'s `mesh` at `max_edge_m`, made on first use.
+    /// The exposed surface of `wall`'s `mesh` at `max_edge_m`, made on first use (asking
+    /// `field`, the wall's SDF, first: [`ExposedSurface::with_field`]).
     pub fn get_or_make(
         &mut self,
         wall: Entity,
         mesh: &TriMesh,
+        field: Option<&(dyn SignedDistance + Send + Sync)>,
         max_edge_m: f32,
     ) -> Arc<ExposedSurface> {
         self.by_wall
             .entry((wall, max_edge_m.to_bits()))
-            .or_insert_with(|| Arc::new(ExposedSurface::new(mesh, max_edge_m)))
+            .or_insert_with(|| Arc::new(ExposedSurface::with_field(mesh, max_edge_m, field)))
             .clone()
     }
 }
@@ -231,13 +250,46 @@ mod tests {
     }
 
     #[test]
+    fn the_wall_sdf_proves_most_probes_and_changes_no_flag() {
+        let mesh = house();
+        let settings = rainstain_mesh::SdfSettings {
+            cell_m: Some(0.05),
+            margin_m: 0.1,
+            ..Default::default()
+        };
+        let sdf = rainstain_mesh::SparseSdf::build(&mesh, &settings, 0.1, 2.0).unwrap();
+        let (plain, proved) = (
+            ExposedSurface::new(&mesh, 0.02),
+            ExposedSurface::with_field(&mesh, 0.02, Some(&sdf)),
+        );
+        assert_eq!(plain.buried, proved.buried);
+        assert!(plain.buried.iter().any(|&b| b) && plain.buried.iter().any(|&b| !b));
+        // Probes are a quarter of a coarse edge (2 cm) off the surface, nodes 5 cm apart: a
+        // node farther from the surface than from the probe proves most of them.
+        let probes: Vec<Vec3> = plain
+            .splits
+            .iter()
+            .flat_map(|s| (0..s.mc * s.mc).map(move |c| s.probe(c / s.mc, c % s.mc, true, 0.02)))
+            .collect();
+        let proven = probes
+            .iter()
+            .filter(|&&p| sdf.proven_inside(p).is_some())
+            .count();
+        assert!(
+            proven * 10 > probes.len() * 6,
+            "{proven} of {}",
+            probes.len()
+        );
+    }
+
+    #[test]
     fn a_wall_surface_is_made_once_per_voxel_size() {
         let mesh = house();
         let mut cache = ExposedSurfaces::default();
         let wall = Entity::from_raw_u32(7).unwrap();
-        let a = cache.get_or_make(wall, &mesh, 0.05);
-        let b = cache.get_or_make(wall, &mesh, 0.05);
-        let c = cache.get_or_make(wall, &mesh, 0.1);
+        let a = cache.get_or_make(wall, &mesh, None, 0.05);
+        let b = cache.get_or_make(wall, &mesh, None, 0.05);
+        let c = cache.get_or_make(wall, &mesh, None, 0.1);
         assert!(Arc::ptr_eq(&a, &b) && !Arc::ptr_eq(&a, &c));
     }
 }

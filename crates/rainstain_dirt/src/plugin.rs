@@ -212,7 +212,7 @@ pub fn splat_surface_areas(
     for (e, wall, mut volume) in &mut volumes {
         match &wall.mesh {
             Some(mesh) => {
-                let surface = exposed.get_or_make(e, mesh, volume.voxel_size_m);
+                let surface = exposed.get_or_make(e, mesh, Some(&*wall.sdf), volume.voxel_size_m);
                 volume.splat_exposed_surface(&surface);
             }
             None => {

@@ -83,7 +83,7 @@ pub fn seed_wall(
 ) -> f64 {
     match (&wall.mesh, cache) {
         (Some(mesh), Some(cache)) => {
-            let surface = cache.get_or_make(entity, mesh, volume.voxel_size_m);
+            let surface = cache.get_or_make(entity, mesh, Some(&*wall.sdf), volume.voxel_size_m);
             seed_from_surface(volume, channel, &surface, params)
         }
         (Some(mesh), None) => seed_from_mesh(volume, channel, mesh, params),

@@ -153,6 +153,11 @@ impl BoxSdf {
 }
 
 impl SignedDistance for BoxSdf {
+    fn proven_inside(&self, p: Vec3) -> Option<bool> {
+        let d = self.distance_and_normal(p).0;
+        (d.abs() > super::PROOF_MARGIN_M).then_some(d < 0.0)
+    }
+
     #[inline]
     fn distance_and_normal(&self, p: Vec3) -> (f32, Vec3) {
         let l = self.local(p);

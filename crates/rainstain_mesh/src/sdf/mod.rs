@@ -38,7 +38,20 @@ pub trait SignedDistance {
     fn distance_lower_bound(&self, _p: Vec3) -> f32 {
         f32::NEG_INFINITY
     }
+
+    /// Whether `p` is inside the solid (where the distance is negative), when the field can
+    /// prove it without interpolating: `None` where it cannot (near the surface, between
+    /// nodes), and then a winding-number query decides. An exact field proves it wherever
+    /// `p` is off the surface.
+    #[inline]
+    fn proven_inside(&self, _p: Vec3) -> Option<bool> {
+        None
+    }
 }
+
+/// Distances (metres) an exact field needs from the surface to prove a side: well above f32
+/// rounding at building scale.
+pub(crate) const PROOF_MARGIN_M: f32 = 1e-5;
 
 /// A half-space wall `normal · p = offset`: fluid on the side the normal points to.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -64,6 +77,11 @@ impl SignedDistance for Plane {
     #[inline]
     fn distance_and_normal(&self, p: Vec3) -> (f32, Vec3) {
         (self.normal.dot(p) - self.offset, self.normal)
+    }
+
+    fn proven_inside(&self, p: Vec3) -> Option<bool> {
+        let d = self.distance_and_normal(p).0;
+        (d.abs() > PROOF_MARGIN_M).then_some(d < 0.0)
     }
 }
 

@@ -239,6 +239,48 @@ impl SparseSdf {
         extend_outside(value, grad, g, gc, self.cell_m)
     }
 
+    /// Whether `p` is inside the solid, proved by a corner of its cell: a node whose stored
+    /// distance (exact within the band) exceeds its distance to `p` has no surface within
+    /// that reach, so `p` lies on its side. `None` outside the node box, in a left-out brick
+    /// or where no corner proves it (on the surface). For a closed mesh the nodes' signs are
+    /// its winding number's, so the answer is the winding test's wherever it is given.
+    pub fn proven_inside(&self, p: Vec3) -> Option<bool> {
+        let d = self.dims;
+        if d.x < 2 || d.y < 2 || d.z < 2 {
+            return None;
+        }
+        let (g, gc, cell, _) = locate(self.origin, self.cell_m, d, p);
+        if g != gc {
+            return None;
+        }
+        let c = cell.as_uvec3();
+        let b = c / SIDE;
+        let bi = self.brick_index(b);
+        let slot = *self.table.get(bi)?;
+        let (sy, sz) = (NODES as usize, (NODES * NODES) as usize);
+        if slot == FAR {
+            return None;
+        }
+        let l = c - b * SIDE;
+        let base = slot as usize * BRICK + l.x as usize + sy * l.y as usize + sz * l.z as usize;
+        for k in 0..8u32 {
+            let o = UVec3::new(k & 1, (k >> 1) & 1, k >> 2);
+            let value = *self
+                .bricks
+                .get(base + o.x as usize + sy * o.y as usize + sz * o.z as usize)?;
+            // Only values within the band are exact distances (past it a build may store an
+            // estimate).
+            if !(value.abs() < self.band_m) {
+                continue;
+            }
+            let node = self.origin + (c + o).as_vec3() * self.cell_m;
+            if value.abs() - (p - node).length() > super::PROOF_MARGIN_M + 1e-6 * value.abs() {
+                return Some(value < 0.0);
+            }
+        }
+        None
+    }
+
     #[inline(always)]
     fn brick_index(&self, b: UVec3) -> usize {
         let bd = self.bricks_dims;
@@ -285,5 +327,51 @@ impl SignedDistance for SparseSdf {
     #[inline]
     fn distance_lower_bound(&self, p: Vec3) -> f32 {
         SparseSdf::distance_lower_bound(self, p)
+    }
+
+    fn proven_inside(&self, p: Vec3) -> Option<bool> {
+        SparseSdf::proven_inside(self, p)
+    }
+}
+
+#[cfg(test)]
+mod proof_tests {
+    use super::*;
+    use crate::{BoxSdf, SdfSettings, SignedDistance, box_mesh};
+
+    #[test]
+    fn a_proven_side_is_the_exact_side_and_most_points_off_the_surface_are_proven() {
+        let (lo, hi) = (Vec3::new(-0.3, 0.0, -0.2), Vec3::new(0.3, 0.5, 0.2));
+        let mesh = box_mesh(lo, hi);
+        let settings = SdfSettings {
+            cell_m: Some(0.02),
+            margin_m: 0.06,
+            ..Default::default()
+        };
+        let sdf = SparseSdf::build(&mesh, &settings, 0.04, 2.0).unwrap();
+        let exact = BoxSdf::axis_aligned(lo, hi);
+        let (mut proven, mut near) = (0, 0);
+        let mut state = 3u64;
+        for _ in 0..20_000 {
+            let mut unit = || {
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (state >> 40) as f32 / (1u64 << 24) as f32
+            };
+            let p = Vec3::new(unit() * 0.8 - 0.4, unit() * 0.7 - 0.1, unit() * 0.6 - 0.3);
+            let d = exact.distance_and_normal(p).0;
+            if let Some(inside) = sdf.proven_inside(p) {
+                assert_eq!(inside, d < 0.0, "at {p}: exact {d}");
+                proven += 1;
+            }
+            if d.abs() > 0.01 && d.abs() < 0.03 {
+                near += 1;
+                assert!(sdf.proven_inside(p).is_some() || d.abs() < 0.02, "{p} {d}");
+            }
+        }
+        assert!(near > 1000 && proven > 2000, "{near} near, {proven} proven");
+        assert_eq!(exact.proven_inside(Vec3::splat(0.1)), Some(true));
+        assert_eq!(exact.proven_inside(Vec3::splat(1.0)), Some(false));
     }
 }
