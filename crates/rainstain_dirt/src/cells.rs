@@ -3,7 +3,7 @@
 //!
 //! [`DirtVolume::density_over_voxels`], [`DirtVolume::take_over_voxels`] and
 //! [`DirtVolume::deposit_over_voxels`] are these on a volume's channel (and mark the written
-//! bricks for the ledger); [`exchange_in_tiles`](crate::exchange_in_tiles) hands models the
+//! bricks for the ledger); [`DirtExchange::run`](crate::DirtExchange::run) hands models the
 //! same [`ChannelCells`] for tiles of contacts that run in parallel.
 
 use std::marker::PhantomData;

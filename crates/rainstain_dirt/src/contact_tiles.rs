@@ -15,6 +15,7 @@
 use std::ops::Range;
 
 use bevy_ecs::prelude::*;
+use bevy_ecs::system::SystemParam;
 use rayon::prelude::*;
 
 use crate::carried::CarriedDirt;
@@ -39,7 +40,7 @@ const SERIAL: u8 = 8;
 pub struct ContactTiles {
     walls: Vec<WallTiles>,
     /// The contacts these tiles were made for: their count and time (the tiles of another
-    /// step, or none, send [`exchange_in_tiles`] the slow way: one by one, in slot order).
+    /// step, or none, send [`DirtExchange::run`] the slow way: one by one, in slot order).
     made_for: Option<(usize, u64)>,
 }
 
@@ -156,151 +157,179 @@ pub fn group_contact_tiles(
 /// particle has none) and what was left to deposit.
 type TileJob<'a> = (u8, &'a [u32], &'a mut [Option<CarriedDirt>], &'a mut [f64]);
 
-/// Runs a dirt model's exchange for every touching contact, on each wall's channel
-/// `channel_name`, tiles of one colour in parallel ([`ContactTiles`]).
+/// What a dirt model's transfer system needs to exchange dirt over this step's contacts: take
+/// it as a system parameter and call [`DirtExchange::run`].
 ///
-/// `exchange(contact, footprint, cells, carried)` changes the channel's cells under the
-/// contact's footprint and the particle's carried dirt (a copy, written back after), and
-/// returns the kilograms of `kind` it took from the particle but could not deposit on the
-/// footprint (it lists no voxel that sees surface): those are deposited after the tiles with
-/// [`DirtVolume::deposit_over`] (which allocates where needed), in contact order, and what
-/// even that cannot place goes back to the particle.
+/// ```no_run
+/// use bevy_ecs::prelude::*;
+/// use rainstain_dirt::{DirtExchange, DirtKinds};
 ///
-/// Without tiles for these contacts (`None`, or tiles of another exchange: a model's system
-/// run on its own) every contact is exchanged one by one in slot order, the same way.
-#[allow(clippy::too_many_arguments)]
-pub fn exchange_in_tiles<F>(
-    tiles: Option<&ContactTiles>,
-    contacts: &DirtContacts,
-    footprints: &ContactFootprints,
-    volumes: &mut Query<&mut DirtVolume>,
-    carried: &mut Query<&mut CarriedDirt>,
-    kind: DirtKind,
-    channel_name: &str,
-    exchange: F,
-) where
-    F: Fn(&Contact, &VoxelFootprint, &mut ChannelCells<'_>, &mut CarriedDirt) -> f64 + Sync,
-{
-    let Some(tiles) = tiles.filter(|t| t.matches(contacts)) else {
-        exchange_one_by_one(
-            contacts,
-            footprints,
-            volumes,
-            carried,
-            kind,
-            channel_name,
-            &exchange,
-        );
-        return;
-    };
-    let width = contacts.footprint_width_m;
-    for wt in &tiles.walls {
-        let Some(Ok(mut volume)) = wt.wall.map(|w| volumes.get_mut(w)) else {
-            continue;
-        };
-        let Some(channel) = volume.channel_index(channel_name) else {
-            continue;
-        };
-        let contact = |i: u32| &contacts.contacts[i as usize];
-        let fp = |i: u32| &footprints.footprints[i as usize];
-        let mut held: Vec<Option<CarriedDirt>> = wt
-            .order
-            .iter()
-            .map(|&i| carried.get(contact(i).particle).ok().copied())
-            .collect();
-        let mut left = vec![0.0f64; wt.order.len()];
+/// /// A model that leaves a tenth of its dust wherever its water touches.
+/// fn leave_a_tenth(kinds: Res<DirtKinds>, mut exchange: DirtExchange) {
+///     let Some(kind) = kinds.get("my_dust") else { return };
+///     exchange.run(kind, "my_dust", |_contact, footprint, cells, carried| {
+///         let give = carried.take(kind, 0.1 * carried.get(kind));
+///         give - cells.deposit(footprint, give)
+///     });
+/// }
+/// ```
+#[derive(SystemParam)]
+pub struct DirtExchange<'w, 's> {
+    contacts: Res<'w, DirtContacts>,
+    footprints: Res<'w, ContactFootprints>,
+    tiles: Option<Res<'w, ContactTiles>>,
+    carried: Query<'w, 's, &'static mut CarriedDirt>,
+    volumes: Query<'w, 's, &'static mut DirtVolume>,
+}
+
+impl DirtExchange<'_, '_> {
+    /// This step's contacts.
+    pub fn contacts(&self) -> &DirtContacts {
+        &self.contacts
+    }
+
+    /// Runs a dirt model's exchange for every touching contact, on each wall's channel
+    /// `channel_name`, tiles of one colour in parallel ([`ContactTiles`]).
+    ///
+    /// `exchange(contact, footprint, cells, carried)` changes the channel's cells under the
+    /// contact's footprint and the particle's carried dirt (a copy, written back after), and
+    /// returns the kilograms of `kind` it took from the particle but could not deposit on the
+    /// footprint (it lists no voxel that sees surface): those are deposited after the tiles
+    /// with [`DirtVolume::deposit_over`] (which allocates where needed), in contact order, and
+    /// what even that cannot place goes back to the particle.
+    ///
+    /// Without tiles for these contacts (none, or tiles of another exchange: a model's system
+    /// run on its own) every contact is exchanged one by one in slot order, the same way.
+    pub fn run<F>(&mut self, kind: DirtKind, channel_name: &str, exchange: F)
+    where
+        F: Fn(&Contact, &VoxelFootprint, &mut ChannelCells<'_>, &mut CarriedDirt) -> f64 + Sync,
+    {
+        if self
+            .tiles
+            .as_deref()
+            .is_some_and(|t| t.matches(&self.contacts))
         {
-            let Some(cells) = volume.cells(channel) else {
+            self.in_tiles(kind, channel_name, &exchange)
+        } else {
+            self.one_by_one(kind, channel_name, &exchange)
+        }
+    }
+
+    /// With this exchange's tiles (checked by [`DirtExchange::run`]).
+    fn in_tiles<F>(&mut self, kind: DirtKind, channel_name: &str, exchange: &F)
+    where
+        F: Fn(&Contact, &VoxelFootprint, &mut ChannelCells<'_>, &mut CarriedDirt) -> f64 + Sync,
+    {
+        let Some(tiles) = self.tiles.as_deref() else {
+            return;
+        };
+        let (contacts, footprints) = (&*self.contacts, &*self.footprints);
+        let (volumes, carried) = (&mut self.volumes, &mut self.carried);
+        let width = contacts.footprint_width_m;
+        for wt in &tiles.walls {
+            let Some(Ok(mut volume)) = wt.wall.map(|w| volumes.get_mut(w)) else {
                 continue;
             };
-            let mut jobs: Vec<TileJob<'_>> = Vec::with_capacity(wt.tiles.len());
-            let (mut h, mut l, mut o) = (&mut held[..], &mut left[..], &wt.order[..]);
-            for (colour, range) in &wt.tiles {
-                let n = range.len();
-                let (h0, h1) = std::mem::take(&mut h).split_at_mut(n);
-                let (l0, l1) = std::mem::take(&mut l).split_at_mut(n);
-                let (o0, o1) = o.split_at(n);
-                jobs.push((*colour, o0, h0, l0));
-                (h, l, o) = (h1, l1, o1);
-            }
-            let run = |job: &mut TileJob<'_>| {
-                // SAFETY: the jobs run at the same time are tiles of one colour, whose
-                // footprints list disjoint voxels (see the module docs); the serial job runs
-                // alone.
-                let mut cells = unsafe { cells.share() };
-                for (k, &i) in job.1.iter().enumerate() {
-                    if let Some(dirt) = job.2[k].as_mut() {
-                        job.3[k] = exchange(contact(i), fp(i), &mut cells, dirt);
+            let Some(channel) = volume.channel_index(channel_name) else {
+                continue;
+            };
+            let contact = |i: u32| &contacts.contacts[i as usize];
+            let fp = |i: u32| &footprints.footprints[i as usize];
+            let mut held: Vec<Option<CarriedDirt>> = wt
+                .order
+                .iter()
+                .map(|&i| carried.get(contact(i).particle).ok().copied())
+                .collect();
+            let mut left = vec![0.0f64; wt.order.len()];
+            {
+                let Some(cells) = volume.cells(channel) else {
+                    continue;
+                };
+                let mut jobs: Vec<TileJob<'_>> = Vec::with_capacity(wt.tiles.len());
+                let (mut h, mut l, mut o) = (&mut held[..], &mut left[..], &wt.order[..]);
+                for (colour, range) in &wt.tiles {
+                    let n = range.len();
+                    let (h0, h1) = std::mem::take(&mut h).split_at_mut(n);
+                    let (l0, l1) = std::mem::take(&mut l).split_at_mut(n);
+                    let (o0, o1) = o.split_at(n);
+                    jobs.push((*colour, o0, h0, l0));
+                    (h, l, o) = (h1, l1, o1);
+                }
+                let run = |job: &mut TileJob<'_>| {
+                    // SAFETY: the jobs run at the same time are tiles of one colour, whose
+                    // footprints list disjoint voxels (see the module docs); the serial job
+                    // runs alone.
+                    let mut cells = unsafe { cells.share() };
+                    for (k, &i) in job.1.iter().enumerate() {
+                        if let Some(dirt) = job.2[k].as_mut() {
+                            job.3[k] = exchange(contact(i), fp(i), &mut cells, dirt);
+                        }
+                    }
+                };
+                for colour in jobs.chunk_by_mut(|a, b| a.0 == b.0) {
+                    if colour[0].0 == SERIAL || colour.len() == 1 {
+                        colour.iter_mut().for_each(&run);
+                    } else {
+                        colour.par_iter_mut().for_each(&run);
                     }
                 }
-            };
-            for colour in jobs.chunk_by_mut(|a, b| a.0 == b.0) {
-                if colour[0].0 == SERIAL || colour.len() == 1 {
-                    colour.iter_mut().for_each(&run);
-                } else {
-                    colour.par_iter_mut().for_each(&run);
+            }
+            for &i in &wt.order {
+                volume.mark_written(channel, fp(i));
+            }
+            // What could not be placed on the footprints, in contact order.
+            let mut rest: Vec<(u32, usize)> = (0..wt.order.len())
+                .filter(|&k| left[k] != 0.0 && held[k].is_some())
+                .map(|k| (wt.order[k], k))
+                .collect();
+            rest.sort_unstable();
+            for (i, k) in rest {
+                let kg = left[k];
+                let put = volume.deposit_over(channel, &contact(i).footprint(width), kg);
+                if let Some(d) = held[k].as_mut() {
+                    // A deposit only falls short outside the grid: keep the books honest.
+                    d.add(kind, kg - put);
                 }
             }
-        }
-        for &i in &wt.order {
-            volume.mark_written(channel, fp(i));
-        }
-        // What could not be placed on the footprints, in contact order.
-        let mut rest: Vec<(u32, usize)> = (0..wt.order.len())
-            .filter(|&k| left[k] != 0.0 && held[k].is_some())
-            .map(|k| (wt.order[k], k))
-            .collect();
-        rest.sort_unstable();
-        for (i, k) in rest {
-            let kg = left[k];
-            let put = volume.deposit_over(channel, &contact(i).footprint(width), kg);
-            if let Some(d) = held[k].as_mut() {
-                // A deposit only falls short outside the grid: keep the books honest.
-                d.add(kind, kg - put);
-            }
-        }
-        for (k, &i) in wt.order.iter().enumerate() {
-            if let (Some(d), Ok(mut to)) = (held[k], carried.get_mut(contact(i).particle)) {
-                *to = d;
+            for (k, &i) in wt.order.iter().enumerate() {
+                if let (Some(d), Ok(mut to)) = (held[k], carried.get_mut(contact(i).particle)) {
+                    *to = d;
+                }
             }
         }
     }
-}
 
-/// [`exchange_in_tiles`] without tiles: every touching contact in slot order.
-fn exchange_one_by_one<F>(
-    contacts: &DirtContacts,
-    footprints: &ContactFootprints,
-    volumes: &mut Query<&mut DirtVolume>,
-    carried: &mut Query<&mut CarriedDirt>,
-    kind: DirtKind,
-    channel_name: &str,
-    exchange: &F,
-) where
-    F: Fn(&Contact, &VoxelFootprint, &mut ChannelCells<'_>, &mut CarriedDirt) -> f64,
-{
-    let width = contacts.footprint_width_m;
-    let mut scratch = VoxelFootprint::default();
-    for (i, c) in contacts.contacts.iter().enumerate() {
-        if c.event != ContactEvent::Touching {
-            continue;
-        }
-        let (Ok(mut dirt), Ok(mut volume)) = (carried.get_mut(c.particle), volumes.get_mut(c.wall))
-        else {
-            continue;
-        };
-        let Some(channel) = volume.channel_index(channel_name) else {
-            continue;
-        };
-        let fp = footprints.get_or_resolve(i, c, width, &volume, &mut scratch);
-        let Some(mut cells) = volume.cells(channel) else {
-            continue;
-        };
-        let kg = exchange(c, fp, &mut cells, &mut dirt);
-        volume.mark_written(channel, fp);
-        if kg != 0.0 {
-            let put = volume.deposit_over(channel, &c.footprint(width), kg);
-            dirt.add(kind, kg - put);
+    /// Without tiles: every touching contact in slot order.
+    fn one_by_one<F>(&mut self, kind: DirtKind, channel_name: &str, exchange: &F)
+    where
+        F: Fn(&Contact, &VoxelFootprint, &mut ChannelCells<'_>, &mut CarriedDirt) -> f64,
+    {
+        let (contacts, footprints) = (&*self.contacts, &*self.footprints);
+        let width = contacts.footprint_width_m;
+        let mut scratch = VoxelFootprint::default();
+        for (i, c) in contacts.contacts.iter().enumerate() {
+            if c.event != ContactEvent::Touching {
+                continue;
+            }
+            let (Ok(mut dirt), Ok(mut volume)) = (
+                self.carried.get_mut(c.particle),
+                self.volumes.get_mut(c.wall),
+            ) else {
+                continue;
+            };
+            let Some(channel) = volume.channel_index(channel_name) else {
+                continue;
+            };
+            let fp = footprints.get_or_resolve(i, c, width, &volume, &mut scratch);
+            let Some(mut cells) = volume.cells(channel) else {
+                continue;
+            };
+            let kg = exchange(c, fp, &mut cells, &mut dirt);
+            volume.mark_written(channel, fp);
+            if kg != 0.0 {
+                let put = volume.deposit_over(channel, &c.footprint(width), kg);
+                dirt.add(kind, kg - put);
+            }
         }
     }
 }
@@ -400,29 +429,14 @@ mod tests {
     }
 
     /// A model that takes a tenth of the density's worth and deposits half of what it carries.
-    fn exchange_system(
-        contacts: Res<DirtContacts>,
-        footprints: Res<ContactFootprints>,
-        tiles: Option<Res<ContactTiles>>,
-        mut carried: Query<&mut CarriedDirt>,
-        mut volumes: Query<&mut DirtVolume>,
-    ) {
+    fn exchange_system(mut exchange: DirtExchange) {
         let kind = DirtKind(0);
-        exchange_in_tiles(
-            tiles.as_deref(),
-            &contacts,
-            &footprints,
-            &mut volumes,
-            &mut carried,
-            kind,
-            "dust",
-            |_, fp, cells, dirt| {
-                let got = cells.take(fp, 1e-5 * cells.density_kg_m2(fp));
-                let give = dirt.take(kind, 0.5 * dirt.get(kind));
-                dirt.add(kind, got);
-                give - cells.deposit(fp, give)
-            },
-        );
+        exchange.run(kind, "dust", |_, fp, cells, dirt| {
+            let got = cells.take(fp, 1e-5 * cells.density_kg_m2(fp));
+            let give = dirt.take(kind, 0.5 * dirt.get(kind));
+            dirt.add(kind, got);
+            give - cells.deposit(fp, give)
+        });
     }
 
     fn state(w: &mut World, wall: Entity) -> (Vec<f64>, Vec<f64>) {

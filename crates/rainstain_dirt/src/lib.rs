@@ -10,7 +10,7 @@
 //!   [`ContactParams::interval_steps`] steps ([`dirt_exchange_due`]).
 //! * [`Footprint`] and [`ContactFootprints`]: the strip a touching particle swept, evaluated
 //!   once per contact on its store's voxels ([`VoxelFootprint`]); models exchange over it
-//!   through [`exchange_in_tiles`]: contacts in tiles of the store whose footprints cannot meet
+//!   through [`DirtExchange::run`]: contacts in tiles of the store whose footprints cannot meet
 //!   ([`ContactTiles`]), tiles of one colour in parallel, each model's closure reading and
 //!   writing one channel's [`ChannelCells`] (density, take, deposit). On a volume directly:
 //!   [`DirtVolume::density_over_voxels`], [`DirtVolume::take_over_voxels`] and
@@ -76,7 +76,7 @@ pub use contact::{
     update_contacts,
 };
 pub use contact_footprints::{ContactFootprints, resolve_contact_footprints};
-pub use contact_tiles::{ContactTiles, TILE_VOXELS, exchange_in_tiles, group_contact_tiles};
+pub use contact_tiles::{ContactTiles, DirtExchange, TILE_VOXELS, group_contact_tiles};
 pub use evaporation::{DRYING_FOOTPRINT_SPACINGS, Evaporation, evaporate_resting};
 pub use footprint::{Footprint, VoxelFootprint};
 pub use kinds::{DirtKind, DirtKinds, INSOLUBLE, MAX_DIRT_KINDS, SOLUBLE};

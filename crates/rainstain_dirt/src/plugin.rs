@@ -30,7 +30,7 @@ pub enum DirtSet {
     Prepare,
     /// [`DirtContacts`] and [`SurfaceContact`] are updated.
     Contact,
-    /// Models wash, carry, stain and deposit: through [`exchange_in_tiles`](crate::exchange_in_tiles),
+    /// Models wash, carry, stain and deposit: through [`DirtExchange::run`](crate::DirtExchange::run),
     /// tiles of disjoint footprints in parallel, each in contact (slot) order.
     Transfer,
     /// Resting particles evaporate.

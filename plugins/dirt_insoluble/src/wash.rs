@@ -1,10 +1,7 @@
 //! Wash, carry, deposit: what touching water does to the dust, every step along its path.
 
 use bevy_ecs::prelude::*;
-use rainstain_dirt::{
-    CarriedDirt, ContactFootprints, ContactTiles, DirtContacts, DirtKinds, DirtVolume, INSOLUBLE,
-    exchange_in_tiles,
-};
+use rainstain_dirt::{DirtExchange, DirtKinds, INSOLUBLE};
 
 use crate::params::InsolubleParams;
 
@@ -49,45 +46,34 @@ impl InsolubleParams {
 
 /// Dirt stage, transfer: every touching particle picks up and deposits dust
 /// ([`InsolubleParams::exchange`]) over the strip it swept this step ([`ContactFootprints`],
-/// one spacing wide), contacts in tiles that run in parallel ([`exchange_in_tiles`]). A
+/// one spacing wide), contacts in tiles that run in parallel ([`DirtExchange::run`]). A
 /// particle leaving the surface keeps its load: it settles wherever the particle touches next
 /// (a lower surface, the ground), dries with it or leaves the domain with it. Only the
 /// insoluble channel is touched.
 pub fn wash_and_deposit(
     params: Res<InsolubleParams>,
     kinds: Res<DirtKinds>,
-    contacts: Res<DirtContacts>,
-    footprints: Res<ContactFootprints>,
-    tiles: Option<Res<ContactTiles>>,
-    mut carried: Query<&mut CarriedDirt>,
-    mut volumes: Query<&mut DirtVolume>,
+    mut exchange: DirtExchange,
 ) {
     let Some(kind) = kinds.get(INSOLUBLE) else {
         return;
     };
-    let dt = contacts.dt_s;
-    let width = contacts.footprint_width_m;
-    let params = &*params;
-    exchange_in_tiles(
-        tiles.as_deref(),
-        &contacts,
-        &footprints,
-        &mut volumes,
-        &mut carried,
-        kind,
-        INSOLUBLE,
-        |c, fp, cells, dirt| {
-            let density = cells.density_kg_m2(fp);
-            let x = params.exchange(dirt.get(kind), c.tangential_speed_m_s, density, width, dt);
-            let settling = dirt.take(kind, x.deposit_kg);
-            if x.pickup_kg > 0.0 {
-                let got = cells.take(fp, x.pickup_kg);
-                dirt.add(kind, got);
-            }
-            // What the footprint cannot hold is deposited after the tiles.
-            settling - cells.deposit(fp, settling)
-        },
+    let (dt, width) = (
+        exchange.contacts().dt_s,
+        exchange.contacts().footprint_width_m,
     );
+    let params = &*params;
+    exchange.run(kind, INSOLUBLE, |c, fp, cells, dirt| {
+        let density = cells.density_kg_m2(fp);
+        let x = params.exchange(dirt.get(kind), c.tangential_speed_m_s, density, width, dt);
+        let settling = dirt.take(kind, x.deposit_kg);
+        if x.pickup_kg > 0.0 {
+            let got = cells.take(fp, x.pickup_kg);
+            dirt.add(kind, got);
+        }
+        // What the footprint cannot hold is deposited after the tiles.
+        settling - cells.deposit(fp, settling)
+    });
 }
 
 #[cfg(test)]
@@ -95,7 +81,9 @@ mod tests {
     use super::*;
     use bevy_ecs::system::RunSystemOnce;
     use glam::Vec3;
-    use rainstain_dirt::{AREA_CHANNEL, Contact, ContactEvent, DirtKind};
+    use rainstain_dirt::{
+        AREA_CHANNEL, CarriedDirt, Contact, ContactEvent, DirtContacts, DirtKind, DirtVolume,
+    };
 
     /// A flat floor y = 0 in a volume of 2.5 mm voxels, evenly dusted (0.05 kg/m²), its area
     /// splatted; one particle sliding along it at 0.5 m/s.

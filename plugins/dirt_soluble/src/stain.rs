@@ -1,10 +1,7 @@
 //! Birth concentration and staining on contact.
 
 use bevy_ecs::prelude::*;
-use rainstain_dirt::{
-    CarriedDirt, ContactFootprints, ContactTiles, DirtContacts, DirtKinds, DirtLedger, DirtVolume,
-    SOLUBLE, exchange_in_tiles,
-};
+use rainstain_dirt::{CarriedDirt, DirtExchange, DirtKinds, DirtLedger, SOLUBLE};
 use rainstain_sph::{FluidParticle, SphParams};
 
 use crate::params::SolubleParams;
@@ -35,37 +32,24 @@ pub fn give_newborn_particles(
 
 /// Dirt stage, transfer: touching particles hand part of their dissolved dirt to the strip they
 /// swept this step ([`ContactFootprints`]), contacts in tiles that run in parallel
-/// ([`exchange_in_tiles`]). Deposited stain is never taken again by anything here.
+/// ([`DirtExchange::run`]). Deposited stain is never taken again by anything here.
 pub fn stain_on_contact(
     params: Res<SolubleParams>,
     kinds: Res<DirtKinds>,
-    contacts: Res<DirtContacts>,
-    footprints: Res<ContactFootprints>,
-    tiles: Option<Res<ContactTiles>>,
-    mut carried: Query<&mut CarriedDirt>,
-    mut volumes: Query<&mut DirtVolume>,
+    mut exchange: DirtExchange,
 ) {
     let Some(kind) = kinds.get(SOLUBLE) else {
         return;
     };
-    let fraction = 1.0 - (-params.transfer_per_s.max(0.0) * contacts.dt_s).exp();
+    let fraction = 1.0 - (-params.transfer_per_s.max(0.0) * exchange.contacts().dt_s).exp();
     if fraction.is_nan() || fraction <= 0.0 {
         return;
     }
-    exchange_in_tiles(
-        tiles.as_deref(),
-        &contacts,
-        &footprints,
-        &mut volumes,
-        &mut carried,
-        kind,
-        SOLUBLE,
-        |_, fp, cells, dirt| {
-            let give = dirt.take(kind, dirt.get(kind) * fraction);
-            // What the footprint cannot hold is deposited after the tiles.
-            give - cells.deposit(fp, give)
-        },
-    );
+    exchange.run(kind, SOLUBLE, |_, fp, cells, dirt| {
+        let give = dirt.take(kind, dirt.get(kind) * fraction);
+        // What the footprint cannot hold is deposited after the tiles.
+        give - cells.deposit(fp, give)
+    });
 }
 
 #[cfg(test)]
@@ -73,7 +57,7 @@ mod tests {
     use super::*;
     use bevy_ecs::system::RunSystemOnce;
     use glam::Vec3;
-    use rainstain_dirt::{Contact, ContactEvent, DirtKind};
+    use rainstain_dirt::{Contact, ContactEvent, DirtContacts, DirtKind, DirtVolume};
 
     /// One particle carrying 1 µg of stain touching (or just leaving) a floor y = 0.
     fn world(event: ContactEvent) -> (World, Entity, Entity) {
