@@ -452,33 +452,37 @@ fn sign_block(
         let d = u[index(dims, n.x, n.y, n.z)];
         if d <= band { d } else { 0.9 * d - 0.5 }
     };
-    sign_octree(tree, lo, hi, &safe, &mut |n| {
-        out.push(index(dims, n.x, n.y, n.z))
+    sign_octree(tree, lo, hi, &safe, &|_| None, &mut |n, inside| {
+        if inside {
+            out.push(index(dims, n.x, n.y, n.z))
+        }
     });
 }
 
-/// Signs nodes `lo..hi` (grid units, exclusive) by the winding number, calling `inside` with
-/// each inside one: a block whose representative node is farther from the surface (`safe`, a
-/// lower bound of its distance) than the block's farthest node takes its sign (the sign
-/// cannot change in a ball free of surface); otherwise each axis with more than one node is
-/// halved, down to single nodes. Shared by the dense and the sparse build.
+/// Signs nodes `lo..hi` (grid units, exclusive), calling `sign` with each node and whether it
+/// is inside: a block whose representative node is farther from the surface (`safe`, a lower
+/// bound of its distance) than the block's farthest node takes its sign (the sign cannot
+/// change in a ball free of surface); otherwise each axis with more than one node is halved,
+/// down to single nodes. A representative's sign is `proven`'s where it gives one (a signed
+/// node whose ball holds it), else the winding number's. Shared by the dense and the sparse
+/// build.
 pub(super) fn sign_octree(
     tree: &WindingTree,
     lo: UVec3,
     hi: UVec3,
     safe: &impl Fn(UVec3) -> f32,
-    inside: &mut impl FnMut(UVec3),
+    proven: &impl Fn(UVec3) -> Option<bool>,
+    sign: &mut impl FnMut(UVec3, bool),
 ) {
     let rep = (lo + hi - UVec3::ONE) / 2;
     let reach = (rep - lo).max(hi - UVec3::ONE - rep).as_vec3().length();
     let single = hi - lo == UVec3::ONE;
     if single || safe(rep) > reach {
-        if tree.winding(rep.as_vec3()) > 0.5 {
-            for k in lo.z..hi.z {
-                for j in lo.y..hi.y {
-                    for i in lo.x..hi.x {
-                        inside(UVec3::new(i, j, k));
-                    }
+        let inside = proven(rep).unwrap_or_else(|| tree.winding(rep.as_vec3()) > 0.5);
+        for k in lo.z..hi.z {
+            for j in lo.y..hi.y {
+                for i in lo.x..hi.x {
+                    sign(UVec3::new(i, j, k), inside);
                 }
             }
         }
@@ -498,7 +502,7 @@ pub(super) fn sign_octree(
             for (x0, x1) in halves(0) {
                 if x0 < x1 && y0 < y1 && z0 < z1 {
                     let (l, h) = (UVec3::new(x0, y0, z0), UVec3::new(x1, y1, z1));
-                    sign_octree(tree, l, h, safe, inside);
+                    sign_octree(tree, l, h, safe, proven, sign);
                 }
             }
         }

@@ -38,6 +38,7 @@
 //! The signs are the same wherever the winding number is not near ½ (closed meshes: all of
 //! them; an open mesh's hole: the octree blocks differ).
 
+use std::cell::Cell;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use glam::{UVec3, Vec3};
@@ -71,6 +72,38 @@ const SIGN_WORDS: usize = BRICK.div_ceil(64);
 const HALF_CELL_DIAGONAL: f32 = 0.866_026;
 /// Slack on the triangles' reach, cells, so that rounding cannot leave out a node that needs it.
 const REACH_SLACK: f32 = 0.01;
+
+/// How far (grid units) a node's ball must reach past a neighbour to sign it: well above the
+/// rounding of the f32 distances.
+const PROOF_SLACK: f32 = 1e-3;
+
+/// The 26 neighbours of a node, nearest first (faces, edges, corners), in a fixed order.
+const NEIGHBOURS: [glam::IVec3; 26] = {
+    let mut out = [glam::IVec3::ZERO; 26];
+    let mut n = 0;
+    let mut ring = 1;
+    while ring <= 3 {
+        let mut k = -1;
+        while k <= 1 {
+            let mut j = -1;
+            while j <= 1 {
+                let mut i = -1;
+                while i <= 1 {
+                    let r = (i * i + j * j + k * k) as usize;
+                    if r == ring {
+                        out[n] = glam::IVec3::new(i, j, k);
+                        n += 1;
+                    }
+                    i += 1;
+                }
+                j += 1;
+            }
+            k += 1;
+        }
+        ring += 1;
+    }
+    out
+};
 /// How far (in bricks) the distance to the nearest candidate brick is followed.
 const MAX_BRICK_DISTANCE: u8 = 255;
 
@@ -103,7 +136,13 @@ impl SparseSdf {
             None,
         )?;
         let band_m = band_m + band_nodes * lattice.cell_m;
-        build_sparse(&mesh.name, lattice, settings.winding_beta, band_m)
+        build_sparse(
+            &mesh.name,
+            lattice,
+            settings.winding_beta,
+            band_m,
+            mesh.is_watertight(),
+        )
     }
 }
 
@@ -199,11 +238,14 @@ fn local(l: UVec3) -> usize {
     (l.x + NODES * (l.y + NODES * l.z)) as usize
 }
 
+/// `closed`: the mesh is watertight, so its winding number is an integer off the surface and a
+/// node's ball (no surface within its distance) proves its neighbours' signs.
 fn build_sparse(
     name: &str,
     lattice: Lattice,
     beta: f32,
     band_m: f32,
+    closed: bool,
 ) -> Result<SparseSdf, SdfError> {
     let Lattice {
         origin,
@@ -322,10 +364,43 @@ fn build_sparse(
             let base = b * SIDE;
             let u: &[f32] = u;
             let safe = |n: UVec3| u[local(n - base)].min(keep - REACH_SLACK);
-            sign_octree(&tree, lo, hi, &safe, &mut |n| {
+            // The nodes signed so far and their signs: on a closed mesh a node whose ball (its
+            // distance) holds the next one signs it without a winding query (most of the
+            // band's nodes). Not on an open one: its winding number varies off the surface,
+            // and a chain of such balls can cross ½ near a hole.
+            let signed: [Cell<u64>; SIGN_WORDS] = Default::default();
+            let ins: [Cell<u64>; SIGN_WORDS] = Default::default();
+            let bit = |w: &[Cell<u64>; SIGN_WORDS], l: usize| w[l / 64].get() >> (l % 64) & 1 == 1;
+            let proven = |n: UVec3| {
+                if !closed {
+                    return None;
+                }
+                let n = n.as_ivec3();
+                for m in NEIGHBOURS {
+                    let m = n + m;
+                    if m.cmplt(lo.as_ivec3()).any() || m.cmpge(hi.as_ivec3()).any() {
+                        continue;
+                    }
+                    let m = m.as_uvec3();
+                    let l = local(m - base);
+                    if bit(&signed, l)
+                        && safe(m) - (m.as_vec3() - n.as_vec3()).length() > PROOF_SLACK
+                    {
+                        return Some(bit(&ins, l));
+                    }
+                }
+                None
+            };
+            sign_octree(&tree, lo, hi, &safe, &proven, &mut |n, inside| {
                 let l = local(n - base);
-                inside[l / 64] |= 1 << (l % 64);
+                signed[l / 64].set(signed[l / 64].get() | 1 << (l % 64));
+                if inside {
+                    ins[l / 64].set(ins[l / 64].get() | 1 << (l % 64));
+                }
             });
+            for (word, w) in inside.iter_mut().zip(&ins) {
+                *word = w.get();
+            }
         });
     drop(bins);
 
