@@ -148,3 +148,111 @@ fn streaks_under_a_sill_add_up_over_rain_events() {
         "the streak grows longer: {one} -> {three}"
     );
 }
+
+/// The volume of the scene's object `name`.
+fn volume_of(world: &mut bevy_ecs::world::World, name: &str) -> DirtVolume {
+    let mut q = world.query::<(&Wall, &DirtVolume)>();
+    q.iter(world)
+        .find(|(w, _)| w.name == name)
+        .map(|(_, v)| v.clone())
+        .expect("the object has a volume")
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// The same measurement on the shipped default facade (`scenes/default.ron`, its four sill
+/// windows as the README's figure takes them), three events with the default dry spells: the
+/// medians over the windows of the figure after each event and of the events' pattern
+/// correlations. About 2.5 minutes on the 2-core machine; printed, and asserted as above.
+///
+/// Not reached (2026-12-25, main at 217faf9, one run): the figure stays a streak figure
+/// (10.36, 10.35, 9.00 after 1, 2, 3 events; 59, 62, 55 mm along) and the pattern grows in
+/// strength (residual rms 0.21, 0.45, 0.71 g/m²), but consecutive events' changes are
+/// anti-correlated (median −0.11 and −0.11; 1+2 against 3 −0.20: the water of one event washes
+/// where the last one left dust) and the pattern after one event correlates only 0.10-0.33
+/// with the pattern after three: the drips fall from different places along the straight sills
+/// each time, as on the sill wall above.
+#[test]
+#[ignore = "issue 12 item 3 not reached on the facade either (see the docs); three default-scene events, minutes"]
+fn the_default_facade_over_three_rain_events() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/default.ron");
+    let mut scene = Scene::from_path(path).expect("default.ron parses");
+    scene.weather.events = 3;
+    let meshes = rainstain::scene_build::object_meshes(&scene).unwrap();
+    let windows = sill_windows(&scene, &meshes);
+    assert_eq!(windows.len(), 4, "the facade's four sills");
+    let name = scene.objects[windows[0].object].name.clone();
+    let mut app = rainstain::build_app(&scene).expect("the scene builds");
+    let world = app.world_mut();
+    let mut first = Vec::new();
+    // Per state (start, event ends), per window: figure and residual.
+    let mut states: Vec<Vec<(StreakFigure, Vec<f64>)>> = Vec::new();
+    let take = |world: &mut bevy_ecs::world::World| {
+        let v = volume_of(world, &name);
+        windows
+            .iter()
+            .map(|w| (figure(&v, &w.window), residual(&v, &w.window)))
+            .collect::<Vec<_>>()
+    };
+    while world.resource::<SimClock>().time_s < scene.total_duration_s() {
+        if event_over(world, &scene) {
+            states.push(take(world));
+        }
+        advance(world, &scene, &first).unwrap();
+        rainstain::step(world).expect("no blow-up");
+        if first.is_empty() {
+            first = object_volumes(world);
+            states.push(take(world));
+        }
+    }
+    states.push(take(world));
+    assert_eq!(states.len(), 4, "the start and three event ends");
+    let ledger = world.resource::<DirtLedger>();
+    assert!(ledger.check(1e-6).is_ok(), "{:?}", ledger.check(1e-6));
+    let figures: Vec<f64> = (1..4)
+        .map(|k| median(states[k].iter().map(|s| s.0.anisotropy()).collect()))
+        .collect();
+    let lengths: Vec<f64> = (1..4)
+        .map(|k| median(states[k].iter().map(|s| f64::from(s.0.along_m)).collect()))
+        .collect();
+    let (mut c12, mut c23, mut c_sum) = (Vec::new(), Vec::new(), Vec::new());
+    for w in 0..windows.len() {
+        let change: Vec<Vec<f64>> = (1..4)
+            .map(|k| diff(&states[k][w].1, &states[k - 1][w].1))
+            .collect();
+        let sum_12: Vec<f64> = change[0]
+            .iter()
+            .zip(&change[1])
+            .map(|(a, b)| a + b)
+            .collect();
+        c12.push(correlation(&change[0], &change[1]));
+        c23.push(correlation(&change[1], &change[2]));
+        c_sum.push(correlation(&sum_12, &change[2]));
+    }
+    println!(
+        "median figure after 1, 2, 3 events: {figures:.2?}; along the fall line {lengths:.4?} m"
+    );
+    println!("per window correlations 1-2 {c12:.3?}, 2-3 {c23:.3?}, 1+2 against 3 {c_sum:.3?}");
+    // The patterns themselves (not their changes): does the first event's stay and grow?
+    let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
+    let kept: Vec<f64> = (0..windows.len())
+        .map(|w| correlation(&states[1][w].1, &states[3][w].1))
+        .collect();
+    let strength: Vec<f64> = (1..4)
+        .map(|k| 1e3 * median(states[k].iter().map(|s| rms(&s.1)).collect()))
+        .collect();
+    println!(
+        "pattern after 1 against after 3 events, per window {kept:.3?}; residual rms after 1, 2, 3: {strength:.3?} g/m²"
+    );
+    let (m12, m23, msum) = (median(c12), median(c23), median(c_sum));
+    println!("medians: 1-2 {m12:.3}, 2-3 {m23:.3}, 1+2 against 3 {msum:.3}");
+    assert!(m12 > 0.0 && m23 > 0.0, "the events share a pattern");
+    assert!(msum > m12.min(m23), "random splashes average out");
+    assert!(
+        figures[2] >= 8.0,
+        "still streaks after three events: {figures:?}"
+    );
+}
