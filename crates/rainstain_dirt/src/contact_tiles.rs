@@ -270,7 +270,7 @@ impl DirtExchange<'_, '_> {
                     if colour[0].0 == SERIAL || colour.len() == 1 {
                         colour.iter_mut().for_each(&run);
                     } else {
-                        colour.par_iter_mut().for_each(&run);
+                        colour.par_iter_mut().for_each(run);
                     }
                 }
             }
