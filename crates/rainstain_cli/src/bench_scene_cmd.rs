@@ -5,6 +5,7 @@ use std::path::Path;
 use rainstain::bench::scene::{
     SceneBenchConfig, SceneBenchLength, SceneBenchReport, run_scene_bench,
 };
+use rainstain::dirt::DirtSetSeconds;
 use rainstain_scene::Scene;
 use rainstain_sph::StageSeconds;
 
@@ -70,8 +71,28 @@ fn median_stages(
     }
 }
 
+/// Per-dirt-set medians, when every run has them.
+fn median_dirt_sets(reports: &[SceneBenchReport]) -> Option<DirtSetSeconds> {
+    let sets: Vec<DirtSetSeconds> = reports.iter().filter_map(|r| r.dirt_set_wall_s).collect();
+    if sets.len() != reports.len() {
+        return None;
+    }
+    let m = |g: fn(&DirtSetSeconds) -> f64| {
+        let mut v: Vec<f64> = sets.iter().map(g).collect();
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    Some(DirtSetSeconds {
+        prepare: m(|s| s.prepare),
+        contact: m(|s| s.contact),
+        transfer: m(|s| s.transfer),
+        evaporate: m(|s| s.evaporate),
+        account: m(|s| s.account),
+    })
+}
+
 fn median_line(reports: &[SceneBenchReport]) -> serde_json::Value {
-    serde_json::json!({
+    let mut line = serde_json::json!({
         "bench": "scene",
         "summary": "median",
         "runs": reports.len(),
@@ -85,5 +106,9 @@ fn median_line(reports: &[SceneBenchReport]) -> serde_json::Value {
         "wall_s_per_sim_s": median(reports, |r| r.wall_s_per_sim_s),
         "stage_wall_s": median_stages(reports, |r| r.stage_wall_s),
         "stage_share": median_stages(reports, |r| r.stage_share),
-    })
+    });
+    if let Some(sets) = median_dirt_sets(reports) {
+        line["dirt_set_wall_s"] = serde_json::json!(sets);
+    }
+    line
 }

@@ -63,6 +63,16 @@ fn bench_scene_prints_one_json_line_with_the_stage_breakdown() {
         sum += s;
     }
     assert!(sum <= step_wall_s, "stages {sum} s > steps {step_wall_s} s");
+    // The dirt stage's sets, within the dirt stage.
+    let dirt = r["stage_wall_s"]["dirt"].as_f64().unwrap();
+    let sets: f64 = ["prepare", "contact", "transfer", "evaporate", "account"]
+        .iter()
+        .map(|s| r["dirt_set_wall_s"][s].as_f64().unwrap())
+        .sum();
+    assert!(
+        sets > 0.0 && sets <= dirt,
+        "dirt sets {sets} s, dirt stage {dirt} s: {r}"
+    );
     // The bench writes no outputs; the fluid stages do work every step.
     assert_eq!(r["stage_wall_s"]["outputs"].as_f64(), Some(0.0));
     for stage in ["grid", "density", "forces", "integrate"] {

@@ -65,6 +65,7 @@ mod ledger;
 mod mesh_samples;
 mod plugin;
 mod removal;
+mod set_timings;
 mod streaks;
 mod surface;
 mod volume;
@@ -88,6 +89,7 @@ pub use plugin::{
     sync_channels,
 };
 pub use removal::book_removed_particles;
+pub use set_timings::{DirtSetSeconds, DirtSetTimings};
 pub use streaks::{FaceWindow, StreakFigure, fall_line_anisotropy, grid_figure, streak_figure};
 pub use surface::surface_point;
 pub use volume::{AREA_CHANNEL, BRICK, BRICK_VOXELS, DirtChannel, DirtVolume, VolumeError};

@@ -19,6 +19,7 @@ use crate::kinds::{DirtKind, DirtKinds};
 use crate::ledger::{DirtLedger, update_ledger};
 use crate::mesh_samples::ExposedSurfaces;
 use crate::removal::book_removed_particles;
+use crate::set_timings::{DirtSetTimings, end_dirt_timer, start_dirt_timer};
 use crate::surface::surface_point;
 use crate::volume::DirtVolume;
 
@@ -64,6 +65,7 @@ impl Plugin for DirtPlugin {
             .init_resource::<DirtContacts>()
             .init_resource::<ContactFootprints>()
             .init_resource::<ContactTiles>()
+            .init_resource::<DirtSetTimings>()
             .init_resource::<ExposedSurfaces>()
             .init_resource::<ContactParams>()
             .init_resource::<Evaporation>()
@@ -129,6 +131,26 @@ impl Plugin for DirtPlugin {
                     .in_set(DirtSet::Evaporate),
                 update_ledger.in_set(DirtSet::Account),
             ));
+            // Timers between the sets (outside them: they run on every step).
+            s.add_systems(
+                (
+                    start_dirt_timer.before(DirtSet::Prepare),
+                    end_dirt_timer(DirtSet::Prepare)
+                        .after(DirtSet::Prepare)
+                        .before(DirtSet::Contact),
+                    end_dirt_timer(DirtSet::Contact)
+                        .after(DirtSet::Contact)
+                        .before(DirtSet::Transfer),
+                    end_dirt_timer(DirtSet::Transfer)
+                        .after(DirtSet::Transfer)
+                        .before(DirtSet::Evaporate),
+                    end_dirt_timer(DirtSet::Evaporate)
+                        .after(DirtSet::Evaporate)
+                        .before(DirtSet::Account),
+                    end_dirt_timer(DirtSet::Account).after(DirtSet::Account),
+                )
+                    .in_set(SimSet::Dirt),
+            );
         });
     }
 }

@@ -6,6 +6,7 @@
 
 use std::time::Instant;
 
+use rainstain_dirt::{DirtSetSeconds, DirtSetTimings};
 use rainstain_scene::Scene;
 use rainstain_sph::{FluidArrays, SimClock, SimError, StageSeconds, StageTimings};
 use serde::Serialize;
@@ -55,6 +56,9 @@ pub struct SceneBenchReport {
     pub stage_wall_s: StageSeconds,
     /// `stage_wall_s` / `step_wall_s`, per stage.
     pub stage_share: StageSeconds,
+    /// Of `stage_wall_s.dirt`, per dirt set, seconds (absent without the dirt plugin).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dirt_set_wall_s: Option<DirtSetSeconds>,
     /// Rayon threads.
     pub threads: usize,
 }
@@ -82,6 +86,7 @@ pub fn run_scene_bench(
     }
     let t0 = world.resource::<SimClock>().time_s;
     let before = world.resource::<StageTimings>().seconds;
+    let dirt_before = world.get_resource::<DirtSetTimings>().map(|t| t.seconds);
     let (mut steps, mut particle_steps, mut step_wall_s) = (0u64, 0.0f64, 0.0f64);
     while !done(
         config.length,
@@ -95,6 +100,10 @@ pub fn run_scene_bench(
         steps += 1;
     }
     let stage_wall_s = world.resource::<StageTimings>().seconds.since(&before);
+    let dirt_set_wall_s = world
+        .get_resource::<DirtSetTimings>()
+        .zip(dirt_before)
+        .map(|(t, b)| t.seconds.since(&b));
     let sim_time_s = world.resource::<SimClock>().time_s - t0;
     let per = |x: f64, by: f64| if by > 0.0 { x / by } else { 0.0 };
     Ok(SceneBenchReport {
@@ -109,6 +118,7 @@ pub fn run_scene_bench(
         wall_s_per_sim_s: per(step_wall_s, sim_time_s),
         stage_share: stage_wall_s.scaled(per(1.0, step_wall_s)),
         stage_wall_s,
+        dirt_set_wall_s,
         threads: rayon::current_num_threads(),
     })
 }
