@@ -3,20 +3,22 @@
 //!
 //! [`DirtVolume::density_over_voxels`], [`DirtVolume::take_over_voxels`] and
 //! [`DirtVolume::deposit_over_voxels`] are these on a volume's channel (and mark the written
-//! bricks for the ledger); [`DirtExchange::run`](crate::DirtExchange::run) hands models the
-//! same [`ChannelCells`] for tiles of contacts that run in parallel.
+//! bricks for the ledger); [`DirtExchange::run`](crate::DirtExchange::run) hands models a
+//! [`ContactCells`], the same operations bound to their contact's footprint, for tiles of
+//! contacts that run in parallel.
 
 use std::marker::PhantomData;
 
 use crate::footprint::{FootprintArea, VoxelFootprint, index_of_largest};
 
-/// The amounts of one channel (kg per stored voxel) that a model reads and writes through
-/// resolved footprints.
+/// The amounts of one channel (kg per stored voxel), read and written through resolved
+/// footprints. Models see them only through [`ContactCells`], bound to their contact's
+/// footprint.
 ///
 /// Made from the channel's values borrowed mutably. Inside this crate a copy may be handed to
 /// each of several threads ([`ChannelCells::share`]) when the footprints each thread uses
 /// never list the same voxel (the contact tiles guarantee it); every access is bounds-checked.
-pub struct ChannelCells<'a> {
+pub(crate) struct ChannelCells<'a> {
     ptr: *mut f64,
     len: usize,
     /// One voxel face, m² (the area of a voxel's surface where no area is stored).
@@ -76,7 +78,7 @@ impl<'a> ChannelCells<'a> {
     /// Surface density under `fp`, kg/m²: its weighted dirt over its weighted surface area
     /// (read when it was resolved); without an area channel, over voxel faces. 0 where the
     /// footprint sees less than a hundredth of a voxel face on average (no surface).
-    pub fn density_kg_m2(&self, fp: &VoxelFootprint) -> f64 {
+    pub(crate) fn density_kg_m2(&self, fp: &VoxelFootprint) -> f64 {
         if fp.total_weight <= 0.0 {
             return 0.0;
         }
@@ -97,7 +99,7 @@ impl<'a> ChannelCells<'a> {
     /// dust times its weight over the peak weight (so the dust goes evenly, never more than
     /// a voxel holds, and at most what lies under the footprint's centre line is taken in one
     /// step). Returns exactly what left the voxels, kg.
-    pub fn take(&mut self, fp: &VoxelFootprint, want_kg: f64) -> f64 {
+    pub(crate) fn take(&mut self, fp: &VoxelFootprint, want_kg: f64) -> f64 {
         if !(want_kg.is_finite() && want_kg > 0.0) || fp.peak <= 0.0 {
             return 0.0;
         }
@@ -129,7 +131,7 @@ impl<'a> ChannelCells<'a> {
     /// area (an even layer in kg/m², shaped by the profile); by the weights alone where the
     /// footprint carries no area or its voxels see none. Returns what was added, kg: 0 for a
     /// bad amount or when no voxel is listed.
-    pub fn deposit(&mut self, fp: &VoxelFootprint, kg: f64) -> f64 {
+    pub(crate) fn deposit(&mut self, fp: &VoxelFootprint, kg: f64) -> f64 {
         self.deposit_shared(fp, fp.area.as_ref(), kg)
     }
 
@@ -169,5 +171,44 @@ impl<'a> ChannelCells<'a> {
         let part = (kg - put).max(0.0);
         self.set(s, self.get(s) + part);
         put + part
+    }
+}
+
+/// One contact's footprint on one channel: what a dirt model's exchange may read and write
+/// ([`DirtExchange::run`](crate::DirtExchange::run)). It reaches only the voxels under that
+/// footprint, which is what lets contacts of different tiles run at the same time.
+pub struct ContactCells<'c, 'a> {
+    cells: &'c mut ChannelCells<'a>,
+    footprint: &'c VoxelFootprint,
+}
+
+impl<'c, 'a> ContactCells<'c, 'a> {
+    pub(crate) fn new(cells: &'c mut ChannelCells<'a>, footprint: &'c VoxelFootprint) -> Self {
+        Self { cells, footprint }
+    }
+
+    /// The contact's footprint on the store.
+    pub fn footprint(&self) -> &VoxelFootprint {
+        self.footprint
+    }
+
+    /// Surface density under the footprint, kg/m²: its weighted dirt over its weighted surface
+    /// area; without an area channel, over voxel faces; 0 where it sees no surface.
+    pub fn density_kg_m2(&self) -> f64 {
+        self.cells.density_kg_m2(self.footprint)
+    }
+
+    /// Takes up to `want_kg` from under the footprint, evenly (every voxel gives the same
+    /// fraction of its dust times its weight over the peak weight). Returns exactly what left
+    /// the voxels, kg.
+    pub fn take(&mut self, want_kg: f64) -> f64 {
+        self.cells.take(self.footprint, want_kg)
+    }
+
+    /// Deposits `kg` under the footprint, by weight times surface area (an even layer in
+    /// kg/m²). Returns what was added, kg: less than `kg` only where the footprint lists no
+    /// stored voxel.
+    pub fn deposit(&mut self, kg: f64) -> f64 {
+        self.cells.deposit(self.footprint, kg)
     }
 }

@@ -19,7 +19,7 @@ use bevy_ecs::system::SystemParam;
 use rayon::prelude::*;
 
 use crate::carried::CarriedDirt;
-use crate::cells::ChannelCells;
+use crate::cells::ContactCells;
 use crate::contact::{Contact, ContactEvent, DirtContacts};
 use crate::contact_footprints::ContactFootprints;
 use crate::footprint::VoxelFootprint;
@@ -167,9 +167,9 @@ type TileJob<'a> = (u8, &'a [u32], &'a mut [Option<CarriedDirt>], &'a mut [f64])
 /// /// A model that leaves a tenth of its dust wherever its water touches.
 /// fn leave_a_tenth(kinds: Res<DirtKinds>, mut exchange: DirtExchange) {
 ///     let Some(kind) = kinds.get("my_dust") else { return };
-///     exchange.run(kind, "my_dust", |_contact, footprint, cells, carried| {
+///     exchange.run(kind, "my_dust", |_contact, cells, carried| {
 ///         let give = carried.take(kind, 0.1 * carried.get(kind));
-///         give - cells.deposit(footprint, give)
+///         give - cells.deposit(give)
 ///     });
 /// }
 /// ```
@@ -191,8 +191,9 @@ impl DirtExchange<'_, '_> {
     /// Runs a dirt model's exchange for every touching contact, on each wall's channel
     /// `channel_name`, tiles of one colour in parallel ([`ContactTiles`]).
     ///
-    /// `exchange(contact, footprint, cells, carried)` changes the channel's cells under the
-    /// contact's footprint and the particle's carried dirt (a copy, written back after), and
+    /// `exchange(contact, cells, carried)` changes the channel's cells under the contact's
+    /// footprint ([`ContactCells`]: they reach no other voxel) and the particle's carried dirt
+    /// (a copy, written back after), and
     /// returns the kilograms of `kind` it took from the particle but could not deposit on the
     /// footprint (it lists no voxel that sees surface): those are deposited after the tiles
     /// with [`DirtVolume::deposit_over`] (which allocates where needed), in contact order, and
@@ -202,7 +203,7 @@ impl DirtExchange<'_, '_> {
     /// run on its own) every contact is exchanged one by one in slot order, the same way.
     pub fn run<F>(&mut self, kind: DirtKind, channel_name: &str, exchange: F)
     where
-        F: Fn(&Contact, &VoxelFootprint, &mut ChannelCells<'_>, &mut CarriedDirt) -> f64 + Sync,
+        F: Fn(&Contact, &mut ContactCells<'_, '_>, &mut CarriedDirt) -> f64 + Sync,
     {
         if self
             .tiles
@@ -218,7 +219,7 @@ impl DirtExchange<'_, '_> {
     /// With this exchange's tiles (checked by [`DirtExchange::run`]).
     fn in_tiles<F>(&mut self, kind: DirtKind, channel_name: &str, exchange: &F)
     where
-        F: Fn(&Contact, &VoxelFootprint, &mut ChannelCells<'_>, &mut CarriedDirt) -> f64 + Sync,
+        F: Fn(&Contact, &mut ContactCells<'_, '_>, &mut CarriedDirt) -> f64 + Sync,
     {
         let Some(tiles) = self.tiles.as_deref() else {
             return;
@@ -262,7 +263,11 @@ impl DirtExchange<'_, '_> {
                     let mut cells = unsafe { cells.share() };
                     for (k, &i) in job.1.iter().enumerate() {
                         if let Some(dirt) = job.2[k].as_mut() {
-                            job.3[k] = exchange(contact(i), fp(i), &mut cells, dirt);
+                            job.3[k] = exchange(
+                                contact(i),
+                                &mut ContactCells::new(&mut cells, fp(i)),
+                                dirt,
+                            );
                         }
                     }
                 };
@@ -302,7 +307,7 @@ impl DirtExchange<'_, '_> {
     /// Without tiles: every touching contact in slot order.
     fn one_by_one<F>(&mut self, kind: DirtKind, channel_name: &str, exchange: &F)
     where
-        F: Fn(&Contact, &VoxelFootprint, &mut ChannelCells<'_>, &mut CarriedDirt) -> f64,
+        F: Fn(&Contact, &mut ContactCells<'_, '_>, &mut CarriedDirt) -> f64,
     {
         let (contacts, footprints) = (&*self.contacts, &*self.footprints);
         let width = contacts.footprint_width_m;
@@ -324,7 +329,7 @@ impl DirtExchange<'_, '_> {
             let Some(mut cells) = volume.cells(channel) else {
                 continue;
             };
-            let kg = exchange(c, fp, &mut cells, &mut dirt);
+            let kg = exchange(c, &mut ContactCells::new(&mut cells, fp), &mut dirt);
             volume.mark_written(channel, fp);
             if kg != 0.0 {
                 let put = volume.deposit_over(channel, &c.footprint(width), kg);
@@ -431,11 +436,12 @@ mod tests {
     /// A model that takes a tenth of the density's worth and deposits half of what it carries.
     fn exchange_system(mut exchange: DirtExchange) {
         let kind = DirtKind(0);
-        exchange.run(kind, "dust", |_, fp, cells, dirt| {
-            let got = cells.take(fp, 1e-5 * cells.density_kg_m2(fp));
+        exchange.run(kind, "dust", |_, cells, dirt| {
+            let want = 1e-5 * cells.density_kg_m2();
+            let got = cells.take(want);
             let give = dirt.take(kind, 0.5 * dirt.get(kind));
             dirt.add(kind, got);
-            give - cells.deposit(fp, give)
+            give - cells.deposit(give)
         });
     }
 

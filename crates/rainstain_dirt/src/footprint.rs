@@ -409,7 +409,7 @@ impl DirtVolume {
         Some(f)
     }
 
-    /// Surface density of `channel` under `fp`, kg/m² ([`ChannelCells::density_kg_m2`]): its
+    /// Surface density of `channel` under `fp`, kg/m²: its
     /// weighted dirt over its weighted surface area ([`crate::AREA_CHANNEL`]); without an area
     /// channel, over voxel faces. 0 where the footprint sees less than a hundredth of a voxel
     /// face on average (no surface).
@@ -439,7 +439,7 @@ impl DirtVolume {
         }
     }
 
-    /// Takes up to `want_kg` of `channel` from under `fp` ([`ChannelCells::take`]): every
+    /// Takes up to `want_kg` of `channel` from under `fp`: every
     /// voxel gives the same fraction of its dust times its weight over the peak weight (so
     /// the dust goes evenly, never more than a voxel holds, and at most what lies under the
     /// footprint's centre line is taken in one step). Returns exactly what left the voxels, kg.
@@ -454,7 +454,7 @@ impl DirtVolume {
         taken
     }
 
-    /// Deposits `kg` of `channel` under `fp` ([`ChannelCells::deposit`]), each voxel in
+    /// Deposits `kg` of `channel` under `fp`, each voxel in
     /// proportion to its weight times its surface area (an even layer in kg/m², shaped by the
     /// profile); by the weights alone where no listed voxel sees any area. Returns what was
     /// added, kg: 0 for a bad amount or channel or when no voxel is listed (then see

@@ -12,7 +12,7 @@
 //!   once per contact on its store's voxels ([`VoxelFootprint`]); models exchange over it
 //!   through [`DirtExchange::run`]: contacts in tiles of the store whose footprints cannot meet
 //!   ([`ContactTiles`]), tiles of one colour in parallel, each model's closure reading and
-//!   writing one channel's [`ChannelCells`] (density, take, deposit). On a volume directly:
+//!   writing its contact's footprint on one channel ([`ContactCells`]: density, take, deposit). On a volume directly:
 //!   [`DirtVolume::density_over_voxels`], [`DirtVolume::take_over_voxels`] and
 //!   [`DirtVolume::deposit_over_resolved`].
 //! * [`DirtLedger`]: initial = on surface + carried + left the domain (+ removed otherwise),
@@ -71,7 +71,7 @@ mod surface;
 mod volume;
 
 pub use carried::CarriedDirt;
-pub use cells::ChannelCells;
+pub use cells::ContactCells;
 pub use contact::{
     Contact, ContactEvent, ContactParams, DirtContacts, SurfaceContact, dirt_exchange_due,
     update_contacts,

@@ -63,16 +63,16 @@ pub fn wash_and_deposit(
         exchange.contacts().footprint_width_m,
     );
     let params = &*params;
-    exchange.run(kind, INSOLUBLE, |c, fp, cells, dirt| {
-        let density = cells.density_kg_m2(fp);
+    exchange.run(kind, INSOLUBLE, |c, cells, dirt| {
+        let density = cells.density_kg_m2();
         let x = params.exchange(dirt.get(kind), c.tangential_speed_m_s, density, width, dt);
         let settling = dirt.take(kind, x.deposit_kg);
         if x.pickup_kg > 0.0 {
-            let got = cells.take(fp, x.pickup_kg);
+            let got = cells.take(x.pickup_kg);
             dirt.add(kind, got);
         }
         // What the footprint cannot hold is deposited after the tiles.
-        settling - cells.deposit(fp, settling)
+        settling - cells.deposit(settling)
     });
 }
 

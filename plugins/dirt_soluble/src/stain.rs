@@ -45,10 +45,10 @@ pub fn stain_on_contact(
     if fraction.is_nan() || fraction <= 0.0 {
         return;
     }
-    exchange.run(kind, SOLUBLE, |_, fp, cells, dirt| {
+    exchange.run(kind, SOLUBLE, |_, cells, dirt| {
         let give = dirt.take(kind, dirt.get(kind) * fraction);
         // What the footprint cannot hold is deposited after the tiles.
-        give - cells.deposit(fp, give)
+        give - cells.deposit(give)
     });
 }
 
