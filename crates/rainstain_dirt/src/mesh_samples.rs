@@ -60,7 +60,7 @@ impl Split {
 /// which of them lie on the outside. Faces buried inside the solid (a merged mesh of
 /// overlapping parts, like the facade's boxes) are left out: a point just off such a face, on
 /// its outer side, is still inside the solid (winding number > ½), water never reaches it.
-/// That test is made per coarse sub-triangle of [`BURIED_TEST_SPLIT`]² samples, for all of
+/// That test is made per coarse sub-triangle of `BURIED_TEST_SPLIT`² samples, for all of
 /// them in parallel, once: the area splat and the seeding read the same
 /// [`ExposedSurface`] ([`ExposedSurfaces`]) and stream its samples in one fixed order.
 #[derive(Clone, Debug)]
