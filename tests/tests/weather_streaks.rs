@@ -41,12 +41,40 @@ use rainstain::wall::Wall;
 use rainstain::weather::{advance, event_over};
 use rainstain_tests::streaks::{figure, sill_windows};
 
-fn wall_volume(world: &mut bevy_ecs::world::World) -> DirtVolume {
+/// The volume of the scene's object `name`.
+fn volume_of(world: &mut bevy_ecs::world::World, name: &str) -> DirtVolume {
     let mut q = world.query::<(&Wall, &DirtVolume)>();
     q.iter(world)
-        .find(|(w, _)| w.name == "wall")
+        .find(|(w, _)| w.name == name)
         .map(|(_, v)| v.clone())
-        .expect("the wall has a volume")
+        .expect("the object has a volume")
+}
+
+/// Runs `scene` through all its events, the ledger balanced to 1e-6 every step, and returns
+/// `take` of the world at the start and at each event's end (before its water dries).
+fn states_at_event_ends<T>(
+    scene: &Scene,
+    mut take: impl FnMut(&mut bevy_ecs::world::World) -> T,
+) -> Vec<T> {
+    let mut app = rainstain::build_app(scene).expect("the scene builds");
+    let world = app.world_mut();
+    let mut first = Vec::new();
+    let mut states = Vec::new();
+    while world.resource::<SimClock>().time_s < scene.total_duration_s() {
+        if event_over(world, scene) {
+            states.push(take(world));
+        }
+        advance(world, scene, &first).unwrap();
+        rainstain::step(world).expect("no blow-up");
+        if first.is_empty() {
+            first = object_volumes(world);
+            states.push(take(world));
+        }
+        let ledger = world.resource::<DirtLedger>();
+        assert!(ledger.check(1e-6).is_ok(), "{:?}", ledger.check(1e-6));
+    }
+    states.push(take(world));
+    states
 }
 
 /// The window's insoluble surface density on its 2 mm grid, each row's mean subtracted
@@ -83,29 +111,11 @@ fn streaks_under_a_sill_add_up_over_rain_events() {
     scene.weather.events = 3;
     let meshes = rainstain::scene_build::object_meshes(&scene).unwrap();
     let window = sill_windows(&scene, &meshes)[0].window;
-    let mut app = rainstain::build_app(&scene).expect("the scene builds");
-    let world = app.world_mut();
-    let mut first = Vec::new();
     // The wall below the sill at the start and at each event's end (before its water dries).
-    let mut states: Vec<(StreakFigure, Vec<f64>)> = Vec::new();
-    let take = |world: &mut bevy_ecs::world::World| {
-        let v = wall_volume(world);
+    let states: Vec<(StreakFigure, Vec<f64>)> = states_at_event_ends(&scene, |world| {
+        let v = volume_of(world, "wall");
         (figure(&v, &window), residual(&v, &window))
-    };
-    while world.resource::<SimClock>().time_s < scene.total_duration_s() {
-        if event_over(world, &scene) {
-            states.push(take(world));
-        }
-        advance(world, &scene, &first).unwrap();
-        rainstain::step(world).expect("no blow-up");
-        if first.is_empty() {
-            first = object_volumes(world);
-            states.push(take(world));
-        }
-        let ledger = world.resource::<DirtLedger>();
-        assert!(ledger.check(1e-6).is_ok(), "{:?}", ledger.check(1e-6));
-    }
-    states.push(take(world));
+    });
     assert_eq!(states.len(), 4, "the start and three event ends");
     for (k, (f, _)) in states.iter().enumerate().skip(1) {
         println!("after {k} event(s): {f}");
@@ -149,15 +159,6 @@ fn streaks_under_a_sill_add_up_over_rain_events() {
     );
 }
 
-/// The volume of the scene's object `name`.
-fn volume_of(world: &mut bevy_ecs::world::World, name: &str) -> DirtVolume {
-    let mut q = world.query::<(&Wall, &DirtVolume)>();
-    q.iter(world)
-        .find(|(w, _)| w.name == name)
-        .map(|(_, v)| v.clone())
-        .expect("the object has a volume")
-}
-
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
@@ -185,33 +186,15 @@ fn the_default_facade_over_three_rain_events() {
     let windows = sill_windows(&scene, &meshes);
     assert_eq!(windows.len(), 4, "the facade's four sills");
     let name = scene.objects[windows[0].object].name.clone();
-    let mut app = rainstain::build_app(&scene).expect("the scene builds");
-    let world = app.world_mut();
-    let mut first = Vec::new();
     // Per state (start, event ends), per window: figure and residual.
-    let mut states: Vec<Vec<(StreakFigure, Vec<f64>)>> = Vec::new();
-    let take = |world: &mut bevy_ecs::world::World| {
+    let states: Vec<Vec<(StreakFigure, Vec<f64>)>> = states_at_event_ends(&scene, |world| {
         let v = volume_of(world, &name);
         windows
             .iter()
             .map(|w| (figure(&v, &w.window), residual(&v, &w.window)))
-            .collect::<Vec<_>>()
-    };
-    while world.resource::<SimClock>().time_s < scene.total_duration_s() {
-        if event_over(world, &scene) {
-            states.push(take(world));
-        }
-        advance(world, &scene, &first).unwrap();
-        rainstain::step(world).expect("no blow-up");
-        if first.is_empty() {
-            first = object_volumes(world);
-            states.push(take(world));
-        }
-    }
-    states.push(take(world));
+            .collect()
+    });
     assert_eq!(states.len(), 4, "the start and three event ends");
-    let ledger = world.resource::<DirtLedger>();
-    assert!(ledger.check(1e-6).is_ok(), "{:?}", ledger.check(1e-6));
     let figures: Vec<f64> = (1..4)
         .map(|k| median(states[k].iter().map(|s| s.0.anisotropy()).collect()))
         .collect();
