@@ -7,7 +7,6 @@
 use std::path::PathBuf;
 
 use rainstain::run::{RunOptions, run_scene_with};
-use rainstain::scene::Scene;
 use rainstain_examples::registry::example_registry;
 
 fn main() {
@@ -38,7 +37,8 @@ fn main() {
             kind.name, kind.defaults_ron
         );
     }
-    let result = Scene::from_path(&scene_path).and_then(|mut scene| {
+    // The scene names the registry's kinds, so it is read with the registry's table.
+    let result = registry.read_scene(&scene_path).and_then(|mut scene| {
         for s in &sets {
             scene.apply_override(s)?;
         }

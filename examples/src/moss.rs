@@ -13,6 +13,7 @@ use rainstain_dirt::{
     DirtVolumeSettings, register_kind,
 };
 use rainstain_mesh::{SdfSettings, box_mesh};
+use rainstain_scene::{Checker, DirtRules};
 use rainstain_sph::prelude::*;
 use rainstain_wall::{Wall, WallPlugin};
 use serde::{Deserialize, Serialize};
@@ -20,8 +21,8 @@ use serde::{Deserialize, Serialize};
 /// The moss channel's name.
 pub const MOSS: &str = "moss";
 
-/// How fast moss grows; also its scene section, `Plugin(kind: "moss", params: (...))` in
-/// `dirt` (see `crate::registry`).
+/// How fast moss grows; also its scene section, `Moss(...)` in `dirt` (see
+/// `crate::registry`).
 #[derive(Resource, Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MossParams {
@@ -38,6 +39,17 @@ impl Default for MossParams {
             growth_kg_per_s: 1e-6,
             wet_after_s: 0.05,
         }
+    }
+}
+
+/// The checks `Scene::validate` runs on the section.
+impl DirtRules for MossParams {
+    fn check(&self, at: &str, c: &mut Checker) {
+        c.non_negative(
+            &format!("{at}.growth_kg_per_s"),
+            self.growth_kg_per_s as f32,
+        );
+        c.non_negative(&format!("{at}.wet_after_s"), self.wet_after_s as f32);
     }
 }
 

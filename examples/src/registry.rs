@@ -7,11 +7,12 @@ use rainstain::Registry;
 use crate::moss::{MossParams, MossPlugin};
 use crate::sprinkler::{SpiralSprinkler, SprinklerSection};
 
-/// The standard kinds plus `sprinkler` and `moss`: one line per kind.
+/// The standard kinds plus `Sprinkler` and `Moss`: one line per kind. Scenes read with it
+/// (`example_registry().read_scene(path)`) name them as `Sprinkler(...)` and `Moss(...)`.
 pub fn example_registry() -> Registry {
     Registry::standard()
-        .emitter::<SprinklerSection, SpiralSprinkler>("sprinkler", SprinklerSection::build)
-        .dirt_model::<MossParams>("moss", add_moss)
+        .emitter::<SprinklerSection, SpiralSprinkler>("Sprinkler", SprinklerSection::build)
+        .dirt_model::<MossParams>("Moss", add_moss)
 }
 
 fn add_moss(app: &mut App, params: MossParams) {

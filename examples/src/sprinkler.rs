@@ -6,7 +6,7 @@
 //! `ParticleSpawner` and so keeps the shared particle ceiling and the [`ParticleCounters`] right
 //! for every emitter. [`SprinklerSection`] is its scene section: registered in a
 //! `rainstain::Registry` (`crate::registry`), a scene names it as
-//! `Plugin(kind: "sprinkler", params: (...))` and checkpoints save it. Nothing in it is random: the nozzle turns at a
+//! `Sprinkler(...)` and checkpoints save it. Nothing in it is random: the nozzle turns at a
 //! fixed angular speed and each arm throws drops at a fixed elevation, so a run is reproducible
 //! without a seed.
 //!
@@ -20,6 +20,7 @@ use bevy_ecs::prelude::*;
 use glam::Vec3;
 use rainstain::registry::EmitterContext;
 use rainstain_emit::{EmitStep, Emitter, add_emitter};
+use rainstain_scene::{Checker, EmitterRules, Scene};
 use rainstain_sph::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -103,7 +104,7 @@ impl Emitter for SpiralSprinkler {
 
     fn plan(&mut self, step: &EmitStep) -> Option<(usize, Self::Plan)> {
         let drops = self.drops_for_step(step.now_s, step.dt_s);
-        (!drops.is_empty()).then(|| (drops.len(), drops))
+        (!drops.is_empty()).then_some((drops.len(), drops))
     }
 
     fn sample(&mut self, drops: Self::Plan, n: usize, _: &EmitStep, out: &mut Vec<(Vec3, Vec3)>) {
@@ -125,12 +126,13 @@ impl Plugin for SprinklerPlugin {
     }
 }
 
-/// The sprinkler's scene section, `Plugin(kind: "sprinkler", params: (...))`; every field has
+/// The sprinkler's scene section, `Sprinkler(...)`; every field has
 /// the default of [`SpiralSprinkler::new`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SprinklerSection {
     /// Where the drops leave the nozzle, `[x, y, z]` metres. Default `[0.0, 0.5, 0.0]`.
+    #[serde(with = "rainstain_scene::fields::vec3")]
     pub position: [f32; 3],
     /// Nozzles, >= 1. Default `2`.
     pub arms: u32,
@@ -153,6 +155,32 @@ impl Default for SprinklerSection {
             rate_drops_per_s: 400.0,
             speed_m_s: 1.5,
             elevation_deg: 30.0,
+        }
+    }
+}
+
+/// The checks `Scene::validate` runs on the section, each naming its field.
+impl EmitterRules for SprinklerSection {
+    fn check(&self, scene: &Scene, at: &str, c: &mut Checker) {
+        if self.arms == 0 {
+            c.fail(
+                format!("{at}.arms"),
+                "must be >= 1 (a nozzle at least), got 0",
+            );
+        }
+        c.positive(
+            &format!("{at}.rate_drops_per_s"),
+            self.rate_drops_per_s as f32,
+        );
+        c.non_negative(&format!("{at}.speed_m_s"), self.speed_m_s);
+        if self.position.iter().all(|v| v.is_finite()) && !scene.domain.contains(self.position) {
+            c.fail(
+                format!("{at}.position"),
+                format!(
+                    "{:?} is outside the domain: the sprinkler sprays nothing",
+                    self.position
+                ),
+            );
         }
     }
 }

@@ -6,20 +6,19 @@ use bevy_ecs::prelude::*;
 use rainstain::Registry;
 use rainstain::checkpoint::{Checkpoint, RunBook};
 use rainstain::registry::EmitterContext;
-use rainstain::scene::KindParams;
 use rainstain::scene::Scene;
-use rainstain::scene_build::{build_app, build_app_with};
+use rainstain::scene_build::build_app_with;
 use rainstain_examples::moss::MOSS;
 use rainstain_examples::registry::example_registry;
-use rainstain_examples::sprinkler::SpiralSprinkler;
+use rainstain_examples::sprinkler::{SpiralSprinkler, SprinklerSection};
 use rainstain_sph::SimClock;
 
+const SCENE_PATH: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/moss_sprinkler.ron");
+
 fn scene() -> Scene {
-    Scene::from_path(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/scenes/moss_sprinkler.ron"
-    ))
-    .expect("the example scene parses")
+    example_registry()
+        .read_scene(SCENE_PATH)
+        .expect("the example scene parses")
 }
 
 fn run_until(world: &mut World, t_s: f64) {
@@ -66,7 +65,7 @@ fn the_scene_runs_both_kinds_and_resumes_bit_identically() {
     let mut cp = Checkpoint::capture(first.world_mut(), &scene, RunBook::default(), &[]).unwrap();
     cp.write(&dir).unwrap();
     drop(first);
-    let read = Checkpoint::read(&dir).unwrap();
+    let read = Checkpoint::read_with(&dir, &registry).unwrap();
     assert!(
         read.state
             .emitters
@@ -105,36 +104,50 @@ fn a_checkpoint_refuses_an_emitter_no_registered_kind_saves() {
 }
 
 #[test]
-fn unknown_kinds_are_errors_naming_the_field() {
-    let err = build_app(&scene())
-        .err()
-        .expect("the standard registry has no sprinkler");
+fn unknown_kinds_are_errors_naming_the_file_and_line() {
+    // Read without the example registry's table, the scene names its first unknown kind.
+    let err = Scene::from_path(SCENE_PATH).expect_err("the built-in table has no sprinkler");
     let text = err.to_string();
     assert!(
-        text.contains("dirt.0.kind") && text.contains("`moss`"),
-        "the first unknown kind is named with its field: {text}"
+        text.contains("moss_sprinkler.ron:15:9:") && text.contains("`Sprinkler`"),
+        "the file, the line and the kind: {text}"
     );
+}
+
+#[test]
+fn a_plugin_section_is_checked_and_read_like_a_built_in_one() {
+    // Its own rules run with the scene's (the field is named as `--set` takes it).
     let mut bad = scene();
-    bad.apply_override("emitters.0.params.arms=0").unwrap();
-    let err = build_app_with(&bad, &example_registry())
-        .err()
-        .expect("0 arms is refused");
-    assert!(err.to_string().contains("emitters.0.params"), "{err}");
+    bad.apply_override("emitters.0.arms=0").unwrap();
+    let errors = bad.validate().unwrap_err();
+    assert_eq!(errors[0].field(), Some("emitters.0.arms"), "{errors:?}");
+    // The builder refuses it too, naming the section.
+    let err = build_app_with(&bad, &example_registry()).expect_err("0 arms is refused");
+    assert!(err.to_string().contains("emitters.0"), "{err}");
+    // A misspelt field is refused where it is written, and the scene is unchanged.
     let mut typo = scene();
-    typo.apply_override("emitters.0.params=(rate_drop_per_s: 5.0)")
-        .unwrap_or_else(|e| panic!("{e}"));
-    let err = build_app_with(&typo, &example_registry())
-        .err()
-        .expect("a misspelt field is refused");
-    assert!(err.to_string().contains("rate_drop_per_s"), "{err}");
+    let err = typo
+        .apply_override("emitters.0=Sprinkler(rate_drop_per_s: 5.0)")
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("rate_drop_per_s"), "{err}");
+    assert_eq!(typo, scene());
+    let mut dirt = scene();
+    dirt.apply_override("dirt.0.growth_kg_per_s=-1").unwrap();
+    let errors = dirt.validate().unwrap_err();
+    assert_eq!(
+        errors[0].field(),
+        Some("dirt.0.growth_kg_per_s"),
+        "{errors:?}"
+    );
 }
 
 #[test]
 fn set_reaches_a_plugin_section() {
     let mut scene = scene();
     scene
-        .apply_override("emitters.0.params.rate_drops_per_s=1600")
-        .expect("a path into params");
+        .apply_override("emitters.0.rate_drops_per_s=1600")
+        .expect("a path into the section");
     let mut app = build_app_with(&scene, &example_registry()).unwrap();
     let world = app.world_mut();
     let rates: Vec<f64> = world
@@ -144,8 +157,20 @@ fn set_reaches_a_plugin_section() {
         .collect();
     assert_eq!(rates, vec![1600.0]);
     // The saved scene (scene.ron, checkpoints) reads back to the same section.
-    let again = Scene::from_str(&scene.to_ron_string(), "saved").unwrap();
+    let again = example_registry()
+        .parse_scene(&scene.to_ron_string(), "saved")
+        .unwrap();
     assert_eq!(again.emitters, scene.emitters);
+    assert_eq!(again.dirt, scene.dirt);
+    // And a sweep over it makes one scene per value.
+    let sweep: rainstain::scene::Sweep = "emitters.0.arms=1,3".parse().unwrap();
+    let arms: Vec<u32> = sweep
+        .scenes(&scene)
+        .unwrap()
+        .iter()
+        .map(|s| s.emitters[0].get::<SprinklerSection>().unwrap().arms)
+        .collect();
+    assert_eq!(arms, [1, 3]);
 }
 
 #[test]
@@ -158,7 +183,8 @@ fn every_registered_kind_documents_defaults_that_read_back() {
     for kind in registry.emitter_kinds() {
         let mut world = World::new();
         let before = world.query::<Entity>().iter(&world).count();
-        kind.spawn(&mut world, KindParams::Text(&kind.defaults_ron), &ctx)
+        let section = registry.scene_kinds().emitter_defaults(kind.name).unwrap();
+        kind.spawn(&mut world, &section, &ctx)
             .unwrap_or_else(|e| panic!("`{}` defaults: {e}", kind.name));
         assert_eq!(
             world.query::<Entity>().iter(&world).count(),
@@ -170,13 +196,28 @@ fn every_registered_kind_documents_defaults_that_read_back() {
     for kind in registry.dirt_model_kinds() {
         let mut app = bevy_app::App::new();
         app.add_plugins((rainstain_sph::SphPlugin, rainstain_dirt::DirtPlugin));
-        kind.build(&mut app, KindParams::Text(&kind.defaults_ron))
+        let section = registry
+            .scene_kinds()
+            .dirt_model_defaults(kind.name)
+            .unwrap();
+        kind.build(&mut app, &section)
             .unwrap_or_else(|e| panic!("`{}` defaults: {e}", kind.name));
     }
-    // A plugin kind's defaults also read back through `params` as a scene holds them.
-    let sprinkler = registry.need_emitter("sprinkler").unwrap();
-    let v: ron::Value = ron::from_str(&sprinkler.defaults_ron).unwrap();
-    sprinkler
-        .spawn(&mut World::new(), KindParams::Value(&v), &ctx)
-        .unwrap();
+    // What `describe` prints for every kind reads back as a scene with the registry.
+    let text = registry.describe();
+    let (emitters, dirt) = text.split_once("dirt: [").unwrap();
+    let scene = registry
+        .parse_scene(
+            &format!(
+                "(emitters: [{}], dirt: [{}])",
+                &emitters["emitters: [".len()..]
+                    .trim()
+                    .trim_end_matches("],"),
+                dirt.trim().trim_end_matches("],")
+            ),
+            "described.ron",
+        )
+        .unwrap_or_else(|e| panic!("{e}\n{text}"));
+    assert_eq!(scene.emitters.len(), registry.emitter_kinds().len());
+    assert_eq!(scene.dirt.len(), registry.dirt_model_kinds().len());
 }

@@ -134,10 +134,7 @@ pub fn initial_kg_m2(scene: &Scene, normal: Vec3) -> f64 {
     scene
         .dirt
         .iter()
-        .find_map(|d| match d {
-            rainstain_scene::DirtModel::Insoluble(d) => Some(d),
-            _ => None,
-        })
+        .find_map(|d| d.get::<rainstain_scene::InsolubleDirt>())
         .map_or(0.0, |d| {
             let up = Vec3::from(d.up).normalize_or(Vec3::Y);
             let c = f64::from(normal.dot(up)).max(0.0);

@@ -4,7 +4,7 @@
 //! `cargo test --release -p rainstain_tests --test memory_soak -- --ignored --nocapture`
 //! (`RAINSTAIN_SOAK_S=12` for a shorter soak).
 
-use rainstain::scene::{EmitterSection, Scene};
+use rainstain::scene::{RainSection, Scene};
 use rainstain::sph::{FluidArrays, ParticleCounters, SimClock};
 
 #[test]
@@ -18,7 +18,7 @@ fn default_scene_memory_is_flat_over_a_minute_of_rain() {
     let mut scene = Scene::default_scene();
     scene.duration_s = duration as f32;
     for e in &mut scene.emitters {
-        if let EmitterSection::Rain(r) = e {
+        if let Some(r) = e.get_mut::<RainSection>() {
             r.stop_s = None;
         }
     }

@@ -27,15 +27,16 @@ fn column_counts(k_w: f32, rate: f32, cohesion: bool) -> Vec<u64> {
     scene
         .objects
         .push(box_object("wall", [-0.1, 0.0, -0.22], [0.0, TOP, 0.22]));
-    scene
-        .emitters
-        .push(EmitterSection::DripLine(DripLineSection {
+    scene.emitters.push(EmitterSection::new(
+        "DripLine",
+        DripLineSection {
             from: [0.006, TOP - 0.01, -HALF_WIDTH],
             to: [0.006, TOP - 0.01, HALF_WIDTH],
             rate_drops_per_s: rate,
             velocity_m_s: [0.0, -0.1, 0.0],
             ..Default::default()
-        }));
+        },
+    ));
     let s = scene.sph.spacing_m;
     let h = scene.sph.support_radius_m;
     let columns = (2.0 * HALF_WIDTH / s).round() as usize;

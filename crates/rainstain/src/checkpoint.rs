@@ -315,9 +315,15 @@ impl Checkpoint {
         Ok(())
     }
 
-    /// Reads the checkpoint of a run: `dir` is the run's output folder (holding `checkpoint/`)
-    /// or the `checkpoint/` folder itself.
+    /// Reads the checkpoint of a run of the built-in kinds: `dir` is the run's output folder
+    /// (holding `checkpoint/`) or the `checkpoint/` folder itself.
     pub fn read(dir: &Path) -> Result<Self, CheckpointError> {
+        Self::read_with(dir, &Registry::standard())
+    }
+
+    /// [`read`](Self::read) for a run built with `registry`: its scene names the registry's
+    /// kinds.
+    pub fn read_with(dir: &Path, registry: &Registry) -> Result<Self, CheckpointError> {
         let root = if dir.join(MANIFEST_FILE).is_file() {
             dir.to_path_buf()
         } else {
@@ -343,12 +349,11 @@ impl Checkpoint {
         check_format(&state_path, &state.format, state.format_version)?;
         let scene_path = cp_dir.join(SCENE_FILE);
         let scene_text = std::fs::read_to_string(&scene_path).map_err(io_at(&scene_path))?;
-        let scene =
-            Scene::from_str(&scene_text, &scene_path.display().to_string()).map_err(|e| {
-                CheckpointError::Corrupt {
-                    path: scene_path.clone(),
-                    reason: e.to_string(),
-                }
+        let scene = registry
+            .parse_scene(&scene_text, &scene_path.display().to_string())
+            .map_err(|e| CheckpointError::Corrupt {
+                path: scene_path.clone(),
+                reason: e.to_string(),
             })?;
         let volume = |stem: String| {
             let path = cp_dir.join(format!("{stem}.ron"));

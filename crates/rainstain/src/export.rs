@@ -169,7 +169,7 @@ pub const INSOLUBLE_VISIBLE_OVER_FULL_DUST: f64 = 0.01;
 pub fn palette_for(scene: &Scene) -> DirtPalette {
     let mut palette = DirtPalette::default();
     for model in &scene.dirt {
-        if let rainstain_scene::DirtModel::Insoluble(d) = model {
+        if let Some(d) = model.get::<rainstain_scene::InsolubleDirt>() {
             let full = (d.base_kg_m2 + d.floor_kg_m2) as f64;
             if full.is_finite() && full > 0.0 {
                 palette.insoluble_saturation = rainstain_output::Saturation::AmountKg(
@@ -692,7 +692,7 @@ mod tests {
     fn a_fully_dusty_up_face_reads_as_dust_not_black() {
         let scene = Scene::default_scene();
         let palette = palette_for(&scene);
-        let rainstain_scene::DirtModel::Insoluble(d) = &scene.dirt[0] else {
+        let Some(d) = scene.dirt[0].get::<rainstain_scene::InsolubleDirt>() else {
             panic!("the default scene's first dirt is insoluble")
         };
         let full = f64::from(d.base_kg_m2 + d.floor_kg_m2);

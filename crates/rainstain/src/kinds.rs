@@ -17,7 +17,7 @@ use crate::registry::{EmitterContext, Registry};
 
 impl Registry {
     /// The built-in kinds, one line each: the four emitters and the two dirt models. A scene
-    /// names them by their typed sections (`Rain(...)`, `Insoluble(...)`).
+    /// names each by its kind name (`Rain(...)`, `Insoluble(...)`), as it names a plugin's.
     pub fn standard() -> Self {
         Self::default()
             .emitter::<RainSection, RainEmitter>("Rain", rain)

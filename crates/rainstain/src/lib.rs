@@ -26,10 +26,11 @@
 //! * **An emitter**: a component implementing [`rainstain_emit::Emitter`] (how many particles
 //!   a step wants, and where they start) in its own crate, added with
 //!   `EmitterPlugin::<MyEmitter>` (the one generic emit system runs it). To reach it from scene
-//!   files (`Plugin(kind: "my_emitter", params: (...))`), `--set` and checkpoints, add one line
-//!   to a [`Registry`] (`.emitter::<MySection, MyEmitter>("my_emitter", MySection::build)`,
-//!   where `build(section, &EmitterContext)` makes the component from its section, seed and
-//!   event start) and build with [`build_app_with`] / [`run::run_scene_with`]. Example:
+//!   files (`MyEmitter(...)`, read with [`Registry::read_scene`]), `--set` and checkpoints,
+//!   add one line to a [`Registry`] (`.emitter::<MySection, MyEmitter>("MyEmitter",
+//!   MySection::build)`, where `MySection` is its serde section implementing
+//!   `rainstain_scene::EmitterRules` (its checks and timing) and `build(section,
+//!   &EmitterContext)` makes the component from it, the seed and the event start) and build with [`build_app_with`] / [`run::run_scene_with`]. Example:
 //!   `examples/src/sprinkler.rs`, registered in `examples/src/registry.rs`, run from
 //!   `examples/scenes/moss_sprinkler.ron` by `examples/examples/scene_plugins.rs`. The built-in
 //!   kinds are registered the same way, in [`kinds`] ([`Registry::standard`]).

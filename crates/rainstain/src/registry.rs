@@ -4,23 +4,26 @@
 //! restored.
 //!
 //! The built-in kinds are registered like any other, one line each, in
-//! [`Registry::standard`] (`crate::kinds`, with their section-to-component functions); a scene
-//! names them by their typed sections (`Rain(...)`, `Insoluble(...)`, checked by
-//! `Scene::validate`). A new kind is its own crate plus one registration line, and a scene
-//! names it as `Plugin(kind: "...", params: (...))`:
+//! [`Registry::standard`] (`crate::kinds`, with their section-to-component functions). Every
+//! kind, built-in or not, is named in a scene by its own section, read by its section struct
+//! (the registry keeps the [`SceneKinds`] table scenes are read with), and checked by that
+//! struct's `EmitterRules` or `DirtRules`. A new kind is its own crate plus one registration
+//! line:
 //!
 //! ```ignore
 //! let registry = Registry::standard()
-//!     .emitter::<SprinklerSection, SpiralSprinkler>("sprinkler", SprinklerSection::build)
-//!     .dirt_model::<MossParams>("moss", |app, params| {
+//!     .emitter::<SprinklerSection, SpiralSprinkler>("Sprinkler", SprinklerSection::build)
+//!     .dirt_model::<MossParams>("Moss", |app, params| {
 //!         app.insert_resource(params);
 //!         app.add_plugins(MossPlugin);
 //!     });
+//! // emitters: [Sprinkler(rate_drops_per_s: 800)], dirt: [Moss(growth_kg_per_s: 1e-6)]
+//! let scene = registry.read_scene("moss_sprinkler.ron")?;
 //! let app = rainstain::scene_build::build_app_with(&scene, &registry)?;
 //! ```
 //!
-//! It is then reachable from scene files, `--set emitters.0.params.rate_drops_per_s=800`,
-//! sweeps and checkpoints (`examples/examples/scene_plugins.rs`, tested in
+//! It is then reachable from scene files, `--set emitters.0.rate_drops_per_s=800`, sweeps
+//! and checkpoints (`examples/examples/scene_plugins.rs`, tested in
 //! `examples/tests/scene_plugins.rs`). A checkpoint refuses an emitter entity whose component
 //! no registered kind saves, rather than dropping it.
 
@@ -30,14 +33,16 @@ use bevy_app::App;
 use bevy_ecs::component::{Component, Mutable};
 use bevy_ecs::prelude::*;
 use rainstain_emit::{Emitter, EmitterEntity, add_emitter};
-use rainstain_scene::{DirtModel, EmitterSection, KindParams};
+use rainstain_scene::{
+    DirtModel, DirtRules, EmitterRules, EmitterSection, Scene, SceneError, SceneKinds,
+};
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 
 type SpawnFn =
-    dyn Fn(&mut World, KindParams<'_>, &EmitterContext) -> Result<(), String> + Send + Sync;
+    dyn Fn(&mut World, &EmitterSection, &EmitterContext) -> Result<(), String> + Send + Sync;
 type AddFn = dyn Fn(&mut App) + Send + Sync;
-type BuildDirtFn = dyn Fn(&mut App, KindParams<'_>) -> Result<(), String> + Send + Sync;
+type BuildDirtFn = dyn Fn(&mut App, &DirtModel) -> Result<(), String> + Send + Sync;
 type CaptureFn = dyn Fn(&mut World) -> Result<Vec<String>, String> + Send + Sync;
 type RestoreFn = dyn Fn(&mut World, &[String]) -> Result<(), String> + Send + Sync;
 type HasFn = dyn Fn(&World, Entity) -> bool + Send + Sync;
@@ -52,7 +57,7 @@ pub struct EmitterContext {
     pub event_start_s: f64,
 }
 
-/// An emitter kind: a built-in section (`Rain(...)`) or `Plugin(kind: name, params: ...)`.
+/// An emitter kind: how its section (`Rain(...)`, `Sprinkler(...)`) becomes an emitter.
 #[derive(Clone)]
 pub struct EmitterKind {
     /// The name in scenes.
@@ -63,8 +68,8 @@ pub struct EmitterKind {
     spawn: Arc<SpawnFn>,
 }
 
-/// A dirt model kind: a built-in section (`Insoluble(...)`) or `Plugin(kind: name, params:
-/// ...)` in `dirt`.
+/// A dirt model kind: how its section in `dirt` (`Insoluble(...)`, `Moss(...)`) is built
+/// into the app.
 #[derive(Clone)]
 pub struct DirtModelKind {
     /// The name in scenes.
@@ -85,30 +90,38 @@ pub struct SavedKind {
 }
 
 /// Every kind a scene, `--set` and a checkpoint can reach (see the module docs).
-#[derive(Resource, Clone, Default)]
+#[derive(Resource, Clone)]
 pub struct Registry {
+    scene_kinds: SceneKinds,
     emitters: Vec<EmitterKind>,
     dirt_models: Vec<DirtModelKind>,
     saved: Vec<SavedKind>,
+}
+
+impl Default for Registry {
+    /// No kind at all (not even the built-in ones: see [`Registry::standard`]).
+    fn default() -> Self {
+        Self {
+            scene_kinds: SceneKinds::none(),
+            emitters: Vec::new(),
+            dirt_models: Vec::new(),
+            saved: Vec::new(),
+        }
+    }
 }
 
 fn defaults_of<S: Default + Serialize>() -> String {
     ron::ser::to_string(&S::default()).unwrap_or_default()
 }
 
-/// Reads a kind's parameters: its section struct as the scene holds it, or its defaults with
-/// the fields given in RON.
-fn read_params<S: DeserializeOwned + Clone + 'static>(params: KindParams<'_>) -> Result<S, String> {
-    match params {
-        KindParams::Typed(section) => section.downcast_ref::<S>().cloned().ok_or_else(|| {
-            format!(
-                "the section is not a `{}`, which this kind reads",
-                std::any::type_name::<S>()
-            )
-        }),
-        KindParams::Value(v) => v.clone().into_rust::<S>().map_err(|e| e.to_string()),
-        KindParams::Text(text) => ron::from_str::<S>(text).map_err(|e| e.to_string()),
-    }
+/// A section's struct, as the kind that registered `S` reads it.
+fn section_as<S: Clone + 'static>(kind: &str, section: Option<&S>) -> Result<S, String> {
+    section.cloned().ok_or_else(|| {
+        format!(
+            "the `{kind}` section is not a `{}`, which its kind reads",
+            std::any::type_name::<S>()
+        )
+    })
 }
 
 /// The name a kind's components are saved under in `state.ron`: the kind's name in snake case
@@ -129,27 +142,29 @@ fn saved_name(name: &str) -> String {
 }
 
 impl Registry {
-    /// Registers emitter kind `name`: a scene's section of that kind is read as `S` (a
-    /// `Plugin(kind: name, params: ...)` takes `S::default()` for the fields it leaves out; `S`
-    /// should be `#[serde(default, deny_unknown_fields)]`), turned into the component `E` by
-    /// `build` (with the emitter's seed and its event's start; an `Err` names what is wrong)
-    /// and spawned; `E`'s plugin is added to every app built with the registry, and
-    /// checkpoints save every `E` (as `name` in snake case).
+    /// Registers emitter kind `name`: a scene's section of that kind, `name(...)`, is read as
+    /// `S` (which should be `#[serde(default, deny_unknown_fields)]`: left-out fields take
+    /// their defaults, a misspelt one is an error at its line) and checked by its
+    /// `EmitterRules`; `build` turns it into the component `E` (with the emitter's seed and
+    /// its event's start; an `Err` names what is wrong), which is spawned. `E`'s plugin is
+    /// added to every app built with the registry, and checkpoints save every `E` (as `name`
+    /// in snake case). A name taken by another section type panics (a programming error).
     pub fn emitter<S, E>(
         mut self,
         name: &'static str,
         build: fn(S, &EmitterContext) -> Result<E, String>,
     ) -> Self
     where
-        S: DeserializeOwned + Serialize + Default + Clone + 'static,
+        S: EmitterRules + DeserializeOwned + Serialize + Default + Clone,
         E: Emitter + Clone + Serialize + DeserializeOwned,
     {
+        self.scene_kinds = self.scene_kinds.emitter::<S>(name);
         self.emitters.push(EmitterKind {
             name,
             defaults_ron: defaults_of::<S>(),
             add_plugin: Arc::new(add_emitter::<E>),
-            spawn: Arc::new(move |world, params, ctx| {
-                let emitter = build(read_params::<S>(params)?, ctx)?;
+            spawn: Arc::new(move |world, section, ctx| {
+                let emitter = build(section_as(name, section.get::<S>())?, ctx)?;
                 world.spawn(emitter);
                 Ok(())
             }),
@@ -158,21 +173,39 @@ impl Registry {
     }
 
     /// Registers dirt model `name`: a scene's section of that kind in `dirt` is read as `S`
-    /// (as for [`emitter`](Self::emitter)) and `build` adds the model to the app (its
-    /// parameters and plugin; the app holds the scene's `SphParams` already).
+    /// and checked by its `DirtRules` (as for [`emitter`](Self::emitter)), and `build` adds
+    /// the model to the app (its parameters and plugin; the app holds the scene's
+    /// `SphParams` already).
     pub fn dirt_model<S>(mut self, name: &'static str, build: fn(&mut App, S)) -> Self
     where
-        S: DeserializeOwned + Serialize + Default + Clone + 'static,
+        S: DirtRules + DeserializeOwned + Serialize + Default + Clone,
     {
+        self.scene_kinds = self.scene_kinds.dirt_model::<S>(name);
         self.dirt_models.push(DirtModelKind {
             name,
             defaults_ron: defaults_of::<S>(),
-            build: Arc::new(move |app, params| {
-                build(app, read_params::<S>(params)?);
+            build: Arc::new(move |app, section| {
+                build(app, section_as(name, section.get::<S>())?);
                 Ok(())
             }),
         });
         self
+    }
+
+    /// The table of section kinds scenes are read with: every kind registered here.
+    pub fn scene_kinds(&self) -> &SceneKinds {
+        &self.scene_kinds
+    }
+
+    /// Reads a scene file naming this registry's kinds (relative paths in it are resolved
+    /// against its folder); overrides of the scene read them too.
+    pub fn read_scene(&self, path: impl AsRef<std::path::Path>) -> Result<Scene, SceneError> {
+        Scene::from_path_with(path, &self.scene_kinds)
+    }
+
+    /// Parses scene text naming this registry's kinds; `origin` names it in errors.
+    pub fn parse_scene(&self, text: &str, origin: &str) -> Result<Scene, SceneError> {
+        Scene::from_str_with(text, origin, &self.scene_kinds)
     }
 
     /// Registers component `C` for checkpoints under `name`: every entity with it is saved (its
@@ -230,26 +263,18 @@ impl Registry {
         &self.dirt_models
     }
 
-    /// Every registered kind with its defaults, as the scene entries that reach it: a built-in
-    /// kind by its own section (`Rain(...)`: typed, so enum values such as `MmPerHour(50.0)`
-    /// read back), any other as `Plugin(kind: "NAME", params: (...))`, under `emitters:` and
-    /// `dirt:`. The reference for the kinds `scenes/reference.ron` cannot know (an embedding
-    /// app's own); `rainstain kinds` prints it for the standard registry.
+    /// Every registered kind with its defaults, as the scene entries that reach it
+    /// (`Rain(...)`, `Sprinkler(...)`), under `emitters:` and `dirt:`. The reference for the
+    /// kinds `scenes/reference.ron` cannot know (an embedding app's own); `rainstain kinds`
+    /// prints it for the standard registry.
     pub fn describe(&self) -> String {
-        fn entry(name: &str, defaults: &str, built_in: &[&str]) -> String {
-            if built_in.contains(&name) {
-                format!("    {name}{defaults},\n")
-            } else {
-                format!("    Plugin(kind: {name:?}, params: {defaults}),\n")
-            }
-        }
         let mut out = String::from("emitters: [\n");
         for k in &self.emitters {
-            out += &entry(k.name, &k.defaults_ron, EmitterSection::VARIANTS);
+            out += &format!("    {}{},\n", k.name, k.defaults_ron);
         }
         out += "],\ndirt: [\n";
         for k in &self.dirt_models {
-            out += &entry(k.name, &k.defaults_ron, DirtModel::VARIANTS);
+            out += &format!("    {}{},\n", k.name, k.defaults_ron);
         }
         out + "],\n"
     }
@@ -302,18 +327,16 @@ impl Registry {
     pub fn add_dirt_models(
         &self,
         app: &mut App,
-        sections: &[rainstain_scene::DirtModel],
+        sections: &[DirtModel],
     ) -> Result<(), (String, String)> {
         for (i, d) in sections.iter().enumerate() {
-            self.need_dirt_model(d.kind_section().kind)
-                .map_err(|e| (format!("dirt.{i}.kind"), e))?;
+            self.need_dirt_model(d.kind())
+                .map_err(|e| (format!("dirt.{i}"), e))?;
         }
         for kind in &self.dirt_models {
             for (i, d) in sections.iter().enumerate() {
-                let section = d.kind_section();
-                if section.kind == kind.name {
-                    kind.build(app, section.params)
-                        .map_err(|e| (format!("dirt.{i}.params"), e))?;
+                if d.kind() == kind.name {
+                    kind.build(app, d).map_err(|e| (format!("dirt.{i}"), e))?;
                 }
             }
         }
@@ -337,21 +360,21 @@ impl EmitterKind {
         (self.add_plugin)(app)
     }
 
-    /// Reads `params` and spawns the emitter with `ctx`.
+    /// Spawns the emitter of `section` (a section of this kind) with `ctx`.
     pub fn spawn(
         &self,
         world: &mut World,
-        params: KindParams<'_>,
+        section: &EmitterSection,
         ctx: &EmitterContext,
     ) -> Result<(), String> {
-        (self.spawn)(world, params, ctx)
+        (self.spawn)(world, section, ctx)
     }
 }
 
 impl DirtModelKind {
-    /// Reads `params` and adds the model to `app`.
-    pub fn build(&self, app: &mut App, params: KindParams<'_>) -> Result<(), String> {
-        (self.build)(app, params)
+    /// Adds the model of `section` (a section of this kind) to `app`.
+    pub fn build(&self, app: &mut App, section: &DirtModel) -> Result<(), String> {
+        (self.build)(app, section)
     }
 }
 

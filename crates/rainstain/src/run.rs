@@ -116,7 +116,7 @@ pub fn resume_run_with(
     options: &RunOptions,
     registry: &Registry,
 ) -> Result<RunStats, RunError> {
-    let checkpoint = Checkpoint::read(from)?;
+    let checkpoint = Checkpoint::read_with(from, registry)?;
     make_dir(&options.out_dir)?;
     let app = checkpoint.restore_with(registry)?;
     let resume = Resume {

@@ -155,7 +155,7 @@ pub fn build_app(scene: &Scene) -> Result<App, BuildError> {
 }
 
 /// [`build_app`] with the kinds of `registry`: the scene's emitters and dirt models, built-in
-/// or `Plugin(kind: ...)`, are built by their registered kinds, and the app keeps the registry
+/// or a plugin's, are built by their registered kinds, and the app keeps the registry
 /// (as a resource) for its checkpoints.
 pub fn build_app_with(scene: &Scene, registry: &Registry) -> Result<App, BuildError> {
     let (params, wall_params) = checked_params(scene)?;

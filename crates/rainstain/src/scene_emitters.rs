@@ -51,12 +51,11 @@ pub fn spawn_event_emitters(
             seed: emitter_seed(scene_seed, i),
             event_start_s,
         };
-        let section = e.kind_section();
         let kind = registry
-            .need_emitter(section.kind)
-            .map_err(|m| field_err(format!("emitters.{i}.kind"), m))?;
-        kind.spawn(world, section.params, &ctx)
-            .map_err(|m| field_err(format!("emitters.{i}.params"), m))?;
+            .need_emitter(e.kind())
+            .map_err(|m| field_err(format!("emitters.{i}"), m))?;
+        kind.spawn(world, e, &ctx)
+            .map_err(|m| field_err(format!("emitters.{i}"), m))?;
     }
     Ok(())
 }

@@ -100,7 +100,6 @@ pub struct WeatherBook {
 /// running off first, so the dry spells print drops on the surfaces. `None` when every
 /// rain, drip line and tap stops before `duration_s`, or for one event.
 pub fn drain_warning(scene: &Scene) -> Option<String> {
-    use rainstain_scene::EmitterSection;
     if scene.weather.events <= 1 {
         return None;
     }
@@ -109,10 +108,7 @@ pub fn drain_warning(scene: &Scene) -> Option<String> {
         .iter()
         .enumerate()
         .filter(|(_, e)| {
-            matches!(
-                e,
-                EmitterSection::Rain(_) | EmitterSection::DripLine(_) | EmitterSection::Point(_)
-            ) && e.stop_s().is_none_or(|stop| stop >= scene.duration_s)
+            !e.rules().emits_once() && e.stop_s().is_none_or(|stop| stop >= scene.duration_s)
         })
         .map(|(i, _)| format!("emitters.{i}"))
         .collect();

@@ -1,31 +1,24 @@
 //! The built-in kinds go through the registry like any plugin kind: `Registry::standard`
-//! registers every built-in section of the schema, a built-in kind named through
-//! `Plugin(kind: ..., params: ...)` builds the same emitter as its typed section, and every
-//! kind's documented defaults read back.
+//! registers every built-in section kind of the schema (the same table the scene crate reads
+//! with on its own), a kind is built from the section the scene holds, and every kind's
+//! documented defaults read back.
 
 use bevy_ecs::prelude::*;
 use rainstain::Registry;
 use rainstain::emit::{DripLineEmitter, PointEmitter};
 use rainstain::registry::EmitterContext;
-use rainstain::scene::{DirtModel, EmitterSection, KindParams, Scene};
-use rainstain::scene_build::{BuildError, build_app};
-
-/// The schema's built-in variant names (all but `Plugin`).
-fn builtin(variants: &[&'static str]) -> Vec<&'static str> {
-    variants
-        .iter()
-        .copied()
-        .filter(|v| *v != "Plugin")
-        .collect()
-}
+use rainstain::scene::{Scene, SceneKinds};
+use rainstain::scene_build::{BuildError, build_app, build_app_with};
 
 #[test]
 fn the_standard_registry_has_every_built_in_section_of_the_schema() {
     let registry = Registry::standard();
+    // The same kinds, of the same section types, in the same order.
+    assert_eq!(registry.scene_kinds(), &SceneKinds::built_in());
     let emitters: Vec<&str> = registry.emitter_kinds().iter().map(|k| k.name).collect();
-    assert_eq!(emitters, builtin(EmitterSection::VARIANTS));
+    assert_eq!(emitters, SceneKinds::built_in().emitter_names());
     let dirt: Vec<&str> = registry.dirt_model_kinds().iter().map(|k| k.name).collect();
-    assert_eq!(dirt, builtin(DirtModel::VARIANTS));
+    assert_eq!(dirt, SceneKinds::built_in().dirt_model_names());
     // Checkpoints keep the names they always had.
     let saved: Vec<&str> = registry
         .saved_kinds()
@@ -45,7 +38,11 @@ fn every_built_in_kind_spawns_from_its_documented_defaults() {
     for kind in registry.emitter_kinds() {
         let mut world = World::new();
         let before = world.query::<Entity>().iter(&world).count();
-        kind.spawn(&mut world, KindParams::Text(&kind.defaults_ron), &ctx)
+        let section = registry
+            .scene_kinds()
+            .emitter_defaults(kind.name)
+            .expect("every emitter kind has a section kind");
+        kind.spawn(&mut world, &section, &ctx)
             .unwrap_or_else(|e| panic!("`{}`: {e}", kind.name));
         let after = world.query::<Entity>().iter(&world).count();
         assert_eq!(after, before + 1, "`{}`", kind.name);
@@ -74,40 +71,51 @@ fn only<C: Component + Clone>(scene: &Scene) -> C {
 }
 
 #[test]
-fn a_built_in_kind_named_as_a_plugin_builds_the_same_emitter() {
-    let typed = only::<DripLineEmitter>(&scene_with(
+fn a_kind_builds_from_its_section() {
+    let line = only::<DripLineEmitter>(&scene_with(
         "DripLine(from: [-0.2, 1, 0], to: [0.2, 1, 0], rate_drops_per_s: 80, start_s: 0.1)",
     ));
-    let named = only::<DripLineEmitter>(&scene_with(
-        "Plugin(kind: \"DripLine\", params: (from: [-0.2, 1, 0], to: [0.2, 1, 0], \
-         rate_drops_per_s: 80, start_s: 0.1))",
-    ));
-    assert_eq!(named, typed);
-    assert_eq!(typed.rate_drops_per_s, 80.0);
-    assert_eq!(typed.start_s, 0.1f32 as f64);
+    assert_eq!(line.rate_drops_per_s, 80.0);
+    assert_eq!(line.start_s, 0.1f32 as f64);
     let point = only::<PointEmitter>(&scene_with("Point(position: [0, 1, 0.5])"));
     assert_eq!(point.position.z, 0.5);
 }
 
 #[test]
-fn an_unknown_kind_or_bad_params_name_the_field() {
-    let Err(BuildError::Field { field, message }) =
-        build_app(&scene_with("Plugin(kind: \"Hose\", params: ())"))
-    else {
-        panic!("an unknown kind builds");
-    };
-    assert_eq!(field, "emitters.0.kind");
-    assert!(
-        message.contains("Rain, DripLine, Point, Block"),
-        "{message}"
+fn a_kind_the_registry_cannot_build_names_the_section() {
+    // Read with the built-in table, built with a registry that lacks `Point`'s builder.
+    let scene = scene_with("Point(position: [0, 1, 0.5])");
+    let rain_only = Registry::default().emitter::<rainstain::scene::RainSection, _>(
+        "Rain",
+        |_, _| -> Result<rainstain::emit::RainEmitter, String> { Err("unused".into()) },
     );
-    let Err(BuildError::Field { field, message }) = build_app(&scene_with(
-        "Plugin(kind: \"Point\", params: (rate_drops_per_s: 5, nozzle: 1))",
-    )) else {
-        panic!("a misspelt field builds");
+    let Err(BuildError::Field { field, message }) = build_app_with(&scene, &rain_only) else {
+        panic!("a kind without a builder builds");
     };
-    assert_eq!(field, "emitters.0.params");
-    assert!(message.contains("nozzle"), "{message}");
+    assert_eq!(field, "emitters.0");
+    assert!(message.contains("no emitter kind `Point`"), "{message}");
+    assert!(message.contains("registered: Rain"), "{message}");
+}
+
+#[test]
+fn an_unknown_kind_or_a_misspelt_field_is_a_parse_error_at_its_line() {
+    let unknown = Scene::from_str("(duration_s: 0.5,\n emitters: [Hose(rate: 1)])", "hose.ron")
+        .unwrap_err()
+        .to_string();
+    assert!(unknown.starts_with("hose.ron:2:"), "{unknown}");
+    assert!(unknown.contains("unknown emitter kind `Hose`"), "{unknown}");
+    assert!(
+        unknown.contains("Rain, DripLine, Point, Block"),
+        "{unknown}"
+    );
+    let typo = Scene::from_str(
+        "(duration_s: 0.5,\n emitters: [Point(rate_drops_per_s: 5,\n   nozzle: 1)])",
+        "typo.ron",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(typo.starts_with("typo.ron:3:"), "{typo}");
+    assert!(typo.contains("nozzle"), "{typo}");
 }
 
 #[test]

@@ -32,7 +32,7 @@ enum Command {
     /// The benchmarks: dam break (JSON lines), SDF build, boundary methods.
     Bench(bench_cmd::BenchArgs),
     /// Lists the registered emitter and dirt model kinds with their defaults, as scene entries
-    /// (`Plugin(kind: "NAME", params: (...))`).
+    /// (`Name(field: default, ...)`).
     Kinds,
 }
 

@@ -252,7 +252,7 @@ fn dilation_rings(covered: &[bool], w: usize, h: usize, rings: u32) -> Vec<Vec<(
                 let (x, y) = (i as usize % w, i as usize / w);
                 (0..9).filter_map(move |k| {
                     let (nx, ny) = ((x + k % 3).wrapping_sub(1), (y + k / 3).wrapping_sub(1));
-                    (nx < w && ny < h).then_some(ny * w + nx)
+                    (nx < w && ny < h).then(|| ny * w + nx)
                 })
             })
             .filter(|&j| !filled[j])

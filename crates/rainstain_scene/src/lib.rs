@@ -10,7 +10,7 @@
 //! `scenes/reference.ron` in the repository documents every field.
 //!
 //! ```
-//! use rainstain_scene::{EmitterSection, Intensity, Scene};
+//! use rainstain_scene::{Intensity, RainSection, Scene};
 //!
 //! let mut scene = Scene::from_str(
 //!     r#"(
@@ -24,10 +24,8 @@
 //!     "slab.ron",
 //! )?;
 //! scene.apply_override("emitters.0.intensity=DropsPerSecondPerM2(800)")?;
-//! assert!(matches!(
-//!     &scene.emitters[0],
-//!     EmitterSection::Rain(r) if r.intensity == Intensity::DropsPerSecondPerM2(800.0)
-//! ));
+//! let rain = scene.emitters[0].get::<RainSection>().unwrap();
+//! assert_eq!(rain.intensity, Intensity::DropsPerSecondPerM2(800.0));
 //! assert_eq!(scene.threads, Some(4));
 //! scene.validate().map_err(|errors| errors[0].clone())?;
 //!
@@ -36,18 +34,21 @@
 //! # Ok::<(), rainstain_scene::SceneError>(())
 //! ```
 //!
-//! **Kinds.** The built-in emitters and dirt models are typed sections here (their checks in
-//! `validate/emitter_rules.rs` and `validate/dirt_rules.rs`, one `impl` per kind), built into
-//! an app by the facade's `rainstain::Registry`, where every kind is one registration line
-//! (`crates/rainstain/src/kinds.rs`). A plugin's kind needs nothing here: a scene names it as
-//! `Plugin(kind: "...", params: (...))` ([`PluginSection`]), and [`KindSection`] is how the
-//! registry sees either form.
+//! **Kinds.** `emitters` and `dirt` hold sections of registered kinds ([`EmitterSection`],
+//! [`DirtModel`]), looked up by name in a [`SceneKinds`] table as the text is read, so a
+//! plugin's kind is written like a built-in one (`Sprinkler(rate_drops_per_s: 800)`) once its
+//! table is given ([`Scene::from_str_with`], [`Scene::from_path_with`]; the facade's
+//! `rainstain::Registry` keeps the table of its kinds). Each kind's section struct implements
+//! [`EmitterRules`] or [`DirtRules`], its checks. The built-in kinds are one line each in
+//! `kinds.rs`, their checks in `validate/emitter_rules.rs` and `validate/dirt_rules.rs`.
 //!
 //! Modules: [`schema`] (the types, one file per section), `parse` ([`Scene::from_path`],
 //! [`Scene::from_str`], [`Scene::default_scene`]), [`overrides`] ([`Override`], [`Sweep`]),
-//! `validate` ([`Scene::validate`]), `error` ([`SceneError`]).
+//! `validate` ([`Scene::validate`], [`Checker`]), `kinds` ([`SceneKinds`]), `error`
+//! ([`SceneError`]).
 
 mod error;
+mod kinds;
 pub mod overrides;
 mod parse;
 pub mod schema;
@@ -55,8 +56,16 @@ mod serde_util;
 mod tree;
 mod validate;
 
+/// `#[serde(with = "...")]` helpers for a kind's section struct, so that its fields read as the
+/// built-in ones do: `vec3` and `vec2` for `[f32; 3]` and `[f32; 2]` written `[x, y, z]`,
+/// `scale3` for a `[f32; 3]` that may be one number.
+pub mod fields {
+    pub use crate::serde_util::{scale3, vec2, vec3};
+}
+
 pub use error::SceneError;
+pub use kinds::{KindEntry, SceneKinds};
 pub use overrides::{Override, Sweep};
 pub use parse::DEFAULT_SCENE_RON;
 pub use schema::*;
-pub use validate::{MAX_SDF_NODES, MIN_SDF_NODES};
+pub use validate::{Checker, DirtRules, EmitterRules, MAX_SDF_NODES, MIN_SDF_NODES};

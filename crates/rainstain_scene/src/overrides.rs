@@ -9,6 +9,7 @@
 
 use core::str::FromStr;
 
+use crate::kinds::reading_with;
 use crate::parse::{error_message, ron_options};
 use crate::tree::Node;
 use crate::{Scene, SceneError};
@@ -201,7 +202,8 @@ impl Scene {
 
         *target = Node::Leaf(value.clone());
         let text = tree.render();
-        let mut scene: Scene = ron_options().from_str(&text).map_err(|e| {
+        let read = reading_with(&self.kinds, || ron_options().from_str::<Scene>(&text));
+        let mut scene = read.map_err(|e| {
             err(format!(
                 "cannot set `{}` to `{value}`: {} (the current value is `{old}`)",
                 o.path,
@@ -209,6 +211,7 @@ impl Scene {
             ))
         })?;
         scene.base_dir = self.base_dir.take();
+        scene.kinds = self.kinds.clone();
         *self = scene;
         Ok(())
     }

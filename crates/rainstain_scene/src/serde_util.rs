@@ -73,35 +73,40 @@ fn serialize_array<S: Serializer, const N: usize>(v: &[f32; N], s: S) -> Result<
 }
 
 /// `#[serde(with = "vec3")]` for `[f32; 3]`.
-pub(crate) mod vec3 {
+pub mod vec3 {
     use super::*;
 
+    /// Writes the array as `[a, b, ...]`.
     pub fn serialize<S: Serializer>(v: &[f32; 3], s: S) -> Result<S::Ok, S::Error> {
         serialize_array(v, s)
     }
 
+    /// Reads `[a, b, ...]` or `(a, b, ...)`.
     pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<[f32; 3], D::Error> {
         d.deserialize_any(ArrayVisitor::<3> { uniform: false })
     }
 }
 
 /// `#[serde(with = "vec2")]` for `[f32; 2]`.
-pub(crate) mod vec2 {
+pub mod vec2 {
     use super::*;
 
+    /// Writes the array as `[a, b, ...]`.
     pub fn serialize<S: Serializer>(v: &[f32; 2], s: S) -> Result<S::Ok, S::Error> {
         serialize_array(v, s)
     }
 
+    /// Reads `[a, b, ...]` or `(a, b, ...)`.
     pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<[f32; 2], D::Error> {
         d.deserialize_any(ArrayVisitor::<2> { uniform: false })
     }
 }
 
 /// `#[serde(with = "scale3")]` for a `[f32; 3]` that may be written as one number.
-pub(crate) mod scale3 {
+pub mod scale3 {
     use super::*;
 
+    /// Writes the array as `[a, b, ...]`.
     pub fn serialize<S: Serializer>(v: &[f32; 3], s: S) -> Result<S::Ok, S::Error> {
         serialize_array(v, s)
     }
@@ -305,23 +310,7 @@ impl<S: Serializer> Serializer for AsStructVariant<S> {
 /// one struct (`enum Shape { Box(BoxShape), Sphere(SphereShape) }`), writing each variant as a RON
 /// struct variant: `Box(min: [0, 0, 0], max: [1, 1, 1])`. Unknown variants and unknown fields are
 /// errors; missing fields take the wrapped struct's defaults.
-///
-/// With `$enum: $rules { ... }`, every wrapped struct implements the crate's trait `$rules` and
-/// `rules()` hands it out, so that what differs between kinds (their checks) lives beside each
-/// kind rather than in a `match` per use.
 macro_rules! struct_variant_enum {
-    ($enum:ident: $rules:ident { $($var:ident($ty:ty)),+ $(,)? }) => {
-        impl $enum {
-            /// The wrapped section's rules (its checks), whatever its kind.
-            pub(crate) fn rules(&self) -> &dyn $rules {
-                match self {
-                    $($enum::$var(v) => v,)+
-                }
-            }
-        }
-
-        $crate::serde_util::struct_variant_enum!($enum { $($var($ty)),+ });
-    };
     ($enum:ident { $($var:ident($ty:ty)),+ $(,)? }) => {
         impl $enum {
             /// The variant names, as written in a scene file.

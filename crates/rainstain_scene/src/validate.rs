@@ -5,8 +5,8 @@
 mod dirt_rules;
 mod emitter_rules;
 
-pub(crate) use dirt_rules::DirtRules;
-pub(crate) use emitter_rules::EmitterRules;
+pub use dirt_rules::DirtRules;
+pub use emitter_rules::EmitterRules;
 
 use crate::schema::{Aabb, EmitterSection, Eos, Evaporation, Object, Shape, TimeStep};
 use crate::tree::Node;
@@ -17,29 +17,36 @@ pub const MIN_SDF_NODES: u32 = 8;
 /// The largest SDF grid resolution accepted (1024³ floats are 4 GiB).
 pub const MAX_SDF_NODES: u32 = 1024;
 
-/// The broken rules found so far; each kind's checks add to it.
-pub(crate) struct Checker {
+/// The broken rules found so far; each kind's checks ([`EmitterRules::check`],
+/// [`DirtRules::check`]) add to it. A rule on a number that is not finite is left to the
+/// finiteness check, which names it already.
+pub struct Checker {
     errors: Vec<SceneError>,
 }
 
 impl Checker {
-    fn fail(&mut self, field: impl Into<String>, message: impl Into<String>) {
+    /// Field `field` (a `--set` path such as `emitters.0.rate`) breaks a rule: `message` says
+    /// which and what was found.
+    pub fn fail(&mut self, field: impl Into<String>, message: impl Into<String>) {
         self.errors.push(SceneError::invalid(field, message));
     }
 
-    fn positive(&mut self, field: &str, v: f32) {
+    /// `v` must be > 0.
+    pub fn positive(&mut self, field: &str, v: f32) {
         if v.is_finite() && v <= 0.0 {
             self.fail(field, format!("must be > 0, got {v}"));
         }
     }
 
-    fn non_negative(&mut self, field: &str, v: f32) {
+    /// `v` must be >= 0.
+    pub fn non_negative(&mut self, field: &str, v: f32) {
         if v.is_finite() && v < 0.0 {
             self.fail(field, format!("must be >= 0, got {v}"));
         }
     }
 
-    fn ordered(&mut self, field: &str, min: &[f32], max: &[f32]) {
+    /// `min` < `max` on every axis (3 axes x, y, z, or 2 axes x, z).
+    pub fn ordered(&mut self, field: &str, min: &[f32], max: &[f32]) {
         const AXES: [&str; 3] = ["x", "y", "z"];
         for i in 0..min.len() {
             if min[i].is_finite() && max[i].is_finite() && min[i] >= max[i] {
@@ -422,9 +429,9 @@ impl Scene {
         for (i, m) in self.dirt.iter().enumerate() {
             m.rules().check(&format!("dirt.{i}"), c);
             // A model is one plugin: listed twice, the second would be built over the first.
-            let kind = m.kind_section().kind;
-            let first = self.dirt.iter().position(|d| d.kind_section().kind == kind);
-            if let Some(j) = first.filter(|&j| j < i && !kind.trim().is_empty()) {
+            let kind = m.kind();
+            let first = self.dirt.iter().position(|d| d.kind() == kind);
+            if let Some(j) = first.filter(|&j| j < i) {
                 c.fail(
                     format!("dirt.{i}"),
                     format!("`{kind}` is listed already as dirt.{j}: list each dirt model once"),

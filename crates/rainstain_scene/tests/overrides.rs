@@ -1,7 +1,7 @@
 //! `--set path=value` overrides and `--sweep path=a,b,c` sweeps.
 
 use rainstain_scene::{
-    EmitterSection, Eos, Evaporation, Intensity, Override, Scene, SceneError, Shape, Sweep,
+    Eos, Evaporation, Intensity, Override, RainSection, Scene, SceneError, Shape, Sweep,
 };
 
 fn set(scene: &mut Scene, spec: &str) {
@@ -52,9 +52,7 @@ fn list_indices_and_variant_fields() {
         panic!()
     };
     assert_eq!(facade.floors, 3);
-    let EmitterSection::Rain(rain) = &scene.emitters[0] else {
-        panic!()
-    };
+    let rain = scene.emitters[0].get::<RainSection>().unwrap();
     assert_eq!(rain.intensity, Intensity::MmPerHour(50.0));
     assert_eq!(rain.area_max, [0.6, 0.3]);
 }
@@ -72,12 +70,11 @@ fn options_lists_and_whole_sections() {
     set(&mut scene, "ground.height_m=0.1");
     assert_eq!(scene.ground.as_ref().unwrap().height_m, 0.1);
     set(&mut scene, "emitters.0.stop_s=2.5");
-    let EmitterSection::Rain(rain) = &scene.emitters[0] else {
-        panic!()
-    };
+    let rain = scene.emitters[0].get::<RainSection>().unwrap();
     assert_eq!(rain.stop_s, Some(2.5));
     set(&mut scene, "emitters=[Point(position: [0, 1, 0.3])]");
-    assert!(matches!(scene.emitters[..], [EmitterSection::Point(_)]));
+    assert_eq!(scene.emitters.len(), 1);
+    assert_eq!(scene.emitters[0].kind(), "Point");
     set(
         &mut scene,
         "objects.0.fit_into=(min: [-0.5, 0, -0.2], max: [0.5, 1.5, 0.2])",

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use rainstain_scene::{EmitterSection, Scene, Shape};
+use rainstain_scene::{BlockSection, RainSection, Scene, SceneKinds, Shape};
 
 fn scenes_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes")
@@ -41,7 +41,7 @@ fn default_scene_is_the_facade_in_the_rain() {
     assert!(matches!(scene.objects[0].shape, Shape::Facade(_)));
     assert!(scene.ground.is_some());
     assert_eq!(scene.emitters.len(), 1);
-    assert!(matches!(scene.emitters[0], EmitterSection::Rain(_)));
+    assert!(scene.emitters[0].get::<RainSection>().is_some());
     assert_eq!(scene.dirt.len(), 2);
 }
 
@@ -64,9 +64,7 @@ fn bunny_scene_is_the_papers_experiment() {
 fn dam_break_is_a_block_without_objects_of_its_own() {
     let scene = load("dam_break.ron");
     assert!(scene.dirt.is_empty());
-    let EmitterSection::Block(block) = &scene.emitters[0] else {
-        panic!("a block")
-    };
+    let block = scene.emitters[0].get::<BlockSection>().expect("a block");
     assert_eq!(block.particle_count(scene.sph.spacing_m), 25 * 40 * 40);
 }
 
@@ -138,7 +136,7 @@ fn reference_scene_documents_every_field() {
         "Soluble",
     ];
     variants.extend(Shape::VARIANTS);
-    variants.extend(EmitterSection::VARIANTS);
+    variants.extend(SceneKinds::built_in().emitter_names());
     let mut missing: Vec<String> = variants
         .into_iter()
         .filter(|v| {

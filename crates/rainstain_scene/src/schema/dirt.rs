@@ -2,26 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::schema::PluginSection;
-use crate::serde_util::{struct_variant_enum, vec3};
-use crate::validate::DirtRules;
-
-/// A dirt model (each one a swappable plugin). A scene may list several.
-#[derive(Clone, Debug, PartialEq)]
-pub enum DirtModel {
-    /// Dust lying on the surface, washed off by flowing water and deposited where it stops.
-    Insoluble(InsolubleDirt),
-    /// Stain carried by the rain from the start, deposited on contact, never moving again.
-    Soluble(SolubleDirt),
-    /// A dirt model of a kind a plugin registers (`rainstain::registry`).
-    Plugin(PluginSection),
-}
-
-struct_variant_enum!(DirtModel: DirtRules {
-    Insoluble(InsolubleDirt),
-    Soluble(SolubleDirt),
-    Plugin(PluginSection),
-});
+use crate::serde_util::vec3;
 
 /// `Insoluble(...)`. Initial surface density at a point with unit normal n:
 /// `floor_kg_m2 + base_kg_m2 · max(0, n · up)^exponent_p` (more dust on faces looking up).

@@ -3,36 +3,12 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::schema::PluginSection;
-use crate::serde_util::{struct_variant_enum, vec2, vec3};
-use crate::validate::EmitterRules;
-
-/// A source of water particles.
-#[derive(Clone, Debug, PartialEq)]
-pub enum EmitterSection {
-    /// The paper's rain: drops at uniformly random points of a horizontal rectangle.
-    Rain(RainSection),
-    /// Drops at random points along a segment (a gutter, a leaking ledge).
-    DripLine(DripLineSection),
-    /// Drops from one point (a tap, a spout).
-    Point(PointSection),
-    /// A box filled with particles once (the dam-break block).
-    Block(BlockSection),
-    /// An emitter of a kind a plugin registers (`rainstain::registry`).
-    Plugin(PluginSection),
-}
-
-struct_variant_enum!(EmitterSection: EmitterRules {
-    Rain(RainSection),
-    DripLine(DripLineSection),
-    Point(PointSection),
-    Block(BlockSection),
-    Plugin(PluginSection),
-});
+use crate::schema::EmitterSection;
+use crate::serde_util::{vec2, vec3};
 
 impl EmitterSection {
-    /// When the emitter starts, seconds of simulated time (0 for a plugin kind: its own
-    /// parameters say).
+    /// When the emitter starts, seconds of simulated time (0 for a kind that says nothing of
+    /// its times).
     pub fn start_s(&self) -> f32 {
         self.rules().start_s()
     }

@@ -6,25 +6,24 @@
 
 mod dirt;
 mod emitter;
+mod kind;
 mod object;
 mod output;
-mod plugin;
 mod pressure_solver;
 mod sph;
 mod surface_tension;
 mod wall;
 mod weather;
 
-pub use dirt::{DirtModel, Evaporation, InsolubleDirt, SolubleDirt};
-pub use emitter::{
-    BlockSection, DripLineSection, EmitterSection, Intensity, PointSection, RainSection,
-};
+pub use dirt::{Evaporation, InsolubleDirt, SolubleDirt};
+pub use emitter::{BlockSection, DripLineSection, Intensity, PointSection, RainSection};
+pub(crate) use kind::clone_as;
+pub use kind::{DirtModel, EmitterSection, IntoKindBox, KindList, Section, SectionValue};
 pub use object::{
     Aabb, BoxShape, FacadeShape, Ground, InclineShape, MeshShape, Object, Shape, SphereShape,
     Transform,
 };
 pub use output::{Camera, Outputs};
-pub use plugin::{KindParams, KindSection, PluginSection};
 pub use pressure_solver::{DfsphSection, PressureSolver, WcsphSection};
 pub use sph::{Eos, Sph, TimeStep};
 pub use surface_tension::SurfaceTension;
@@ -80,6 +79,10 @@ pub struct Scene {
     /// Not part of the file.
     #[serde(skip)]
     pub base_dir: Option<PathBuf>,
+    /// The kinds `emitters` and `dirt` were read with and overrides are read with (the
+    /// built-in ones unless read with [`Scene::from_str_with`]). Not part of the file.
+    #[serde(skip)]
+    pub kinds: crate::SceneKinds,
 }
 
 impl Default for Scene {
@@ -102,6 +105,7 @@ impl Default for Scene {
             cameras: Vec::new(),
             outputs: Outputs::default(),
             base_dir: None,
+            kinds: crate::SceneKinds::built_in(),
         }
     }
 }

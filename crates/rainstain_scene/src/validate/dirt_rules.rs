@@ -1,14 +1,17 @@
-//! The checks of the built-in dirt model sections, one `impl` per kind (the plugin kinds are
-//! checked by their registered kind when the app is built).
+//! The checks of the built-in dirt model sections, one `impl` per kind. A plugin's kind
+//! implements [`DirtRules`] beside its section struct.
 
-use super::emitter_rules::check_plugin_kind;
 use super::{Checker, norm};
-use crate::schema::{InsolubleDirt, PluginSection, SolubleDirt};
+use crate::schema::{InsolubleDirt, SectionValue, SolubleDirt};
 
-/// What the checks need of a dirt model section: its own rules.
-pub(crate) trait DirtRules {
-    /// Adds the broken rules of the section at `at` (`dirt.1`) to `c`.
-    fn check(&self, at: &str, c: &mut Checker);
+/// What [`Scene::validate`](crate::Scene::validate) needs of a dirt model's section struct:
+/// its own rules. Every kind implements it (`impl DirtRules for MossSection {}` for a kind
+/// whose builder checks everything itself).
+pub trait DirtRules: SectionValue {
+    /// Adds the broken rules of the section at `at` (`dirt.1`) to `c`. Default: none.
+    fn check(&self, at: &str, c: &mut Checker) {
+        let _ = (at, c);
+    }
 }
 
 impl DirtRules for InsolubleDirt {
@@ -34,12 +37,5 @@ impl DirtRules for SolubleDirt {
             self.concentration_kg_m3,
         );
         c.positive(&format!("{at}.transfer_per_s"), self.transfer_per_s);
-    }
-}
-
-/// Its registered kind validates the rest when the app is built.
-impl DirtRules for PluginSection {
-    fn check(&self, at: &str, c: &mut Checker) {
-        check_plugin_kind(c, &format!("{at}.kind"), self);
     }
 }

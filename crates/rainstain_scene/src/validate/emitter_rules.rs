@@ -1,26 +1,41 @@
 //! The checks of the built-in emitter sections, one `impl` per kind, beside each other so that
-//! a new kind's checks go here too (the plugin kinds are checked by their registered kind when
-//! the app is built).
+//! a new built-in kind's checks go here too. A plugin's kind implements [`EmitterRules`]
+//! beside its section struct.
 
 use super::{Checker, fmt3};
 use crate::Scene;
 use crate::schema::{
-    Aabb, BlockSection, DripLineSection, Intensity, PluginSection, PointSection, RainSection,
+    Aabb, BlockSection, DripLineSection, Intensity, PointSection, RainSection, SectionValue,
 };
 
-/// What the checks need of an emitter section: its times and its own rules.
-pub(crate) trait EmitterRules {
-    /// When it starts, seconds of the event.
-    fn start_s(&self) -> f32;
+/// What [`Scene::validate`] and the run need of an emitter's section struct: its times and
+/// its own rules. Every kind implements it; the defaults suit a kind that emits from the
+/// start of each event to its end and whose builder checks everything itself
+/// (`impl EmitterRules for SprinklerSection {}`).
+pub trait EmitterRules: SectionValue {
+    /// When it starts, seconds of the event. Default `0`.
+    fn start_s(&self) -> f32 {
+        0.0
+    }
     /// When it stops, seconds; `None` = at the end of the run (a block emits once, at its
-    /// start).
-    fn stop_s(&self) -> Option<f32>;
+    /// start). Default `None`.
+    fn stop_s(&self) -> Option<f32> {
+        None
+    }
     /// The stop that must come after the start (none for a block: it emits once).
     fn timed_stop_s(&self) -> Option<f32> {
         self.stop_s()
     }
+    /// Whether it emits once, at its start, rather than over a time (a block). Default
+    /// `false`.
+    fn emits_once(&self) -> bool {
+        false
+    }
     /// Adds the broken rules of the section at `at` (`emitters.3`) of `scene` to `c`.
-    fn check(&self, scene: &Scene, at: &str, c: &mut Checker);
+    /// Default: none.
+    fn check(&self, scene: &Scene, at: &str, c: &mut Checker) {
+        let _ = (scene, at, c);
+    }
 }
 
 /// The times of a section with `start_s` and `stop_s` fields.
@@ -178,6 +193,10 @@ impl EmitterRules for BlockSection {
         None
     }
 
+    fn emits_once(&self) -> bool {
+        true
+    }
+
     fn check(&self, scene: &Scene, at: &str, c: &mut Checker) {
         let f = |name: &str| format!("{at}.{name}");
         let d = &scene.domain;
@@ -220,32 +239,6 @@ impl EmitterRules for BlockSection {
                 );
             }
         }
-    }
-}
-
-/// A plugin section only names its kind here: its registered kind checks the rest when the
-/// app is built.
-impl EmitterRules for PluginSection {
-    fn start_s(&self) -> f32 {
-        0.0
-    }
-
-    fn stop_s(&self) -> Option<f32> {
-        None
-    }
-
-    fn check(&self, _: &Scene, at: &str, c: &mut Checker) {
-        check_plugin_kind(c, &format!("{at}.kind"), self);
-    }
-}
-
-/// A plugin section names its kind.
-pub(super) fn check_plugin_kind(c: &mut Checker, field: &str, p: &PluginSection) {
-    if p.kind.trim().is_empty() {
-        c.fail(
-            field,
-            "names no kind: expected the name a plugin registers, e.g. `kind: \"sprinkler\"`",
-        );
     }
 }
 
