@@ -114,6 +114,21 @@ impl Bricks {
         Some((self.table[t] as usize * BRICK_VOXELS + local(v), added))
     }
 
+    /// Bricks along x, y and z.
+    pub fn grid(&self) -> UVec3 {
+        self.grid
+    }
+
+    /// The storage slot (in bricks) of brick `b` (in bricks), if it is allocated.
+    #[inline]
+    pub fn brick_slot(&self, b: UVec3) -> Option<usize> {
+        if b.cmpge(self.grid).any() {
+            return None;
+        }
+        let s = self.table[self.table_index(b)];
+        (s != NONE).then_some(s as usize)
+    }
+
     /// The voxel at storage index `slot`.
     pub fn voxel(&self, slot: usize) -> UVec3 {
         let (b, l) = (slot / BRICK_VOXELS, (slot % BRICK_VOXELS) as u32);
@@ -123,7 +138,7 @@ impl Bricks {
 
 /// A voxel's index inside its brick (x fastest).
 #[inline]
-fn local(v: UVec3) -> usize {
+pub(crate) fn local(v: UVec3) -> usize {
     let l = v % BRICK;
     (l.x + BRICK * (l.y + BRICK * l.z)) as usize
 }

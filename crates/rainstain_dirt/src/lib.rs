@@ -58,6 +58,7 @@ mod cells;
 mod contact;
 mod contact_footprints;
 mod contact_tiles;
+mod deposit_stream;
 mod evaporation;
 mod footprint;
 mod kinds;
@@ -78,6 +79,7 @@ pub use contact::{
 };
 pub use contact_footprints::{ContactFootprints, resolve_contact_footprints};
 pub use contact_tiles::{ContactTiles, DirtExchange, TILE_VOXELS, group_contact_tiles};
+pub use deposit_stream::DepositStream;
 pub use evaporation::{DRYING_FOOTPRINT_SPACINGS, Evaporation, evaporate_resting};
 pub use footprint::{Footprint, VoxelFootprint};
 pub use kinds::{DirtKind, DirtKinds, INSOLUBLE, MAX_DIRT_KINDS, SOLUBLE};

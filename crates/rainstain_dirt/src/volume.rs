@@ -40,7 +40,7 @@ pub struct DirtVolume {
     pub voxel_size_m: f32,
     /// Voxels along x, y and z.
     pub dims: UVec3,
-    bricks: Bricks,
+    pub(crate) bricks: Bricks,
     pub(crate) channels: Vec<DirtChannel>,
     /// Each brick's sums, for the ledger's recount (a cache: not part of the store's value).
     pub(crate) sums: BrickSums,
@@ -247,7 +247,7 @@ impl DirtVolume {
     }
 
     /// The eight voxels around `p` (clamped to the grid) and their trilinear weights.
-    fn corners(&self, p: Vec3) -> [(UVec3, f64); 8] {
+    pub(crate) fn corners(&self, p: Vec3) -> [(UVec3, f64); 8] {
         let g = (p - self.origin) / self.voxel_size_m - 0.5;
         let max = (self.dims.as_vec3() - 1.0).max(Vec3::ZERO);
         let g = g.clamp(Vec3::ZERO, max);
@@ -469,9 +469,9 @@ impl DirtVolume {
         let a = self.ensure_channel(AREA_CHANNEL);
         self.channels[a].amount_kg.fill(0.0);
         self.sums.mark_all(a);
-        let mut total = 0.0;
-        surface.for_each_sample(|s| total += self.deposit_at(a, s.point, s.area_m2));
-        total
+        self.deposit_stream(a, &|f: &mut dyn FnMut(Vec3, f64)| {
+            surface.for_each_sample(|s| f(s.point, s.area_m2));
+        })
     }
 
     /// Surface density of `channel` at the surface point `point`, kg/m²: the stencil's dirt

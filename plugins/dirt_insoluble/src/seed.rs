@@ -1,6 +1,7 @@
 //! The initial dust: by face orientation, distributed into the volume mass-exactly.
 
 use bevy_ecs::prelude::*;
+use glam::Vec3;
 use rainstain_dirt::{
     DirtKinds, DirtLedger, DirtVolume, ExposedSurface, ExposedSurfaces, INSOLUBLE, surface_point,
 };
@@ -35,14 +36,15 @@ pub fn seed_from_surface(
     surface: &ExposedSurface,
     params: &InsolubleParams,
 ) -> f64 {
-    let mut total = 0.0;
-    surface.for_each_sample(|s| {
-        let kg = params.density_kg_m2(s.normal) * s.area_m2;
-        if kg > 0.0 && kg.is_finite() {
-            total += volume.deposit_at(channel, s.point, kg);
-        }
-    });
-    total
+    // The same bytes as depositing the samples one by one, on every thread.
+    volume.deposit_stream(channel, &|f: &mut dyn FnMut(Vec3, f64)| {
+        surface.for_each_sample(|s| {
+            let kg = params.density_kg_m2(s.normal) * s.area_m2;
+            if kg > 0.0 && kg.is_finite() {
+                f(s.point, kg);
+            }
+        });
+    })
 }
 
 /// Seeds a volume whose wall has no mesh (a plane): every voxel whose centre is within half a
