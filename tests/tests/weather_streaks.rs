@@ -32,6 +32,21 @@
 //! and on the wall below; a second more without rain did not drain them), so each dry spell
 //! prints a dark line under the sill and isolated drops, which the residual's
 //! autocorrelation then measures.
+//!
+//! 2026-12-25 afternoon, seeds 7 (shipped), 1, 2, 3, 4 (`RAINSTAIN_SET="seed=N"`, one run
+//! each, 18 s a run): what collapses the figure after the second event is the tide line in
+//! the window's top 4-5 mm, where the water hanging in the corner under the sill dries (the
+//! window's 99.5th-percentile samples all lie in its top two rows, up to 30 times the window's
+//! mean after three events). The test also prints the window less that band (from 1.5
+//! spacings below the sill, the corner water's drying reach): there the figure after one, two
+//! and three events is 14.6 / 16.5 / 19.7, 19.5 / 25.7 / 25.5, 18.4 / 21.2 / 22.2,
+//! 21.4 / 17.3 / 14.1 and 16.6 / 11.0 / 18.2 (at least 11 after every event; on the full
+//! window 0.5-12.7), so the streaks themselves last. But there the events' changes are not
+//! correlated (1-2 from -0.18 to 0.19, 1+2 against 3 from -0.17 to 0.12): the pattern the
+//! full window's events share is the tide line itself, which forms in the same corner every
+//! time. Under this straight sill the streaks form in new places each event, as said above.
+//! Longer drain time (`duration_s=4.0`, rain still stopping at 2 s) and a drying footprint of
+//! four spacings changed neither (the sill keeps feeding drops for seconds after the rain).
 
 use rainstain::dirt::{DirtLedger, DirtVolume, FaceWindow, INSOLUBLE, StreakFigure};
 use rainstain::run::object_volumes;
@@ -109,17 +124,54 @@ fn streaks_under_a_sill_add_up_over_rain_events() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/sill_wall.ron");
     let mut scene = Scene::from_path(path).expect("sill_wall.ron parses");
     scene.weather.events = 3;
+    // For experiments only (the assertions are about the scene as shipped): `RAINSTAIN_SET`,
+    // `;`-separated `--set` specs applied on top.
+    for spec in std::env::var("RAINSTAIN_SET")
+        .unwrap_or_default()
+        .split(';')
+    {
+        if !spec.trim().is_empty() {
+            scene
+                .apply_override(spec.trim())
+                .expect("RAINSTAIN_SET is a valid --set");
+        }
+    }
     let meshes = rainstain::scene_build::object_meshes(&scene).unwrap();
     let window = sill_windows(&scene, &meshes)[0].window;
+    // A diagnostic, not asserted: the same window less the band where the water hanging in
+    // the corner under the sill dries (its centre half a spacing below the sill, its load
+    // spread DRYING_FOOTPRINT_SPACINGS wide: 1.5 spacings in all, against the window's one).
+    let tide_m = 0.5 * scene.sph.spacing_m;
+    let mut below_tide = window;
+    below_tide.top_left += window.down * tide_m;
+    below_tide.height_m -= tide_m;
     // The wall below the sill at the start and at each event's end (before its water dries).
-    let states: Vec<(StreakFigure, Vec<f64>)> = states_at_event_ends(&scene, |world| {
+    type State = (StreakFigure, Vec<f64>);
+    let both: Vec<(State, State)> = states_at_event_ends(&scene, |world| {
         let v = volume_of(world, "wall");
-        (figure(&v, &window), residual(&v, &window))
+        (
+            (figure(&v, &window), residual(&v, &window)),
+            (figure(&v, &below_tide), residual(&v, &below_tide)),
+        )
     });
+    let (states, lower): (Vec<State>, Vec<State>) = both.into_iter().unzip();
     assert_eq!(states.len(), 4, "the start and three event ends");
-    for (k, (f, _)) in states.iter().enumerate().skip(1) {
-        println!("after {k} event(s): {f}");
+    for (k, ((f, _), (g, _))) in states.iter().zip(&lower).enumerate().skip(1) {
+        println!("after {k} event(s): {f}; below the tide line: {g}");
     }
+    let lower_change: Vec<Vec<f64>> = (1..4).map(|k| diff(&lower[k].1, &lower[k - 1].1)).collect();
+    let lower_sum: Vec<f64> = lower_change[0]
+        .iter()
+        .zip(&lower_change[1])
+        .map(|(a, b)| a + b)
+        .collect();
+    println!(
+        "below the tide line, pattern correlation between events: 1-2 {:.3}, 2-3 {:.3}; \
+         events 1+2 against 3: {:.3}",
+        correlation(&lower_change[0], &lower_change[1]),
+        correlation(&lower_change[1], &lower_change[2]),
+        correlation(&lower_sum, &lower_change[2])
+    );
     // What each event did to the wall below the sill, as a residual pattern.
     let change: Vec<Vec<f64>> = (1..4)
         .map(|k| diff(&states[k].1, &states[k - 1].1))
