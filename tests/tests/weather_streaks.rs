@@ -47,6 +47,11 @@
 //! time. Under this straight sill the streaks form in new places each event, as said above.
 //! Longer drain time (`duration_s=4.0`, rain still stopping at 2 s) and a drying footprint of
 //! four spacings changed neither (the sill keeps feeding drops for seconds after the rain).
+//! The patterns themselves do persist: below the line the state after one event correlates
+//! 0.57-0.74 with the state after two and 0.31-0.57 with the state after three (seeds 7, 1,
+//! 2). A sill tilted sideways by 3° or 6° (`objects.1.transform.rotation_deg=[10,0,6]`), to
+//! give its water a low end, changed none of this (changes -0.16 to 0.24; states 0.30-0.69):
+//! so a fixed run-off point alone did not make the events' changes correlate either.
 
 use rainstain::dirt::{DirtLedger, DirtVolume, FaceWindow, INSOLUBLE, StreakFigure};
 use rainstain::run::object_volumes;
@@ -171,6 +176,11 @@ fn streaks_under_a_sill_add_up_over_rain_events() {
         correlation(&lower_change[0], &lower_change[1]),
         correlation(&lower_change[1], &lower_change[2]),
         correlation(&lower_sum, &lower_change[2])
+    );
+    println!(
+        "below the tide line, pattern after 1 against after 2 and 3 events: {:.3}, {:.3}",
+        correlation(&lower[1].1, &lower[2].1),
+        correlation(&lower[1].1, &lower[3].1)
     );
     // What each event did to the wall below the sill, as a residual pattern.
     let change: Vec<Vec<f64>> = (1..4)
