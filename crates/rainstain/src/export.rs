@@ -114,7 +114,7 @@ fn uvs_for_bake(
     ))
 }
 
-/// `s` on the UVs it is baked with ([`uvs_for_bake`]: its own, or automatic ones when it has
+/// `s` on the UVs it is baked with (`uvs_for_bake`: its own, or automatic ones when it has
 /// none or they overlap), baked at `texture_px`² texels and coloured with `palette`.
 pub fn paint_surface(
     s: &DirtySurface,
