@@ -16,7 +16,8 @@ use rainstain_sph::SphParams;
 use crate::registry::{EmitterContext, Registry};
 
 impl Registry {
-    /// The built-in kinds, one line each: the four emitters and the two dirt models. A scene
+    /// The built-in kinds, one line each: the four emitters, the two dirt models and the two
+    /// boundary methods. A scene
     /// names each by its kind name (`Rain(...)`, `Insoluble(...)`), as it names a plugin's.
     pub fn standard() -> Self {
         Self::default()
@@ -26,7 +27,25 @@ impl Registry {
             .emitter::<BlockSection, BlockEmitter>("Block", block)
             .dirt_model::<InsolubleDirt>("Insoluble", add_insoluble)
             .dirt_model::<SolubleDirt>("Soluble", add_soluble)
+            .boundary_method("WallWeights", add_wall_weights)
+            .boundary_method("BoundaryParticles", add_boundary_particles)
     }
+}
+
+/// The walls with Harada's wall weight functions (the paper's method, the default).
+pub fn add_wall_weights(app: &mut App) {
+    app.add_plugins(rainstain_wall::WallPlugin);
+}
+
+/// The walls with sampled boundary particles in place of the wall weights.
+pub fn add_boundary_particles(app: &mut App) {
+    use bevy_app::PluginGroup;
+    app.add_plugins(
+        rainstain_wall::WallPlugin
+            .build()
+            .disable::<rainstain_wall::WallWeightsPlugin>(),
+    );
+    app.add_plugins(rainstain_boundary_particles::BoundaryParticlesPlugin);
 }
 
 /// Start and stop of an emitter's section, seconds of the event, as seconds of the run.

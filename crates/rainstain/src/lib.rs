@@ -41,8 +41,12 @@
 //!   `plugins/dirt_insoluble`, `plugins/dirt_soluble`, registered in [`kinds`]).
 //! * **A boundary method**: a plugin that adds the wall's density in `DensitySet::Boundary` and
 //!   its forces in `ForceSet::Boundary`, used in place of `rainstain_wall::WallWeightsPlugin`
-//!   (the collision stays `WallCollisionPlugin`'s). Example: `plugins/boundary_particles`,
-//!   chosen by the scene field `wall.boundary` in `scene_build::build_app_with`.
+//!   (the collision stays `WallCollisionPlugin`'s). Register it with one line,
+//!   `Registry::boundary_method("MyWalls", add_my_walls)` (a function that adds its plugins;
+//!   the built-in `WallWeights` and `BoundaryParticles` are registered so in [`kinds`], their
+//!   functions public for a registry started from nothing), and a scene read with that
+//!   registry chooses it as `wall: (boundary: MyWalls)`. Example: `plugins/boundary_particles`
+//!   (`kinds::add_boundary_particles`).
 //! * **An output format**: a writer in `rainstain_output` (atomic writes through
 //!   `write_atomically`), called from `export::write_outputs` for the end outputs, or from
 //!   [`run::OutputPlan`] for outputs written during the run, with its switch in the scene's

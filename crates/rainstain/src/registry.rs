@@ -89,12 +89,16 @@ pub struct SavedKind {
     restore: Arc<RestoreFn>,
 }
 
+/// A function that adds a kind's plugins to an app.
+type AddPlugins = fn(&mut App);
+
 /// Every kind a scene, `--set` and a checkpoint can reach (see the module docs).
 #[derive(Resource, Clone)]
 pub struct Registry {
     scene_kinds: SceneKinds,
     emitters: Vec<EmitterKind>,
     dirt_models: Vec<DirtModelKind>,
+    boundary_methods: Vec<(&'static str, AddPlugins)>,
     saved: Vec<SavedKind>,
 }
 
@@ -105,6 +109,7 @@ impl Default for Registry {
             scene_kinds: SceneKinds::none(),
             emitters: Vec::new(),
             dirt_models: Vec::new(),
+            boundary_methods: Vec::new(),
             saved: Vec::new(),
         }
     }
@@ -190,6 +195,39 @@ impl Registry {
             }),
         });
         self
+    }
+
+    /// Registers boundary method `name`: a scene's `wall: (boundary: name)` selects it, and
+    /// `add` adds its plugins in the walls' place (in `RainstainPlugins`' order: after the
+    /// emitters, before the dirt core). A method adds the wall's density in
+    /// `DensitySet::Boundary` and its forces in `ForceSet::Boundary`; the built-in ones are
+    /// registered in [`kinds`](crate::kinds). The same name again replaces the method.
+    pub fn boundary_method(mut self, name: &'static str, add: fn(&mut App)) -> Self {
+        self.scene_kinds = self.scene_kinds.boundary_method(name);
+        self.boundary_methods.retain(|(n, _)| *n != name);
+        self.boundary_methods.push((name, add));
+        self
+    }
+
+    /// The registered boundary methods' names, in registration order.
+    pub fn boundary_method_names(&self) -> Vec<&'static str> {
+        self.boundary_methods.iter().map(|(n, _)| *n).collect()
+    }
+
+    /// Adds the plugins of boundary method `name`, or an error listing the registered ones.
+    pub fn add_boundary_method(&self, app: &mut App, name: &str) -> Result<(), String> {
+        let (_, add) = self
+            .boundary_methods
+            .iter()
+            .find(|(n, _)| *n == name)
+            .ok_or_else(|| {
+                format!(
+                    "no boundary method `{name}` ({})",
+                    Self::names(self.boundary_methods.iter().map(|(n, _)| *n))
+                )
+            })?;
+        add(app);
+        Ok(())
     }
 
     /// The table of section kinds scenes are read with: every kind registered here.

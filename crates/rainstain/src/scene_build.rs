@@ -3,19 +3,19 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use bevy_app::{App, PluginGroup};
+use bevy_app::App;
 use glam::{Affine3A, Vec2, Vec3};
 use rainstain_dirt::{DirtPlugin, DirtVolumeSettings, Evaporation};
 use rainstain_mesh::{
     BoxSdf, FacadeParams, LoadSettings, MeshTransform, TriMesh, box_mesh, facade, ground_slab,
     incline, load_obj, uv_sphere,
 };
-use rainstain_scene::{BoundaryMethod, DfsphSection, Eos, PressureSolver, Scene, Shape, TimeStep};
+use rainstain_scene::{DfsphSection, Eos, PressureSolver, Scene, Shape, TimeStep};
 use rainstain_sph::{
     DomainBox, EquationOfState, ParticleLimit, SphParams, SphPlugin, TimeStepMode,
 };
 use rainstain_wall::contacts::SharedSdf;
-use rainstain_wall::{Wall, WallParams, WallPlugin, WallWeightsPlugin};
+use rainstain_wall::{Wall, WallParams};
 
 pub use crate::build_error::BuildError;
 pub use crate::scene_emitters::{event_seed, spawn_event_emitters};
@@ -250,19 +250,13 @@ fn check_inside_domain(meshes: &[TriMesh], domain: &DomainBox) -> Result<(), Bui
 fn add_plugins(app: &mut App, scene: &Scene, registry: &Registry) -> Result<(), BuildError> {
     app.add_plugins(SphPlugin);
     registry.add_emitter_plugins(app);
-    let particles = scene.wall.boundary == BoundaryMethod::BoundaryParticles;
-    if particles {
-        app.add_plugins(WallPlugin.build().disable::<WallWeightsPlugin>());
-    } else {
-        app.add_plugins(WallPlugin);
-    }
+    registry
+        .add_boundary_method(app, scene.wall.boundary.name())
+        .map_err(|message| field_err("wall.boundary", message))?;
     app.add_plugins(DirtPlugin);
     registry
         .add_dirt_models(app, &scene.dirt)
         .map_err(|(field, message)| field_err(field, message))?;
-    if particles {
-        app.add_plugins(rainstain_boundary_particles::BoundaryParticlesPlugin);
-    }
     if let rainstain_scene::SurfaceTension::Akinci { .. } = scene.sph.surface_tension {
         app.add_plugins(rainstain_surface_tension::SurfaceTensionPlugin);
     }

@@ -85,10 +85,12 @@ fn a_kind_builds_from_its_section() {
 fn a_kind_the_registry_cannot_build_names_the_section() {
     // Read with the built-in table, built with a registry that lacks `Point`'s builder.
     let scene = scene_with("Point(position: [0, 1, 0.5])");
-    let rain_only = Registry::default().emitter::<rainstain::scene::RainSection, _>(
-        "Rain",
-        |_, _| -> Result<rainstain::emit::RainEmitter, String> { Err("unused".into()) },
-    );
+    let rain_only = Registry::default()
+        .boundary_method("WallWeights", rainstain::kinds::add_wall_weights)
+        .emitter::<rainstain::scene::RainSection, _>(
+            "Rain",
+            |_, _| -> Result<rainstain::emit::RainEmitter, String> { Err("unused".into()) },
+        );
     let Err(BuildError::Field { field, message }) = build_app_with(&scene, &rain_only) else {
         panic!("a kind without a builder builds");
     };
@@ -167,5 +169,53 @@ fn every_entry_that_describe_prints_builds_as_a_scene_entry() {
         let scene = Scene::from_str(&format!("(duration_s: 0.5, dirt: [{d}])"), "kinds.ron")
             .unwrap_or_else(|err| panic!("{d}: {err}"));
         let _app = build_app(&scene).unwrap_or_else(|err| panic!("{d}: {err}"));
+    }
+}
+
+/// Marks an app built with the test's own boundary method.
+#[derive(Resource)]
+struct GhostWalls;
+
+/// A boundary method of the test's own: the built-in walls, plus its mark.
+fn add_ghost_walls(app: &mut bevy_app::App) {
+    app.add_plugins(rainstain::wall::WallPlugin);
+    app.insert_resource(GhostWalls);
+}
+
+#[test]
+fn a_boundary_method_is_registered_in_one_line_and_chosen_by_name() {
+    let registry = Registry::standard().boundary_method("Ghost", add_ghost_walls);
+    assert_eq!(
+        registry.boundary_method_names(),
+        ["WallWeights", "BoundaryParticles", "Ghost"]
+    );
+    assert_eq!(
+        Registry::standard().scene_kinds().boundary_method_names(),
+        SceneKinds::built_in().boundary_method_names()
+    );
+    let text = "(duration_s: 0.01, wall: (boundary: Ghost))";
+    let scene = registry
+        .parse_scene(text, "ghost.ron")
+        .expect("the registry's method");
+    let app = build_app_with(&scene, &registry).expect("builds");
+    assert!(app.world().contains_resource::<GhostWalls>());
+    // The built-in methods still build; the standard registry does not know the test's.
+    let particles = Scene::from_str("(wall: (boundary: BoundaryParticles))", "b.ron").unwrap();
+    let app = build_app(&particles).expect("builds");
+    assert!(!app.world().contains_resource::<GhostWalls>());
+    let err = Scene::from_str(text, "ghost.ron").unwrap_err().to_string();
+    assert!(err.contains("unknown boundary method `Ghost`"), "{err}");
+    // A scene built in code naming a method its registry lacks names the field.
+    let mut odd = Scene::default_scene();
+    odd.wall.boundary = rainstain::scene::BoundaryMethod::named("Ghost");
+    match build_app(&odd) {
+        Err(e) => {
+            let e = e.to_string();
+            assert!(
+                e.contains("wall.boundary") && e.contains("no boundary method `Ghost`"),
+                "{e}"
+            );
+        }
+        Ok(_) => panic!("the standard registry has no `Ghost`"),
     }
 }

@@ -126,6 +126,8 @@ fn add<R: ?Sized + KindList>(list: &mut Arc<Vec<KindEntry<R>>>, entry: KindEntry
 pub struct SceneKinds {
     emitters: Arc<Vec<KindEntry<dyn EmitterRules>>>,
     dirt: Arc<Vec<KindEntry<dyn DirtRules>>>,
+    /// The boundary methods `wall.boundary` can name (they have no fields).
+    boundary: Arc<Vec<&'static str>>,
 }
 
 static BUILT_IN: LazyLock<SceneKinds> = LazyLock::new(|| {
@@ -136,6 +138,8 @@ static BUILT_IN: LazyLock<SceneKinds> = LazyLock::new(|| {
         .emitter::<BlockSection>("Block")
         .dirt_model::<InsolubleDirt>("Insoluble")
         .dirt_model::<SolubleDirt>("Soluble")
+        .boundary_method("WallWeights")
+        .boundary_method("BoundaryParticles")
 });
 
 impl SceneKinds {
@@ -150,6 +154,7 @@ impl SceneKinds {
         SceneKinds {
             emitters: Arc::new(Vec::new()),
             dirt: Arc::new(Vec::new()),
+            boundary: Arc::new(Vec::new()),
         }
     }
 
@@ -171,6 +176,25 @@ impl SceneKinds {
     {
         add(&mut self.dirt, KindEntry::of::<S>(name));
         self
+    }
+
+    /// Adds boundary method `name` (what `wall.boundary` names; a method has no fields). The
+    /// same name again is a no-op.
+    pub fn boundary_method(mut self, name: &'static str) -> SceneKinds {
+        if !self.boundary.contains(&name) {
+            Arc::make_mut(&mut self.boundary).push(name);
+        }
+        self
+    }
+
+    /// The boundary methods' names, in registration order.
+    pub fn boundary_method_names(&self) -> Vec<&'static str> {
+        self.boundary.to_vec()
+    }
+
+    /// The registered boundary method called `name`.
+    pub(crate) fn find_boundary_method(&self, name: &str) -> Option<&'static str> {
+        self.boundary.iter().copied().find(|&m| m == name)
     }
 
     /// The emitter kinds, in registration order.
@@ -242,7 +266,9 @@ impl PartialEq for SceneKinds {
                     .zip(b)
                     .all(|(x, y)| x.name == y.name && x.type_id == y.type_id)
         }
-        same(&self.emitters, &other.emitters) && same(&self.dirt, &other.dirt)
+        same(&self.emitters, &other.emitters)
+            && same(&self.dirt, &other.dirt)
+            && self.boundary == other.boundary
     }
 }
 
@@ -251,6 +277,7 @@ impl fmt::Debug for SceneKinds {
         f.debug_struct("SceneKinds")
             .field("emitters", &self.emitter_names())
             .field("dirt", &self.dirt_model_names())
+            .field("boundary", &self.boundary)
             .finish()
     }
 }

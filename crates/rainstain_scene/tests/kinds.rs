@@ -261,3 +261,41 @@ struct Lichen2 {
 }
 
 impl EmitterRules for Lichen2 {}
+
+#[test]
+fn boundary_methods_are_named_from_the_table() {
+    use rainstain_scene::BoundaryMethod;
+    let scene = Scene::from_str("(wall: (boundary: BoundaryParticles))", "b.ron").unwrap();
+    assert_eq!(scene.wall.boundary, BoundaryMethod::BOUNDARY_PARTICLES);
+    assert!(
+        scene
+            .to_ron_string()
+            .contains("boundary: BoundaryParticles")
+    );
+    assert_eq!(Scene::default().wall.boundary.name(), "WallWeights");
+
+    let text = "(\n    wall: (boundary: Ghost),\n)";
+    let err = Scene::from_str(text, "b.ron").unwrap_err().to_string();
+    assert!(err.starts_with("b.ron:2:"), "the line: {err}");
+    assert!(
+        err.contains("unknown boundary method `Ghost`")
+            && err.contains("WallWeights, BoundaryParticles"),
+        "{err}"
+    );
+
+    let with_ghost = kinds().boundary_method("Ghost");
+    let mut scene = Scene::from_str_with(text, "b.ron", &with_ghost).expect("a registered method");
+    assert_eq!(scene.wall.boundary.name(), "Ghost");
+    scene
+        .apply(&Override::parse("wall.boundary=WallWeights").unwrap())
+        .expect("--set names a method");
+    assert_eq!(scene.wall.boundary, BoundaryMethod::WALL_WEIGHTS);
+    scene
+        .apply(&Override::parse("wall.boundary=Ghost").unwrap())
+        .expect("the scene keeps its table");
+    assert!(
+        scene
+            .apply(&Override::parse("wall.boundary=Phantom").unwrap())
+            .is_err()
+    );
+}

@@ -53,12 +53,73 @@ impl Default for WallSection {
     }
 }
 
-/// How walls act on the fluid.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-pub enum BoundaryMethod {
-    /// Harada et al. 2007 wall weight functions: tables of the distance to the wall (the paper).
-    #[default]
-    WallWeights,
-    /// Sampled boundary particles on the object surface (for comparison).
-    BoundaryParticles,
+/// How walls act on the fluid: the name of a boundary method. Built in: `WallWeights` (Harada
+/// et al. 2007 wall weight functions, tables of the distance to the wall: the paper's, the
+/// default) and `BoundaryParticles` (sampled boundary particles on the object surface, for
+/// comparison). A plugin's method is named the same way in a scene read with the table of the
+/// app that registers it (`rainstain::Registry::boundary_method`); another name is an error at
+/// its line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct BoundaryMethod(&'static str);
+
+impl BoundaryMethod {
+    /// Harada et al. 2007 wall weight functions (the default).
+    pub const WALL_WEIGHTS: BoundaryMethod = BoundaryMethod("WallWeights");
+    /// Sampled boundary particles on the object surface.
+    pub const BOUNDARY_PARTICLES: BoundaryMethod = BoundaryMethod("BoundaryParticles");
+
+    /// The method called `name` (for code that builds scenes; a scene file's name is checked
+    /// against its table when it is read).
+    pub const fn named(name: &'static str) -> BoundaryMethod {
+        BoundaryMethod(name)
+    }
+
+    /// The method's name, as scenes write it.
+    pub fn name(&self) -> &'static str {
+        self.0
+    }
+}
+
+impl Default for BoundaryMethod {
+    fn default() -> Self {
+        Self::WALL_WEIGHTS
+    }
+}
+
+impl Serialize for BoundaryMethod {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_unit_variant("BoundaryMethod", 0, self.0)
+    }
+}
+
+impl<'de> Deserialize<'de> for BoundaryMethod {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Named;
+        impl<'de> serde::de::Visitor<'de> for Named {
+            type Value = BoundaryMethod;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a boundary method's name, such as `WallWeights`")
+            }
+            fn visit_enum<A: serde::de::EnumAccess<'de>>(
+                self,
+                data: A,
+            ) -> Result<Self::Value, A::Error> {
+                use serde::de::{Error, VariantAccess};
+                let (crate::serde_util::VariantName(name), variant) = data.variant()?;
+                variant.unit_variant()?;
+                let kinds = crate::kinds::current_kinds();
+                kinds
+                    .find_boundary_method(&name)
+                    .map(BoundaryMethod)
+                    .ok_or_else(|| {
+                        A::Error::custom(format!(
+                            "unknown boundary method `{name}`: the methods are {}; a plugin's \
+                             method is known to the app that registers it (`rainstain::Registry`)",
+                            kinds.boundary_method_names().join(", ")
+                        ))
+                    })
+            }
+        }
+        d.deserialize_enum("BoundaryMethod", &[], Named)
+    }
 }
