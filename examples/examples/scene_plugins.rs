@@ -1,4 +1,5 @@
-//! A scene file naming kinds a plugin registers: the sprinkler and the moss model.
+//! A scene file naming kinds a plugin registers: the sprinkler, the moss model and the CSV
+//! output format.
 //!
 //! `cargo run --release -p rainstain_examples --example scene_plugins -- [SCENE] [--out DIR] [--set path=value]...`
 //! (default scene: `examples/scenes/moss_sprinkler.ron`, default output folder:
@@ -34,6 +35,12 @@ fn main() {
     for kind in registry.dirt_model_kinds() {
         println!(
             "dirt model kind `{}`, defaults {}",
+            kind.name, kind.defaults_ron
+        );
+    }
+    for kind in registry.output_format_kinds() {
+        println!(
+            "output format kind `{}`, defaults {}",
             kind.name, kind.defaults_ron
         );
     }

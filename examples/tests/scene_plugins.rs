@@ -109,7 +109,7 @@ fn unknown_kinds_are_errors_naming_the_file_and_line() {
     let err = Scene::from_path(SCENE_PATH).expect_err("the built-in table has no sprinkler");
     let text = err.to_string();
     assert!(
-        text.contains("moss_sprinkler.ron:15:9:") && text.contains("`Sprinkler`"),
+        text.contains("moss_sprinkler.ron:16:9:") && text.contains("`Sprinkler`"),
         "the file, the line and the kind: {text}"
     );
 }
@@ -206,18 +206,43 @@ fn every_registered_kind_documents_defaults_that_read_back() {
     // What `describe` prints for every kind reads back as a scene with the registry.
     let text = registry.describe();
     let (emitters, dirt) = text.split_once("dirt: [").unwrap();
+    let (dirt, rest) = dirt.split_once("outputs: (formats: [").unwrap();
+    let (formats, _boundary_methods) = rest.split_once("\n]),").unwrap();
     let scene = registry
         .parse_scene(
             &format!(
-                "(emitters: [{}], dirt: [{}])",
+                "(emitters: [{}], dirt: [{}], outputs: (formats: [{}]))",
                 &emitters["emitters: [".len()..]
                     .trim()
                     .trim_end_matches("],"),
-                dirt.trim().trim_end_matches("],")
+                dirt.trim().trim_end_matches("],"),
+                formats.trim()
             ),
             "described.ron",
         )
         .unwrap_or_else(|e| panic!("{e}\n{text}"));
     assert_eq!(scene.emitters.len(), registry.emitter_kinds().len());
     assert_eq!(scene.dirt.len(), registry.dirt_model_kinds().len());
+    assert_eq!(
+        scene.outputs.formats.len(),
+        registry.output_format_kinds().len()
+    );
+    assert!(!registry.output_format_kinds().is_empty());
+    // Every format's defaults pass its rules.
+    for kind in registry.output_format_kinds() {
+        let section = registry
+            .scene_kinds()
+            .output_format_defaults(kind.name)
+            .unwrap();
+        let mut scene = Scene::default();
+        scene.outputs.formats = vec![section];
+        let errors = scene.validate().err().unwrap_or_default();
+        assert!(
+            errors
+                .iter()
+                .all(|e| !e.field().is_some_and(|f| f.starts_with("outputs.formats"))),
+            "`{}` defaults break its rules: {errors:?}",
+            kind.name
+        );
+    }
 }

@@ -47,10 +47,22 @@
 //!   functions public for a registry started from nothing), and a scene read with that
 //!   registry chooses it as `wall: (boundary: MyWalls)`. Example: `plugins/boundary_particles`
 //!   (`kinds::add_boundary_particles`).
-//! * **An output format**: a writer in `rainstain_output` (atomic writes through
-//!   `write_atomically`), called from `export::write_outputs` for the end outputs, or from
-//!   [`run::OutputPlan`] for outputs written during the run, with its switch in the scene's
-//!   `outputs` section (`rainstain_scene::Outputs`, documented in `scenes/reference.ron`).
+//! * **An output format**: a writer in its own crate, `fn(&MySection, &OutputContext) ->
+//!   Result<Vec<PathBuf>, String>`, that writes its files from the run's end state
+//!   ([`output_format::OutputContext`]: the scene, the output folder, every object's dirty
+//!   surface, the palette, the world) through `rainstain_output::write_atomically`, and
+//!   returns their paths (listed in `stats.json`). One line in a [`Registry`],
+//!   `.output_format::<MySection>("MyFormat", MySection::write)` (`MySection` its serde
+//!   section implementing `rainstain_scene::OutputRules`), and a scene read with that
+//!   registry asks for it in `outputs: (formats: [MyFormat(...)])`; `--set
+//!   outputs.formats.0.field=...`, sweeps and resumed runs reach it. Example:
+//!   `examples/src/dirt_csv.rs` (per-vertex dirt as CSV), registered in
+//!   `examples/src/registry.rs`, asked for by `examples/scenes/moss_sprinkler.ron`, tested in
+//!   `examples/tests/output_format.rs`. The built-in outputs (renders, PLY, GLB, UV masks,
+//!   volumes, stats) are the `outputs` flags, written by `export::write_outputs` (end
+//!   outputs) and [`run::OutputPlan`] (time-lapse and particle frames during the run), their
+//!   encoders in `rainstain_output`; a new built-in one goes there, with its flag in
+//!   `rainstain_scene::Outputs` (documented in `scenes/reference.ron`).
 //!
 //! The run loop's pieces: [`run`] (the loop, stop conditions), `run::Cadences` (when
 //! checkpoints, time-lapse and particle frames are due), [`run::OutputPlan`] (what is written,
@@ -63,6 +75,7 @@ pub mod export;
 pub mod kinds;
 pub mod memory;
 pub mod object_dirt;
+pub mod output_format;
 mod plugins;
 pub mod registry;
 pub mod run;

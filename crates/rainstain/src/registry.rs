@@ -1,5 +1,6 @@
-//! One place per kind: the [`Registry`] says, for every emitter and dirt model a scene can
-//! name, how its section is read (parse, defaults), how it is built into the app, and, for every
+//! One place per kind: the [`Registry`] says, for every emitter, dirt model, boundary method
+//! and output format a scene can name, how its section is read (parse, defaults), how it is
+//! built into the app (or, for an output format, written at the end), and, for every
 //! component a checkpoint must keep (the emitters with their generators), how it is saved and
 //! restored.
 //!
@@ -7,8 +8,8 @@
 //! [`Registry::standard`] (`crate::kinds`, with their section-to-component functions). Every
 //! kind, built-in or not, is named in a scene by its own section, read by its section struct
 //! (the registry keeps the [`SceneKinds`] table scenes are read with), and checked by that
-//! struct's `EmitterRules` or `DirtRules`. A new kind is its own crate plus one registration
-//! line:
+//! struct's `EmitterRules`, `DirtRules` or `OutputRules`. A new kind is its own crate plus one
+//! registration line:
 //!
 //! ```ignore
 //! let registry = Registry::standard()
@@ -16,8 +17,10 @@
 //!     .dirt_model::<MossParams>("Moss", |app, params| {
 //!         app.insert_resource(params);
 //!         app.add_plugins(MossPlugin);
-//!     });
-//! // emitters: [Sprinkler(rate_drops_per_s: 800)], dirt: [Moss(growth_kg_per_s: 1e-6)]
+//!     })
+//!     .output_format::<DirtCsv>("DirtCsv", DirtCsv::write);
+//! // emitters: [Sprinkler(rate_drops_per_s: 800)], dirt: [Moss(growth_kg_per_s: 1e-6)],
+//! // outputs: (formats: [DirtCsv(decimals: 6)])
 //! let scene = registry.read_scene("moss_sprinkler.ron")?;
 //! let app = rainstain::scene_build::build_app_with(&scene, &registry)?;
 //! ```
@@ -34,8 +37,11 @@ use bevy_ecs::component::{Component, Mutable};
 use bevy_ecs::prelude::*;
 use rainstain_emit::{Emitter, EmitterEntity, add_emitter};
 use rainstain_scene::{
-    DirtModel, DirtRules, EmitterRules, EmitterSection, Scene, SceneError, SceneKinds,
+    DirtModel, DirtRules, EmitterRules, EmitterSection, OutputFormat, OutputRules, Scene,
+    SceneError, SceneKinds,
 };
+
+use crate::output_format::{OutputContext, OutputFormatKind};
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 
@@ -99,6 +105,7 @@ pub struct Registry {
     emitters: Vec<EmitterKind>,
     dirt_models: Vec<DirtModelKind>,
     boundary_methods: Vec<(&'static str, AddPlugins)>,
+    output_formats: Vec<OutputFormatKind>,
     saved: Vec<SavedKind>,
 }
 
@@ -110,6 +117,7 @@ impl Default for Registry {
             emitters: Vec::new(),
             dirt_models: Vec::new(),
             boundary_methods: Vec::new(),
+            output_formats: Vec::new(),
             saved: Vec::new(),
         }
     }
@@ -195,6 +203,57 @@ impl Registry {
             }),
         });
         self
+    }
+
+    /// Registers output format `name`: a scene's section of that kind in `outputs.formats` is
+    /// read as `S` and checked by its `OutputRules` (as for [`emitter`](Self::emitter)), and
+    /// at the end of a run `write` writes its files from the run's end state (see
+    /// [`OutputContext`]) and returns their paths, which `stats.json` lists; an `Err` stops
+    /// the run naming the section (`outputs.formats.0`).
+    pub fn output_format<S>(
+        mut self,
+        name: &'static str,
+        write: fn(&S, &OutputContext) -> Result<Vec<std::path::PathBuf>, String>,
+    ) -> Self
+    where
+        S: OutputRules + DeserializeOwned + Serialize + Default + Clone,
+    {
+        self.scene_kinds = self.scene_kinds.output_format::<S>(name);
+        self.output_formats.retain(|k| k.name != name);
+        self.output_formats.push(OutputFormatKind {
+            name,
+            defaults_ron: defaults_of::<S>(),
+            write: Arc::new(move |section, ctx| write(&section_as(name, section.get::<S>())?, ctx)),
+        });
+        self
+    }
+
+    /// The registered output format kinds.
+    pub fn output_format_kinds(&self) -> &[OutputFormatKind] {
+        &self.output_formats
+    }
+
+    /// The output format kind `name`, or an error listing the registered ones.
+    pub fn need_output_format(&self, name: &str) -> Result<&OutputFormatKind, String> {
+        self.output_formats
+            .iter()
+            .find(|k| k.name == name)
+            .ok_or_else(|| {
+                format!(
+                    "no output format kind `{name}` ({})",
+                    Self::names(self.output_formats.iter().map(|k| k.name))
+                )
+            })
+    }
+
+    /// Checks that every format of `sections` (a scene's `outputs.formats`) is registered;
+    /// the error names the section's field.
+    pub fn check_output_formats(&self, sections: &[OutputFormat]) -> Result<(), (String, String)> {
+        for (i, f) in sections.iter().enumerate() {
+            self.need_output_format(f.kind())
+                .map_err(|e| (format!("outputs.formats.{i}"), e))?;
+        }
+        Ok(())
     }
 
     /// Registers boundary method `name`: a scene's `wall: (boundary: name)` selects it, and
@@ -302,7 +361,8 @@ impl Registry {
     }
 
     /// Every registered kind with its defaults, as the scene entries that reach it
-    /// (`Rain(...)`, `Sprinkler(...)`), under `emitters:` and `dirt:`. The reference for the
+    /// (`Rain(...)`, `Sprinkler(...)`), under `emitters:`, `dirt:` and `outputs: (formats:`,
+    /// and the boundary methods' names in a last comment line. The reference for the
     /// kinds `scenes/reference.ron` cannot know (an embedding app's own); `rainstain kinds`
     /// prints it for the standard registry.
     pub fn describe(&self) -> String {
@@ -314,7 +374,15 @@ impl Registry {
         for k in &self.dirt_models {
             out += &format!("    {}{},\n", k.name, k.defaults_ron);
         }
-        out + "],\n"
+        out += "],\noutputs: (formats: [\n";
+        for k in &self.output_formats {
+            out += &format!("    {}{},\n", k.name, k.defaults_ron);
+        }
+        out += "]),\n";
+        out + &format!(
+            "// wall: (boundary: NAME), NAME one of: {}\n",
+            self.boundary_method_names().join(", ")
+        )
     }
 
     /// The kinds a checkpoint saves, in the order it saves and restores them.

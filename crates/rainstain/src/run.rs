@@ -70,6 +70,16 @@ pub enum RunError {
     /// An output could not be written.
     #[error("{0}")]
     Output(#[from] rainstain_output::OutputError),
+    /// A registered output format's writer failed.
+    #[error("{field} (`{kind}`): {message}")]
+    Format {
+        /// The section, as a `--set` path (`outputs.formats.0`).
+        field: String,
+        /// The format's kind name.
+        kind: String,
+        /// What went wrong, as the writer says it.
+        message: String,
+    },
     /// A checkpoint could not be written or read (it names the file).
     #[error(transparent)]
     Checkpoint(#[from] CheckpointError),
@@ -360,7 +370,7 @@ fn finish(
         let now = world.resource::<SimClock>().time_s;
         plan.write_timelapse_frame(world, now)?;
     }
-    stats.files = plan.write_end(end)?;
+    stats.files = plan.write_end(world, end)?;
     stats.files.push("stats.json".into());
     if write {
         write_stats(&plan.dir, &stats)?;

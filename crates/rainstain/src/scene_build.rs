@@ -159,6 +159,10 @@ pub fn build_app(scene: &Scene) -> Result<App, BuildError> {
 /// (as a resource) for its checkpoints.
 pub fn build_app_with(scene: &Scene, registry: &Registry) -> Result<App, BuildError> {
     let (params, wall_params) = checked_params(scene)?;
+    // Before the meshes and SDFs: a format no writer is registered for would fail at the end.
+    registry
+        .check_output_formats(&scene.outputs.formats)
+        .map_err(|(field, message)| field_err(field, message))?;
     if let Some(w) = crate::weather::drain_warning(scene) {
         eprintln!("warning: {w}");
     }

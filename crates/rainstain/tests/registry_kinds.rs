@@ -135,6 +135,16 @@ fn every_entry_that_describe_prints_builds_as_a_scene_entry() {
     // What `rainstain kinds` prints: each line is a scene entry a user can paste.
     let text = Registry::standard().describe();
     let (emitters, dirt) = text.split_once("dirt: [").unwrap();
+    let (dirt, rest) = dirt.split_once("outputs: (formats: [").unwrap();
+    let (formats, methods) = rest.split_once("\n]),").unwrap();
+    // The standard registry has no output format; the last line names the boundary methods.
+    assert_eq!(formats.trim(), "", "{text}");
+    assert!(Registry::standard().output_format_kinds().is_empty());
+    assert_eq!(
+        methods.trim(),
+        "// wall: (boundary: NAME), NAME one of: WallWeights, BoundaryParticles",
+        "{text}"
+    );
     let entries = |block: &str| -> Vec<String> {
         block
             .lines()

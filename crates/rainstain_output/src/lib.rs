@@ -19,7 +19,10 @@
 //!
 //! # Where to add an output format
 //!
-//! A writer here, in its own file, that encodes in memory and writes through
+//! A plugin's format (its own crate, reached from a scene's `outputs.formats`) is registered
+//! with `rainstain::Registry::output_format` and writes from
+//! `rainstain::output_format::OutputContext` (example: `examples/src/dirt_csv.rs`); it may use
+//! the encoders here. A built-in format is a writer here, in its own file, that encodes in memory and writes through
 //! [`write_atomically`] (or [`atomic_write`]) so a failed run leaves no partial file, and whose
 //! errors name the file ([`OutputError::at`]); it reads dirt only through [`DirtField`] /
 //! [`surface_density_kg_m2`] (kg/m²), as the renderer and the bakes do. It is called from the

@@ -1,4 +1,5 @@
-//! [`SceneKinds`]: the kinds of section a scene's `emitters` and `dirt` can name, each by its
+//! [`SceneKinds`]: the kinds of section a scene's `emitters`, `dirt` and `outputs.formats` can
+//! name, each by its
 //! name and the struct that reads it. The built-in kinds are registered here, one line each;
 //! a plugin's kind is added by the facade's `rainstain::Registry` when the plugin registers
 //! (one line in its registry), and a scene read with that registry's table names it like a
@@ -13,9 +14,9 @@ use serde::de::DeserializeOwned;
 
 use crate::schema::{
     BlockSection, DirtModel, DripLineSection, EmitterSection, InsolubleDirt, IntoKindBox, KindList,
-    PointSection, RainSection, Section, SolubleDirt, clone_as,
+    OutputFormat, PointSection, RainSection, Section, SolubleDirt, clone_as,
 };
-use crate::validate::{DirtRules, EmitterRules};
+use crate::validate::{DirtRules, EmitterRules, OutputRules};
 
 /// Reads a kind's section from the fields of its struct variant.
 pub(crate) type ParseFn<R> =
@@ -100,7 +101,8 @@ fn add<R: ?Sized + KindList>(list: &mut Arc<Vec<KindEntry<R>>>, entry: KindEntry
     Arc::make_mut(list).push(entry);
 }
 
-/// The kinds a scene's `emitters` and `dirt` can name (see the module docs). Cheap to clone.
+/// The kinds a scene's `emitters`, `dirt` and `outputs.formats` can name (see the module
+/// docs). Cheap to clone.
 ///
 /// ```
 /// use rainstain_scene::{PointSection, Scene, SceneKinds};
@@ -126,6 +128,9 @@ fn add<R: ?Sized + KindList>(list: &mut Arc<Vec<KindEntry<R>>>, entry: KindEntry
 pub struct SceneKinds {
     emitters: Arc<Vec<KindEntry<dyn EmitterRules>>>,
     dirt: Arc<Vec<KindEntry<dyn DirtRules>>>,
+    /// The output formats `outputs.formats` can name (no built-in one: the built-in outputs
+    /// are the `outputs` flags).
+    outputs: Arc<Vec<KindEntry<dyn OutputRules>>>,
     /// The boundary methods `wall.boundary` can name (they have no fields).
     boundary: Arc<Vec<&'static str>>,
 }
@@ -154,6 +159,7 @@ impl SceneKinds {
         SceneKinds {
             emitters: Arc::new(Vec::new()),
             dirt: Arc::new(Vec::new()),
+            outputs: Arc::new(Vec::new()),
             boundary: Arc::new(Vec::new()),
         }
     }
@@ -175,6 +181,16 @@ impl SceneKinds {
         S: DirtRules + DeserializeOwned + Default + Clone,
     {
         add(&mut self.dirt, KindEntry::of::<S>(name));
+        self
+    }
+
+    /// Adds output format kind `name`, read as `S` (as for [`emitter`](Self::emitter)): an
+    /// entry of `outputs.formats`.
+    pub fn output_format<S>(mut self, name: &'static str) -> SceneKinds
+    where
+        S: OutputRules + DeserializeOwned + Default + Clone,
+    {
+        add(&mut self.outputs, KindEntry::of::<S>(name));
         self
     }
 
@@ -205,6 +221,24 @@ impl SceneKinds {
     /// The dirt model kinds, in registration order.
     pub fn dirt_entries(&self) -> &[KindEntry<dyn DirtRules>] {
         &self.dirt
+    }
+
+    /// The output format kinds, in registration order.
+    pub fn output_entries(&self) -> &[KindEntry<dyn OutputRules>] {
+        &self.outputs
+    }
+
+    /// The output format kinds' names.
+    pub fn output_format_names(&self) -> Vec<&'static str> {
+        self.outputs.iter().map(|e| e.name).collect()
+    }
+
+    /// An output format section of kind `name` with every default.
+    pub fn output_format_defaults(&self, name: &str) -> Option<OutputFormat> {
+        self.outputs
+            .iter()
+            .find(|e| e.name == name)
+            .map(KindEntry::defaults)
     }
 
     /// The emitter kinds' names.
@@ -268,6 +302,7 @@ impl PartialEq for SceneKinds {
         }
         same(&self.emitters, &other.emitters)
             && same(&self.dirt, &other.dirt)
+            && same(&self.outputs, &other.outputs)
             && self.boundary == other.boundary
     }
 }
@@ -277,6 +312,7 @@ impl fmt::Debug for SceneKinds {
         f.debug_struct("SceneKinds")
             .field("emitters", &self.emitter_names())
             .field("dirt", &self.dirt_model_names())
+            .field("outputs", &self.output_format_names())
             .field("boundary", &self.boundary)
             .finish()
     }

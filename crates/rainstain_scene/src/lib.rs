@@ -68,4 +68,4 @@ pub use kinds::{KindEntry, SceneKinds};
 pub use overrides::{Override, Sweep};
 pub use parse::DEFAULT_SCENE_RON;
 pub use schema::*;
-pub use validate::{Checker, DirtRules, EmitterRules, MAX_SDF_NODES, MIN_SDF_NODES};
+pub use validate::{Checker, DirtRules, EmitterRules, MAX_SDF_NODES, MIN_SDF_NODES, OutputRules};

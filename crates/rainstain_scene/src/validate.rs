@@ -4,9 +4,11 @@
 
 mod dirt_rules;
 mod emitter_rules;
+mod output_rules;
 
 pub use dirt_rules::DirtRules;
 pub use emitter_rules::EmitterRules;
+pub use output_rules::OutputRules;
 
 use crate::schema::{Aabb, EmitterSection, Eos, Evaporation, Object, Shape, TimeStep};
 use crate::tree::Node;
@@ -498,6 +500,23 @@ impl Scene {
                 "outputs.texture_px",
                 format!("must be in 512 ..= 8192, got {}", o.texture_px),
             );
+        }
+        for (i, f) in o.formats.iter().enumerate() {
+            let at = format!("outputs.formats.{i}");
+            f.rules().check(&at, c);
+            // A format writes its files under its own names: listed twice, the second would
+            // overwrite the first.
+            let kind = f.kind();
+            let first = o.formats.iter().position(|g| g.kind() == kind);
+            if let Some(j) = first.filter(|&j| j < i) {
+                c.fail(
+                    at,
+                    format!(
+                        "`{kind}` is listed already as outputs.formats.{j}: list each output \
+                         format once"
+                    ),
+                );
+            }
         }
         if o.particles_every_steps == Some(0) {
             c.fail(

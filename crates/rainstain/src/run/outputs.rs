@@ -14,6 +14,8 @@ use crate::export::{
     DirtySurface, FramePainter, dirty_surface, file_stem, palette_for, write_outputs,
 };
 use crate::object_dirt::named_object_volumes;
+use crate::output_format::OutputContext;
+use crate::registry::Registry;
 use crate::saved_scene::scene_as_run;
 
 /// The outputs of one run: where they go, the scene they describe (with the run's cadence
@@ -45,11 +47,16 @@ impl OutputPlan {
         }
     }
 
-    /// Writes the end outputs of the run (renders, meshes, volumes, `scene.ron`) and returns
-    /// the names of the files written.
-    pub fn write_end(&self, end: Vec<ObjectVolume>) -> Result<Vec<String>, RunError> {
+    /// Writes the end outputs of the run (renders, meshes, volumes, the scene's registered
+    /// output formats, `scene.ron`) and returns the names of the files written.
+    pub fn write_end(
+        &self,
+        world: &World,
+        end: Vec<ObjectVolume>,
+    ) -> Result<Vec<String>, RunError> {
         let surfaces = dirty_surfaces(end, self.scene.outputs.dense_mesh)?;
-        let files = write_outputs(&self.scene, &self.dir, &surfaces, &self.palette)?;
+        let mut files = write_outputs(&self.scene, &self.dir, &surfaces, &self.palette)?;
+        files.extend(self.write_formats(world, &surfaces)?);
         // The scene as run, so `rainstain render` can rebuild the meshes.
         let scene_path = self.dir.join("scene.ron");
         rainstain_output::write_atomically(
@@ -65,6 +72,47 @@ impl OutputPlan {
                     .unwrap_or_default()
             })
             .collect())
+    }
+
+    /// The scene's `outputs.formats`, each by its registered writer (the registry the app
+    /// was built with).
+    fn write_formats(
+        &self,
+        world: &World,
+        surfaces: &[DirtySurface],
+    ) -> Result<Vec<PathBuf>, RunError> {
+        let formats = &self.scene.outputs.formats;
+        if formats.is_empty() {
+            return Ok(Vec::new());
+        }
+        let standard;
+        let registry = match world.get_resource::<Registry>() {
+            Some(r) => r,
+            None => {
+                standard = Registry::standard();
+                &standard
+            }
+        };
+        let ctx = OutputContext {
+            scene: &self.scene,
+            dir: &self.dir,
+            surfaces,
+            palette: &self.palette,
+            world,
+        };
+        let mut written = Vec::new();
+        for (i, section) in formats.iter().enumerate() {
+            let failed = |message: String| RunError::Format {
+                field: format!("outputs.formats.{i}"),
+                kind: section.kind().to_string(),
+                message,
+            };
+            let kind = registry
+                .need_output_format(section.kind())
+                .map_err(failed)?;
+            written.extend(kind.write(section, &ctx).map_err(failed)?);
+        }
+        Ok(written)
     }
 
     /// A time-lapse frame: the first camera's view of the dirt now, as

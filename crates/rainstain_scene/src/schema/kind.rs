@@ -1,4 +1,4 @@
-//! An entry of `emitters` or `dirt`: a section of a registered kind, written as its kind's
+//! An entry of `emitters`, `dirt` or `outputs.formats`: a section of a registered kind, written as its kind's
 //! struct variant (`Rain(height_m: 1.5, ...)`, `Insoluble(...)`, a plugin's
 //! `Sprinkler(...)`) and read by that kind's own section struct, whichever crate defines it.
 //!
@@ -14,7 +14,7 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use crate::kinds::{KindEntry, SceneKinds, current_kinds};
 use crate::serde_util::{AsStructVariant, VariantName};
-use crate::validate::{DirtRules, EmitterRules};
+use crate::validate::{DirtRules, EmitterRules, OutputRules};
 
 /// What every section struct is to the scene: inspectable, printable, comparable and
 /// serializable behind a trait object. Implemented for every `'static` type that is `Debug`,
@@ -90,6 +90,7 @@ macro_rules! kind_list {
 
 kind_list!(EmitterRules, "emitter", "EmitterSection", emitter_entries);
 kind_list!(DirtRules, "dirt model", "DirtModel", dirt_entries);
+kind_list!(OutputRules, "output format", "OutputFormat", output_entries);
 
 /// Boxes a section struct as its list's trait object (`Box<dyn EmitterRules>`).
 pub trait IntoKindBox<R: ?Sized> {
@@ -109,6 +110,12 @@ impl<S: DirtRules> IntoKindBox<dyn DirtRules> for S {
     }
 }
 
+impl<S: OutputRules> IntoKindBox<dyn OutputRules> for S {
+    fn into_kind_box(self) -> Box<dyn OutputRules> {
+        Box::new(self)
+    }
+}
+
 /// One section of a list: its kind's name and its section struct.
 pub struct Section<R: ?Sized + KindList> {
     kind: &'static str,
@@ -123,6 +130,11 @@ pub type EmitterSection = Section<dyn EmitterRules>;
 /// An entry of `dirt`: a dirt model, of a registered kind (`Insoluble`, `Soluble`, or a
 /// plugin's). A scene may list several, each once.
 pub type DirtModel = Section<dyn DirtRules>;
+
+/// An entry of `outputs.formats`: an output format of a registered kind (a plugin's, such as
+/// the examples' `DirtCsv(...)`), written after the built-in outputs. A scene may list several,
+/// each once.
+pub type OutputFormat = Section<dyn OutputRules>;
 
 /// Clones a boxed section of type `S`.
 pub(crate) fn clone_as<R, S>(value: &R) -> Box<R>

@@ -18,7 +18,9 @@ mod weather;
 pub use dirt::{Evaporation, InsolubleDirt, SolubleDirt};
 pub use emitter::{BlockSection, DripLineSection, Intensity, PointSection, RainSection};
 pub(crate) use kind::clone_as;
-pub use kind::{DirtModel, EmitterSection, IntoKindBox, KindList, Section, SectionValue};
+pub use kind::{
+    DirtModel, EmitterSection, IntoKindBox, KindList, OutputFormat, Section, SectionValue,
+};
 pub use object::{
     Aabb, BoxShape, FacadeShape, Ground, InclineShape, MeshShape, Object, Shape, SphereShape,
     Transform,

@@ -2,6 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::schema::OutputFormat;
 use crate::serde_util::vec3;
 
 /// A render camera (perspective).
@@ -75,6 +76,10 @@ pub struct Outputs {
     /// long run can be resumed with `rainstain run --resume OUT`; `None` (default) = only when
     /// interrupted (Ctrl-C, SIGTERM).
     pub checkpoint_every_s: Option<f32>,
+    /// Output formats of registered kinds, written after the built-in outputs above, each by
+    /// its kind's writer (a plugin's, named like a built-in section: `DirtCsv(decimals: 4)`;
+    /// `rainstain kinds` lists the registered ones). Each kind once. Default `[]`.
+    pub formats: Vec<OutputFormat>,
 }
 
 impl Default for Outputs {
@@ -93,6 +98,7 @@ impl Default for Outputs {
             particles_every_steps: None,
             timelapse_every_s: None,
             checkpoint_every_s: None,
+            formats: Vec::new(),
         }
     }
 }
