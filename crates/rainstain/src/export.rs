@@ -14,6 +14,7 @@ use rainstain_output::{
 };
 use rainstain_scene::Scene;
 
+pub use crate::export_plan::{ExportPlan, PlannedObject};
 use crate::subdivide::refine;
 
 /// One object's surface with the dirt on it, ready to render and export.
@@ -182,32 +183,10 @@ pub fn palette_for(scene: &Scene) -> DirtPalette {
     palette
 }
 
-/// The cameras to render: the scene's, or a front and a three-quarter view of `bounds`.
+/// The cameras to render: the scene's, or a front and a three-quarter view of `bounds`
+/// ([`ExportPlan::cameras`]).
 pub fn cameras(scene: &Scene, bounds: (Vec3, Vec3)) -> Vec<(String, Camera)> {
-    if scene.cameras.is_empty() {
-        return vec![
-            ("front".into(), Camera::front(bounds.0, bounds.1)),
-            (
-                "three_quarter".into(),
-                Camera::three_quarter(bounds.0, bounds.1),
-            ),
-        ];
-    }
-    scene
-        .cameras
-        .iter()
-        .map(|c| {
-            (
-                c.name.clone(),
-                Camera {
-                    eye: Vec3::from(c.eye),
-                    target: Vec3::from(c.target),
-                    up: Vec3::from(c.up),
-                    fov_y_deg: c.fov_y_deg,
-                },
-            )
-        })
-        .collect()
+    ExportPlan::new(scene).cameras(bounds)
 }
 
 /// The stem of an object's output files: its name, or, for a mesh object the scene leaves
@@ -256,27 +235,21 @@ pub fn file_stem(name: &str) -> String {
     if s.is_empty() { "object".into() } else { s }
 }
 
-/// Whether `s` is one of the scene's objects (drawn), not the ground slab: the ground has a dirt
-/// volume (water dries on it) and is exported, but is not in the picture.
-fn is_drawn(scene: &Scene, s: &DirtySurface) -> bool {
-    scene.objects.iter().any(|o| o.name == s.name)
-}
-
 /// Renders every camera; returns (camera name, image). Each drawn surface is unwrapped and
 /// baked at `outputs.texture_px` first (see [`render_painted`]).
 pub fn render_views(
-    scene: &Scene,
+    plan: &ExportPlan,
     surfaces: &[DirtySurface],
     palette: &DirtPalette,
 ) -> Result<Vec<(String, RgbImage)>, OutputError> {
     let painted = surfaces
         .iter()
-        .filter(|s| is_drawn(scene, s))
-        .map(|s| paint_surface(s, scene.outputs.texture_px, palette))
+        .filter(|s| plan.is_drawn(&s.name))
+        .map(|s| paint_surface(s, plan.outputs.texture_px, palette))
         .collect::<Result<Vec<_>, _>>()?;
     let all = usize::MAX;
     render_painted(
-        scene,
+        plan,
         &painted.iter().collect::<Vec<_>>(),
         all,
         &RenderOptions::default(),
@@ -305,14 +278,14 @@ impl FramePainter {
     /// The first camera's view of `surfaces` now, or `None` without drawn objects.
     pub fn first_view(
         &self,
-        scene: &Scene,
+        plan: &ExportPlan,
         surfaces: &[DirtySurface],
         palette: &DirtPalette,
     ) -> Result<Option<(String, RgbImage)>, OutputError> {
-        let px = scene.outputs.texture_px.min(FRAME_TEXTURE_PX);
+        let px = plan.outputs.texture_px.min(FRAME_TEXTURE_PX);
         let mut cache = self.uvs.lock().unwrap_or_else(|e| e.into_inner());
         let mut painted = Vec::new();
-        for s in surfaces.iter().filter(|s| is_drawn(scene, s)) {
+        for s in surfaces.iter().filter(|s| plan.is_drawn(&s.name)) {
             let (mesh, automatic_uvs) = match cache.get(&s.name) {
                 Some(m) => m.clone(),
                 None => {
@@ -328,17 +301,17 @@ impl FramePainter {
             ..RenderOptions::default()
         };
         Ok(
-            render_painted(scene, &painted.iter().collect::<Vec<_>>(), 1, &options)?
+            render_painted(plan, &painted.iter().collect::<Vec<_>>(), 1, &options)?
                 .into_iter()
                 .next(),
         )
     }
 }
 
-/// Renders the first `views` cameras of `scene` over the painted surfaces, each textured with
+/// Renders the first `views` cameras of `plan` over the painted surfaces, each textured with
 /// its `_dirt_texture.png` preview, with `options`; returns (camera name, image).
 pub fn render_painted(
-    scene: &Scene,
+    plan: &ExportPlan,
     painted: &[&PaintedSurface],
     views: usize,
     options: &RenderOptions,
@@ -365,9 +338,9 @@ pub fn render_painted(
             paint: Paint::Texture(t),
         })
         .collect();
-    let px = scene.outputs.image_px;
+    let px = plan.outputs.image_px;
     let mut out = Vec::new();
-    for (name, camera) in cameras(scene, (lo, hi)).into_iter().take(views) {
+    for (name, camera) in plan.cameras((lo, hi)).into_iter().take(views) {
         out.push((name, render_drawables(&objects, &camera, px, px, options)?));
     }
     Ok(out)
@@ -454,38 +427,49 @@ fn file_name(p: &Path) -> String {
         .unwrap_or_default()
 }
 
-/// Writes everything the scene's `outputs` ask for into `dir`; returns the files written.
+/// Writes everything the scene's `outputs` ask for into `dir` ([`write_planned_outputs`] with
+/// the scene's plan); returns the files written.
 pub fn write_outputs(
     scene: &Scene,
     dir: &Path,
     surfaces: &[DirtySurface],
     palette: &DirtPalette,
 ) -> Result<Vec<PathBuf>, OutputError> {
+    write_planned_outputs(&ExportPlan::new(scene), dir, surfaces, palette)
+}
+
+/// Writes everything `plan.outputs` asks for into `dir`; returns the files written.
+pub fn write_planned_outputs(
+    plan: &ExportPlan,
+    dir: &Path,
+    surfaces: &[DirtySurface],
+    palette: &DirtPalette,
+) -> Result<Vec<PathBuf>, OutputError> {
     let mut written = Vec::new();
-    let o = &scene.outputs;
+    let o = &plan.outputs;
     // The UV bakes, once: the renders draw them and the textures are written from them.
     let painted: Vec<Option<PaintedSurface>> = surfaces
         .iter()
         .map(|s| {
-            let at = dir.join(format!("{}_dirt_texture.png", output_stem(scene, &s.name)));
-            (o.uv_texture || (o.png && is_drawn(scene, s)))
+            let at = dir.join(format!("{}_dirt_texture.png", plan.stem(&s.name)));
+            (o.uv_texture || (o.png && plan.is_drawn(&s.name)))
                 .then(|| paint_surface(s, o.texture_px, palette).map_err(|e| e.at(&at)))
                 .transpose()
         })
         .collect::<Result<_, _>>()?;
     for (s, p) in surfaces.iter().zip(&painted) {
         if let Some(note) = p.as_ref().and_then(|p| p.uv_note.as_ref()) {
-            eprintln!("warning: {}: {note}", object_source(scene, &s.name));
+            eprintln!("warning: {}: {note}", plan.source(&s.name));
         }
     }
     if o.png {
         let drawn: Vec<&PaintedSurface> = surfaces
             .iter()
             .zip(&painted)
-            .filter(|(s, _)| is_drawn(scene, s))
+            .filter(|(s, _)| plan.is_drawn(&s.name))
             .filter_map(|(_, p)| p.as_ref())
             .collect();
-        for (name, img) in render_painted(scene, &drawn, usize::MAX, &RenderOptions::default())? {
+        for (name, img) in render_painted(plan, &drawn, usize::MAX, &RenderOptions::default())? {
             let path = dir.join(format!("render_{}.png", file_stem(&name)));
             rainstain_output::write_png(&path, &img)?;
             written.push(path);
@@ -495,7 +479,7 @@ pub fn write_outputs(
     // it has none), its per-vertex dirt and colours, and its textures.
     let mut exported: Vec<Exported> = Vec::new();
     for (s, p) in surfaces.iter().zip(&painted) {
-        let stem = output_stem(scene, &s.name);
+        let stem = plan.stem(&s.name);
         let (mut mesh, channels) = match p {
             Some(p) if o.uv_texture && p.automatic_uvs => {
                 (p.mesh.clone(), sample_vertex_dirt(&s.field, &p.mesh))
@@ -654,7 +638,7 @@ mod tests {
         let frames = FramePainter::default();
         let frame = |kg_m2: f64| {
             frames
-                .first_view(&scene, &[dusty(kg_m2)], &palette)
+                .first_view(&ExportPlan::new(&scene), &[dusty(kg_m2)], &palette)
                 .unwrap()
         };
         let (camera, clean) = frame(0.0).unwrap();
@@ -685,7 +669,12 @@ mod tests {
             change(false)
         );
         // Nothing drawn, no frame.
-        assert!(frames.first_view(&scene, &[], &palette).unwrap().is_none());
+        assert!(
+            frames
+                .first_view(&ExportPlan::new(&scene), &[], &palette)
+                .unwrap()
+                .is_none()
+        );
     }
 
     #[test]

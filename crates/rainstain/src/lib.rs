@@ -59,19 +59,22 @@
 //!   `examples/src/dirt_csv.rs` (per-vertex dirt as CSV), registered in
 //!   `examples/src/registry.rs`, asked for by `examples/scenes/moss_sprinkler.ron`, tested in
 //!   `examples/tests/output_format.rs`. The built-in outputs (renders, PLY, GLB, UV masks,
-//!   volumes, stats) are the `outputs` flags, written by `export::write_outputs` (end
-//!   outputs) and [`run::OutputPlan`] (time-lapse and particle frames during the run), their
+//!   volumes, stats) are the `outputs` flags, written by `export::write_planned_outputs`
+//!   (end outputs) and [`run::OutputPlan`] (time-lapse and particle frames during the run), their
 //!   encoders in `rainstain_output`; a new built-in one goes there, with its flag in
 //!   `rainstain_scene::Outputs` (documented in `scenes/reference.ron`).
 //!
 //! The run loop's pieces: [`run`] (the loop, stop conditions), `run::Cadences` (when
 //! checkpoints, time-lapse and particle frames are due), [`run::OutputPlan`] (what is written,
-//! fixed once from the scene) and `run::RunStats` (`stats.json`).
+//! fixed once from the scene; the renders and exports take its [`export::ExportPlan`], the
+//! outputs section, cameras and object names, not the whole scene) and `run::RunStats`
+//! (`stats.json`).
 
 pub mod bench;
 mod build_error;
 pub mod checkpoint;
 pub mod export;
+mod export_plan;
 pub mod kinds;
 pub mod memory;
 pub mod object_dirt;

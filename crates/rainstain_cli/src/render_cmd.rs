@@ -3,7 +3,9 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use rainstain::export::{dirty_surface, file_stem, output_stem, palette_for, render_views};
+use rainstain::export::{
+    ExportPlan, dirty_surface, file_stem, output_stem, palette_for, render_views,
+};
 use rainstain::scene_build::object_meshes;
 use rainstain_output::{read_volume, write_png};
 use rainstain_scene::Scene;
@@ -46,8 +48,8 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
     }
     let out = args.out.clone().unwrap_or_else(|| args.dir.clone());
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
-    for (name, img) in
-        render_views(&scene, &surfaces, &palette_for(&scene)).map_err(|e| e.to_string())?
+    for (name, img) in render_views(&ExportPlan::new(&scene), &surfaces, &palette_for(&scene))
+        .map_err(|e| e.to_string())?
     {
         let path = out.join(format!("render_{}.png", file_stem(&name)));
         write_png(&path, &img).map_err(|e| e.to_string())?;

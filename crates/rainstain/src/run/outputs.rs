@@ -11,7 +11,8 @@ use rainstain_sph::FluidArrays;
 use super::RunError;
 use super::stats::ObjectVolume;
 use crate::export::{
-    DirtySurface, FramePainter, dirty_surface, file_stem, palette_for, write_outputs,
+    DirtySurface, ExportPlan, FramePainter, dirty_surface, file_stem, palette_for,
+    write_planned_outputs,
 };
 use crate::object_dirt::named_object_volumes;
 use crate::output_format::OutputContext;
@@ -19,12 +20,15 @@ use crate::registry::Registry;
 use crate::saved_scene::scene_as_run;
 
 /// The outputs of one run: where they go, the scene they describe (with the run's cadence
-/// overrides, as saved in its checkpoints) and the palette, fixed once before the first step.
+/// overrides, as saved in its checkpoints and `scene.ron`), what the exports take of it
+/// and the palette, fixed once before the first step.
 pub struct OutputPlan {
     /// The output folder.
     pub dir: PathBuf,
-    /// The scene as run.
+    /// The scene as run (saved in checkpoints and `scene.ron`, handed to output formats).
     pub scene: Scene,
+    /// What the renders and exports need of the scene.
+    pub export: ExportPlan,
     /// The dirt colours of renders and exports.
     pub palette: DirtPalette,
     /// Paints the time-lapse frames (keeps each object's UVs between frames).
@@ -42,6 +46,7 @@ impl OutputPlan {
         Self {
             dir: dir.to_path_buf(),
             palette: palette_for(&scene),
+            export: ExportPlan::new(&scene),
             scene,
             frames: FramePainter::default(),
         }
@@ -54,8 +59,8 @@ impl OutputPlan {
         world: &World,
         end: Vec<ObjectVolume>,
     ) -> Result<Vec<String>, RunError> {
-        let surfaces = dirty_surfaces(end, self.scene.outputs.dense_mesh)?;
-        let mut files = write_outputs(&self.scene, &self.dir, &surfaces, &self.palette)?;
+        let surfaces = dirty_surfaces(end, self.export.outputs.dense_mesh)?;
+        let mut files = write_planned_outputs(&self.export, &self.dir, &surfaces, &self.palette)?;
         files.extend(self.write_formats(world, &surfaces)?);
         // The scene as run, so `rainstain render` can rebuild the meshes.
         let scene_path = self.dir.join("scene.ron");
@@ -119,7 +124,12 @@ impl OutputPlan {
     /// `timelapse/<camera>_<milliseconds>.png` (textures at most
     /// [`crate::export::FRAME_TEXTURE_PX`] texels a side).
     pub fn write_timelapse_frame(&self, world: &mut World, time_s: f64) -> Result<(), RunError> {
-        let drawn: Vec<&str> = self.scene.objects.iter().map(|o| o.name.as_str()).collect();
+        let drawn: Vec<&str> = self
+            .export
+            .objects
+            .iter()
+            .map(|o| o.name.as_str())
+            .collect();
         let surfaces = dirty_surfaces(named_object_volumes(world, &drawn), false)?;
         if surfaces.is_empty() {
             return Ok(());
@@ -128,7 +138,7 @@ impl OutputPlan {
         super::make_dir(&sub)?;
         if let Some((camera, img)) =
             self.frames
-                .first_view(&self.scene, &surfaces, &self.palette)?
+                .first_view(&self.export, &surfaces, &self.palette)?
         {
             let ms = (time_s * 1000.0).round() as u64;
             let path = sub.join(format!("{}_{ms:07}.png", file_stem(&camera)));
