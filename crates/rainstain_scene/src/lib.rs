@@ -40,7 +40,14 @@
 //! table is given ([`Scene::from_str_with`], [`Scene::from_path_with`]; the facade's
 //! `rainstain::Registry` keeps the table of its kinds). Each kind's section struct implements
 //! [`EmitterRules`] or [`DirtRules`], its checks. The built-in kinds are one line each in
-//! `kinds.rs`, their checks in `validate/emitter_rules.rs` and `validate/dirt_rules.rs`.
+//! `kinds.rs`, their checks in `validate/emitter_rules.rs` and `validate/dirt_rules.rs`. The
+//! same goes for `outputs.formats` ([`OutputFormat`], checked by [`OutputRules`]; no built-in
+//! kind: the built-in outputs are the `outputs` flags) and for `wall.boundary`, which names a
+//! registered boundary method ([`SceneKinds::boundary_method`]; built in: `WallWeights`,
+//! `BoundaryParticles`). Where each is added: an emitter in `rainstain_emit`, a dirt model in
+//! `rainstain_dirt`, a boundary method in `rainstain_wall`, an output format in the facade
+//! (`rainstain::output_format`); the facade's `rainstain::Registry` registers all four, and
+//! `examples/src/registry.rs` shows one line each.
 //!
 //! Modules: [`schema`] (the types, one file per section), `parse` ([`Scene::from_path`],
 //! [`Scene::from_str`], [`Scene::default_scene`]), [`overrides`] ([`Override`], [`Sweep`]),

@@ -362,7 +362,7 @@ impl NeighbourGrid {
     ///
     /// Particles of one cell share their 3×3×3-cell candidate set, so it is gathered once per
     /// cell into a contiguous scratch buffer; the distance test then runs branch-free over it.
-    /// Each chunk of slots is built in parallel into its own [`ChunkLists`], kept between steps.
+    /// Each chunk of slots is built in parallel into its own `ChunkLists`, kept between steps.
     pub fn build_neighbour_lists(&mut self, sorted_positions: &[Vec3A], h: f32) {
         let n = sorted_positions.len();
         let h2 = h * h;

@@ -12,6 +12,18 @@
 //! Results do not depend on the number of threads: every per-particle sum is computed by one
 //! thread in a fixed neighbour order, and the schedule runs its systems in a fixed order.
 //!
+//! **Where things plug in.** A physical term is one file with its system, added to its set
+//! ([`DensitySet`], [`ForceSet`]) by a plugin, as [`viscosity`] and [`gravity`] are here and
+//! the surface tension and DFSPH plugins are outside. The rest goes into the stages from other
+//! crates, each with its example: an **emitter** spawns particles in `SimSet::Emit`
+//! (`rainstain_emit`'s `Emitter` trait; example `examples/src/sprinkler.rs`); a **boundary
+//! method** adds the wall's density in `DensitySet::Boundary` and its forces in
+//! `ForceSet::Boundary` (`rainstain_wall`'s docs; example `plugins/boundary_particles`); a
+//! **dirt model** runs in `SimSet::Dirt` (`rainstain_dirt`'s `DirtSet::Transfer`; example
+//! `examples/src/moss.rs`); an **output format** reads the end state after the run
+//! (`rainstain::Registry::output_format`; example `examples/src/dirt_csv.rs`). The facade's
+//! `rainstain::Registry` makes each reachable from scene files in one line.
+//!
 //! ```
 //! use bevy_app::App;
 //! use bevy_ecs::prelude::*;

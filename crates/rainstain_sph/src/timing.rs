@@ -1,6 +1,6 @@
 //! Wall time per stage of a step, for `stats.json` and benchmarks.
 //!
-//! Small timer systems sit between the chained [`SimSet`](crate::SimSet)s of the step schedule
+//! Small timer systems sit between the chained [`SimSet`]s of the step schedule
 //! and add the wall time since the previous timer to [`StageTimings`]. Any app built from the
 //! core's plugins (or from [`add_core_systems`](crate::plugin::add_core_systems)) gets them.
 //! Nothing of the simulation reads the timings and they are not part of checkpoints, so they
@@ -37,18 +37,18 @@ use crate::schedule::SimSet;
 /// Seconds of wall time per stage, summed over steps.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct StageSeconds {
-    /// [`SimSet::Emit`](crate::SimSet::Emit) and the spawning of its particles.
+    /// [`SimSet::Emit`] and the spawning of its particles.
     pub emit: f64,
-    /// [`SimSet::Grid`](crate::SimSet::Grid): sorting, neighbour lists, wall distances.
+    /// [`SimSet::Grid`]: sorting, neighbour lists, wall distances.
     pub grid: f64,
-    /// [`SimSet::Density`](crate::SimSet::Density): densities and pressures.
+    /// [`SimSet::Density`]: densities and pressures.
     pub density: f64,
-    /// [`SimSet::Forces`](crate::SimSet::Forces): every force term.
+    /// [`SimSet::Forces`]: every force term.
     pub forces: f64,
-    /// [`SimSet::Integrate`](crate::SimSet::Integrate): time step, motion, collisions,
+    /// [`SimSet::Integrate`]: time step, motion, collisions,
     /// checks, write-back, removals.
     pub integrate: f64,
-    /// [`SimSet::Dirt`](crate::SimSet::Dirt): the dirt models.
+    /// [`SimSet::Dirt`]: the dirt models.
     pub dirt: f64,
     /// Outputs written between steps (particle frames, time-lapse frames, checkpoints). The
     /// schedule does not write outputs: the runner that does adds their time here.
