@@ -6,7 +6,7 @@ use glam::Vec3;
 use rainstain_dirt::DirtVolume;
 use rainstain_mesh::TriMesh;
 use rainstain_output::{
-    BakeOptions, Camera, DEFAULT_CREASE_DEG, DirtField, DirtPalette, Drawable, GlbImage, GlbObject,
+    BakeOptions, DEFAULT_CREASE_DEG, DirtField, DirtPalette, Drawable, GlbImage, GlbObject,
     GlbOptions, OutputError, Paint, RenderOptions, RgbImage, Texture, UvBake, VertexChannel,
     auto_uvs, bake_uv, encode_mask_exr, encode_mask_png, encode_png, mask_mapping,
     render_drawables, sample_vertex_dirt, uv_overlap, weld_for_export, write_atomically,
@@ -181,12 +181,6 @@ pub fn palette_for(scene: &Scene) -> DirtPalette {
         }
     }
     palette
-}
-
-/// The cameras to render: the scene's, or a front and a three-quarter view of `bounds`
-/// ([`ExportPlan::cameras`]).
-pub fn cameras(scene: &Scene, bounds: (Vec3, Vec3)) -> Vec<(String, Camera)> {
-    ExportPlan::new(scene).cameras(bounds)
 }
 
 /// The stem of an object's output files: its name, or, for a mesh object the scene leaves

@@ -40,10 +40,10 @@ use rainstain_scene::{
     DirtModel, DirtRules, EmitterRules, EmitterSection, OutputFormat, OutputRules, Scene,
     SceneError, SceneKinds,
 };
-
-use crate::output_format::{OutputContext, OutputFormatKind};
 use serde::Serialize;
 use serde::de::DeserializeOwned;
+
+use crate::output_format::{OutputContext, OutputFormatKind};
 
 type SpawnFn =
     dyn Fn(&mut World, &EmitterSection, &EmitterContext) -> Result<(), String> + Send + Sync;
@@ -366,21 +366,22 @@ impl Registry {
     /// kinds `scenes/reference.ron` cannot know (an embedding app's own); `rainstain kinds`
     /// prints it for the standard registry.
     pub fn describe(&self) -> String {
-        let mut out = String::from("emitters: [\n");
-        for k in &self.emitters {
-            out += &format!("    {}{},\n", k.name, k.defaults_ron);
+        // One entry a line, `Name(defaults),`, as a scene lists it.
+        fn entries<'k>(kinds: impl Iterator<Item = (&'k str, &'k str)>) -> String {
+            kinds
+                .map(|(name, defaults)| format!("    {name}{defaults},\n"))
+                .collect()
         }
-        out += "],\ndirt: [\n";
-        for k in &self.dirt_models {
-            out += &format!("    {}{},\n", k.name, k.defaults_ron);
-        }
-        out += "],\noutputs: (formats: [\n";
-        for k in &self.output_formats {
-            out += &format!("    {}{},\n", k.name, k.defaults_ron);
-        }
-        out += "]),\n";
-        out + &format!(
-            "// wall: (boundary: NAME), NAME one of: {}\n",
+        let emitters = entries(self.emitters.iter().map(|k| (k.name, &*k.defaults_ron)));
+        let dirt = entries(self.dirt_models.iter().map(|k| (k.name, &*k.defaults_ron)));
+        let formats = entries(
+            self.output_formats
+                .iter()
+                .map(|k| (k.name, &*k.defaults_ron)),
+        );
+        format!(
+            "emitters: [\n{emitters}],\ndirt: [\n{dirt}],\noutputs: (formats: [\n{formats}]),\n\
+             // wall: (boundary: NAME), NAME one of: {}\n",
             self.boundary_method_names().join(", ")
         )
     }

@@ -84,6 +84,18 @@ impl<R: ?Sized + KindList> KindEntry<R> {
     }
 }
 
+/// The names of a list's kinds, in registration order.
+fn names_of<R: ?Sized>(list: &[KindEntry<R>]) -> Vec<&'static str> {
+    list.iter().map(|e| e.name).collect()
+}
+
+/// A section of the list's kind `name` with every default.
+fn defaults_in<R: ?Sized + KindList>(list: &[KindEntry<R>], name: &str) -> Option<Section<R>> {
+    list.iter()
+        .find(|e| e.name == name)
+        .map(KindEntry::defaults)
+}
+
 /// Adds `entry` to `list`, unless the same kind is there already. Two types under one name
 /// are a programming error of the registering code, not bad input: that panics.
 fn add<R: ?Sized + KindList>(list: &mut Arc<Vec<KindEntry<R>>>, entry: KindEntry<R>) {
@@ -228,43 +240,34 @@ impl SceneKinds {
         &self.outputs
     }
 
-    /// The output format kinds' names.
-    pub fn output_format_names(&self) -> Vec<&'static str> {
-        self.outputs.iter().map(|e| e.name).collect()
-    }
-
-    /// An output format section of kind `name` with every default.
-    pub fn output_format_defaults(&self, name: &str) -> Option<OutputFormat> {
-        self.outputs
-            .iter()
-            .find(|e| e.name == name)
-            .map(KindEntry::defaults)
-    }
-
     /// The emitter kinds' names.
     pub fn emitter_names(&self) -> Vec<&'static str> {
-        self.emitters.iter().map(|e| e.name).collect()
+        names_of(&self.emitters)
     }
 
     /// The dirt model kinds' names.
     pub fn dirt_model_names(&self) -> Vec<&'static str> {
-        self.dirt.iter().map(|e| e.name).collect()
+        names_of(&self.dirt)
+    }
+
+    /// The output format kinds' names.
+    pub fn output_format_names(&self) -> Vec<&'static str> {
+        names_of(&self.outputs)
     }
 
     /// An emitter section of kind `name` with every default.
     pub fn emitter_defaults(&self, name: &str) -> Option<EmitterSection> {
-        self.emitters
-            .iter()
-            .find(|e| e.name == name)
-            .map(KindEntry::defaults)
+        defaults_in(&self.emitters, name)
     }
 
     /// A dirt model section of kind `name` with every default.
     pub fn dirt_model_defaults(&self, name: &str) -> Option<DirtModel> {
-        self.dirt
-            .iter()
-            .find(|e| e.name == name)
-            .map(KindEntry::defaults)
+        defaults_in(&self.dirt, name)
+    }
+
+    /// An output format section of kind `name` with every default.
+    pub fn output_format_defaults(&self, name: &str) -> Option<OutputFormat> {
+        defaults_in(&self.outputs, name)
     }
 
     /// The message for a section whose kind this table does not have.

@@ -90,14 +90,7 @@ impl OutputPlan {
         if formats.is_empty() {
             return Ok(Vec::new());
         }
-        let standard;
-        let registry = match world.get_resource::<Registry>() {
-            Some(r) => r,
-            None => {
-                standard = Registry::standard();
-                &standard
-            }
-        };
+        let registry = world.get_resource::<Registry>();
         let ctx = OutputContext {
             scene: &self.scene,
             dir: &self.dir,
@@ -112,8 +105,10 @@ impl OutputPlan {
                 kind: section.kind().to_string(),
                 message,
             };
+            // An app built without a registry (not by `build_app_with`) has no writers.
             let kind = registry
-                .need_output_format(section.kind())
+                .ok_or_else(|| "the app holds no Registry, so no output format".to_string())
+                .and_then(|r| r.need_output_format(section.kind()))
                 .map_err(failed)?;
             written.extend(kind.write(section, &ctx).map_err(failed)?);
         }
